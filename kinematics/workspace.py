@@ -1,0 +1,67 @@
+r"""Workspaces: membership, distance to the boundary and sampling under joint limits."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ._validate import as_array, positive
+from .errors import InvalidInputError
+from .ik import JointLimits
+
+
+@dataclass(frozen=True)
+class SphericalShell:
+    r"""The set :math:`r_{in} \le |p - C| \le r_{out}` (e.g. the 3R arm's sphere).
+
+    For the 3R arm of exercise 4: :math:`C = (0, 0, d_1)`,
+    :math:`r_{out} = a_2 + a_3`, :math:`r_{in} = |a_2 - a_3|`.
+    """
+
+    center: tuple[float, float, float]
+    r_outer: float
+    r_inner: float = 0.0
+
+    def __post_init__(self):
+        c = as_array("center", self.center, shape=(3,))
+        object.__setattr__(self, "center", tuple(c))
+        positive("r_outer", self.r_outer)
+        if not 0 <= self.r_inner < self.r_outer:
+            raise InvalidInputError(
+                f"r_inner: must be in [0, r_outer), got {self.r_inner!r}")
+
+    def distance_to_boundary(self, p) -> np.ndarray:
+        r"""Signed distance [m]: positive inside, negative outside, ``(...)``."""
+        p = as_array("p", p, trailing=(3,))
+        r = np.linalg.norm(p - np.array(self.center), axis=-1)
+        return np.minimum(self.r_outer - r, r - self.r_inner)
+
+    def contains(self, p, tol: float = 0.0) -> np.ndarray:
+        """Membership of each point (boundary included within ``tol``)."""
+        return self.distance_to_boundary(p) >= -tol
+
+
+def spatial_3r_workspace(d1: float, a2: float, a3: float) -> SphericalShell:
+    r"""Primary workspace of the 3R arm of exercise 4 (unlimited joints)."""
+    return SphericalShell((0.0, 0.0, float(d1)), a2 + a3, abs(a2 - a3))
+
+
+def sample_joint_space(limits: JointLimits, n: int, seed: int = 0) -> np.ndarray:
+    r"""``n`` configurations uniformly distributed in the joint-limit box, ``(n, dof)``."""
+    if not isinstance(limits, JointLimits):
+        raise InvalidInputError("limits: expected a JointLimits")
+    if int(n) <= 0:
+        raise InvalidInputError(f"n: must be a positive integer, got {n!r}")
+    rng = np.random.default_rng(seed)
+    lo, hi = np.array(limits.lower), np.array(limits.upper)
+    return lo + (hi - lo) * rng.random((int(n), lo.size))
+
+
+def sample_workspace(position, limits: JointLimits, n: int, seed: int = 0) -> np.ndarray:
+    r"""Points of the primary workspace under joint limits (exercise 2c).
+
+    ``position`` maps a batch ``(n, dof)`` of configurations to ``(n, 3)`` points,
+    e.g. ``DHTable.position``.
+    """
+    return np.asarray(position(sample_joint_space(limits, n, seed)))

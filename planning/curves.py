@@ -1,0 +1,90 @@
+r"""Parametric Cartesian curves :math:`p_d(s)` with derivatives and Frenet frames."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from kinematics._validate import as_array, positive
+from kinematics.errors import DegenerateGeometryError, InvalidInputError
+
+
+class Curve:
+    r"""Base class: subclasses implement ``derivative(s, order)`` for orders 0-3.
+
+    ``s`` may be a scalar or an array ``(k,)``; results are ``(3,)`` or ``(k, 3)``.
+    """
+
+    s_range: tuple[float, float] = (0.0, 1.0)
+
+    def __call__(self, s, order: int = 0) -> np.ndarray:
+        return self.derivative(s, order)
+
+    def derivative(self, s, order: int = 0) -> np.ndarray:  # pragma: no cover
+        raise NotImplementedError
+
+    def _check_s(self, s):
+        s = as_array("s", s)
+        lo, hi = self.s_range
+        if np.any(s < lo - 1e-12) or np.any(s > hi + 1e-12):
+            raise InvalidInputError(f"s: must lie in [{lo}, {hi}], got {s}")
+        return s
+
+    def frenet(self, s, curvature_tol: float = 1e-9) -> np.ndarray:
+        r"""Frenet frame :math:`R_F(s) = (t, n, b)` as columns, ``(..., 3, 3)``.
+
+        :math:`t = p'/|p'|`, :math:`b = p' \times p'' / |p' \times p''|`,
+        :math:`n = b \times t`.  Raises :class:`DegenerateGeometryError` where
+        the curve is straight (curvature below ``curvature_tol``) or stationary.
+        """
+        d1, d2 = self.derivative(s, 1), self.derivative(s, 2)
+        speed = np.linalg.norm(d1, axis=-1)
+        cr = np.cross(d1, d2)
+        crn = np.linalg.norm(cr, axis=-1)
+        if np.any(speed <= curvature_tol):
+            raise DegenerateGeometryError(
+                f"s: the curve is stationary (|p'(s)| = {speed.min():.3g}), no tangent")
+        if np.any(crn / speed**3 <= curvature_tol):
+            raise DegenerateGeometryError(
+                f"s: the curve is straight there (curvature {(crn / speed**3).min():.3g} "
+                f"<= {curvature_tol:g}), the Frenet normal is undefined")
+        t = d1 / speed[..., None]
+        b = cr / crn[..., None]
+        n = np.cross(b, t)
+        return np.stack([t, n, b], axis=-1)
+
+
+@dataclass(frozen=True)
+class Helix(Curve):
+    r"""Helix of eq. (26): :math:`(r\cos 2\pi s, r\sin 2\pi s, h_0 + h s)`,
+    :math:`s \in [0, s_{end}]` (metres)."""
+
+    r: float
+    h0: float
+    h: float
+    s_end: float = 1.0
+
+    def __post_init__(self):
+        positive("r", self.r)
+        as_array("h0", self.h0, shape=())
+        as_array("h", self.h, shape=())
+        positive("s_end", self.s_end)
+
+    @property
+    def s_range(self):
+        return (0.0, float(self.s_end))
+
+    def derivative(self, s, order: int = 0) -> np.ndarray:
+        s = self._check_s(s)
+        w = 2 * np.pi
+        c, sn = np.cos(w * s), np.sin(w * s)
+        z = np.zeros_like(s)
+        if order == 0:
+            return np.stack([self.r * c, self.r * sn, self.h0 + self.h * s], -1)
+        if order not in (1, 2, 3):
+            raise InvalidInputError(f"order: must be 0..3, got {order!r}")
+        k = self.r * w**order
+        xy = {1: (-sn, c), 2: (-c, -sn), 3: (sn, -c)}[order]
+        zc = self.h + z if order == 1 else z
+        return np.stack([k * xy[0], k * xy[1], zc], -1)

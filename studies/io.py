@@ -1,0 +1,51 @@
+r"""Writing results: JSON with plain floats and lists, Markdown tables."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+
+
+def plain(obj):
+    r"""Convert numpy scalars/arrays (recursively) to plain floats and lists."""
+    if isinstance(obj, dict):
+        return {str(k): plain(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [plain(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return plain(obj.tolist())
+    if isinstance(obj, (np.bool_, bool)):
+        return bool(obj)
+    if isinstance(obj, (np.integer,)):
+        return int(obj)
+    if isinstance(obj, (float, np.floating)):
+        v = float(obj) + 0.0
+        return v if math.isfinite(v) else str(v)
+    return obj
+
+
+def write_json(path: Path, data) -> Path:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps(plain(data), indent=2) + "\n")
+    return path
+
+
+def fmt(x, digits: int = 4) -> str:
+    r"""Format a number, vector or matrix compactly for Markdown."""
+    if isinstance(x, (list, tuple, np.ndarray)):
+        return "[" + ", ".join(fmt(v, digits) for v in x) + "]"
+    if isinstance(x, (bool, np.bool_)):
+        return "yes" if x else "no"
+    if isinstance(x, (int, float, np.floating, np.integer)):
+        s = f"{float(x):.{digits}f}"
+        return s[1:] if s.startswith("-") and float(s) == 0 else s
+    return str(x)
+
+
+def md_table(header, rows) -> str:
+    out = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    out += ["| " + " | ".join(str(c) for c in r) + " |" for r in rows]
+    return "\n".join(out)
