@@ -38,3 +38,7 @@ class InfeasibleBoundsError(PlanningError):
 
 class SolverFailedError(PlanningError):
     """An external solver (toppra, ruckig, IPOPT) failed or is not installed."""
+
+
+class InvalidTangentError(PlanningError, ValueError):
+    """A requested Cartesian tangent is not achievable (outside the range of J)."""

@@ -132,11 +132,14 @@ def ik_cylindrical(p, limits=None) -> IKSolutions:
     px, py, pz = as_array("p", p, shape=(3,))
     lim = _limits(limits, 3)
     r = float(np.hypot(px, py))
-    if r <= BOUNDARY_TOL:
+    if r == 0.0:
         return _collect([[0.0, pz, 0.0]], (px, py, pz), lim, singular=True, free=(0,),
                         message="singular: q3 = 0, q1 undetermined (infinite solutions)")
     qs = [[wrap_angle(np.arctan2(py / q3, px / q3)), pz, q3] for q3 in (r, -r)]
-    return _collect(qs, (px, py, pz), lim, message="two solutions, q1 differing by pi")
+    near = r <= BOUNDARY_TOL
+    return _collect(qs, (px, py, pz), lim, singular=near,
+                    message="two solutions, q1 differing by pi" + (
+                        " (within BOUNDARY_TOL of the singular axis)" if near else ""))
 
 
 def _ik_2r_planar(x: float, y: float, l1: float, l2: float):
@@ -193,7 +196,7 @@ def ik_spatial_3r(p, d1: float, a2: float, a3: float, limits=None) -> IKSolution
     lim = _limits(limits, 3)
     rho = float(np.hypot(px, py))
     z = pz - float(d1)
-    if rho <= BOUNDARY_TOL * (a2 + a3):
+    if rho == 0.0:
         sols, _, q2_free = _ik_2r_planar(0.0, z, a2, a3)
         free = (0, 1) if q2_free else (0,)
         return _collect([[0.0, *q] for q in sols], (px, py, pz), lim, singular=True,

@@ -12,11 +12,23 @@ from pathlib import Path
 
 import numpy as np
 
-from kinematics import (JointLimits, PlanarCamera, ik_cylindrical, ik_ppr, left_null_space,
-                        null_space, pointing_angle, triangulate)
+from kinematics import (
+    JointLimits,
+    PlanarCamera,
+    ik_cylindrical,
+    ik_ppr,
+    left_null_space,
+    null_space,
+    pointing_angle,
+    triangulate,
+)
 from kinematics._numeric import minimize_along
-from kinematics.robots import (cylindrical, spatial_3r, spatial_3r_jacobian,
-                               spatial_3r_singular_distance)
+from kinematics.robots import (
+    cylindrical,
+    spatial_3r,
+    spatial_3r_jacobian,
+    spatial_3r_singular_distance,
+)
 from kinematics.workspace import spatial_3r_workspace
 from planning.curves import Helix
 
@@ -92,7 +104,10 @@ def exercise4() -> dict:
 
 def compute() -> dict:
     r"""All sections of ``exam.json``."""
-    return {"exercise1": exercise1(), "exercise2": exercise2(), "exercise4": exercise4()}
+    from .exam_planning import exercise3
+
+    return {"exercise1": exercise1(), "exercise2": exercise2(), "exercise3": exercise3(),
+            "exercise4": exercise4()}
 
 
 def run(out_dir: Path, *, figures: bool = True) -> dict:

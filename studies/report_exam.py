@@ -61,9 +61,8 @@ def write_markdown(data: dict, path: Path, figures: list[Path]) -> Path:
                   f"IK of p_d = {fmt(e['p_d'])}: all solutions {fmt(e['ik_solutions'])}; "
                   f"within the limits {fmt(e['ik_limits'])}: "
                   f"{fmt(e['ik_solutions_within_limits'])}", ""]
-    for extra in ("exercise3_md", "compare_md"):
-        if extra in data:
-            lines += [data[extra], ""]
+    if "exercise3" in data:
+        lines += [exercise3_markdown(data["exercise3"]), ""]
     if "exercise4" in data:
         e = data["exercise4"]
         lines += ["## Exercise 4: 3R arm tracking a helix", "",
@@ -87,3 +86,40 @@ def write_markdown(data: dict, path: Path, figures: list[Path]) -> Path:
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text("\n".join(lines) + "\n")
     return path
+
+
+def exercise3_markdown(e: dict) -> str:
+    r"""The exercise-3 section of ``exam.md``."""
+    keys = {"q_A": 4, "q_B": 4, "dq_A": 4, "dq_B": 4, "coefficients": 4, "max_abs_dq_ds": 4,
+            "s_at_max": 4, "tau_star": 4, "exam_check_qdot2": 4, "T_star_exam": 4,
+            "sdot_max_T_star": 4, "s_at_min_abs_dp_ds": 1}
+    rows = _rows("exercise3", e, keys)
+    p = PRINTED["exercise3"]
+    rows.append(["peak dq2/dt at T* (`peak_qdot_T_star[1]`)", fmt(e["peak_qdot_T_star"][1]),
+                 fmt(p["peak_qdot2_T_star"]),
+                 _agree(e["peak_qdot_T_star"][1], p["peak_qdot2_T_star"], 4)])
+    acc = e["T_min_fixed_path_vel_acc"]
+    lines = ["## Exercise 3: 2R rest-to-rest planning under velocity bounds", "",
+             md_table(HEADER, rows), "",
+             f"True peaks for T = 2 s (exact root finding): |dq/dt| = "
+             f"{fmt(e['peak_qdot_T2'])} rad/s at t = {fmt(e['t_peak_qdot_T2'])} s; violated: "
+             f"{fmt(e['violated_T2'])}. The exam's check (product at t*) gives "
+             f"{e['exam_check_qdot2']:.4f}, a lower bound of the true peak.", "",
+             "| minimum time | T [s] |", "|---|---|",
+             f"| exam, uniform scaling of the cubic law, eq. (23) | {e['T_star_exam']:.6f} |"]
+    lines += [f"| exact uniform scaling, {k} law | {v:.6f} |"
+              for k, v in e["T_min_uniform"].items()]
+    lines += [f"| fixed path, velocity bounds only (closed form, infimum) | "
+              f"{e['T_min_fixed_path_velocity']:.6f} |"]
+    lines += [f"| fixed path, V and A = ({k}, {k}) rad/s^2 (phase plane) | {v['T']:.6f} |"
+              for k, v in acc.items()]
+    lines += ["", f"Note: {e['T_min_fixed_path_velocity_note']}.", "",
+              f"Cartesian path: min |dp/ds| = {e['min_abs_dp_ds']:.4f} m at s = "
+              f"{e['s_at_min_abs_dp_ds']:.4f} (a near-cusp, q = "
+              f"{fmt(e['q_at_min_abs_dp_ds'])}); departure/arrival direction errors "
+              f"{e['departure_angle_deg']:.2e} / {e['arrival_angle_deg']:.2e} deg; a straight "
+              f"joint path would leave A at {e['straight_path_departure_angle_deg']:.2f} deg "
+              "from the required direction (the trap of Fig. 8).", ""]
+    if "compare_link" in e:
+        lines += [e["compare_link"], ""]
+    return "\n".join(lines)

@@ -4,9 +4,17 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from kinematics import DHJoint, DHTable, InvalidInputError, finite_difference_jacobian
-from kinematics.robots import (cylindrical, cylindrical_det, cylindrical_jacobian, planar_2r,
-                               planar_2r_fk, planar_2r_jacobian, spatial_3r, spatial_3r_det,
-                               spatial_3r_jacobian)
+from kinematics.robots import (
+    cylindrical,
+    cylindrical_det,
+    cylindrical_jacobian,
+    planar_2r,
+    planar_2r_fk,
+    planar_2r_jacobian,
+    spatial_3r,
+    spatial_3r_det,
+    spatial_3r_jacobian,
+)
 from kinematics.transforms import invert_transform, is_rotation, rot_x, rot_z, skew
 
 RNG = np.random.default_rng(1)

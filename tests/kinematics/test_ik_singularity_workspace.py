@@ -3,11 +3,27 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from kinematics import (InvalidInputError, JointLimits, UnreachableError, ik_cylindrical,
-                        ik_planar_2r, ik_ppr, ik_spatial_3r, is_singular, left_null_space,
-                        null_space, rank)
-from kinematics.robots import (cylindrical, planar_2r_fk, planar_2r_jacobian, ppr_fk,
-                               spatial_3r, spatial_3r_singular_distance)
+from kinematics import (
+    InvalidInputError,
+    JointLimits,
+    UnreachableError,
+    ik_cylindrical,
+    ik_planar_2r,
+    ik_ppr,
+    ik_spatial_3r,
+    is_singular,
+    left_null_space,
+    null_space,
+    rank,
+)
+from kinematics.robots import (
+    cylindrical,
+    planar_2r_fk,
+    planar_2r_jacobian,
+    ppr_fk,
+    spatial_3r,
+    spatial_3r_singular_distance,
+)
 from kinematics.workspace import sample_workspace, spatial_3r_workspace
 
 ROBOT3R = spatial_3r(0.7, 0.5, 0.5)

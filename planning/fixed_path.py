@@ -1,0 +1,390 @@
+r"""Exact minimum time along a fixed path: the references every solver is judged by.
+
+* :func:`min_time_velocity`: velocity bounds only,
+  :math:`T = \int_0^1 \max_i |q_i'(s)|/V_i\,ds` in closed form for polynomial
+  paths (exact breakpoints, exact integrals of every piece).  It is an
+  *infimum*: the optimal speed :math:`\dot s = 1/\max_i(|q_i'|/V_i)` is not zero
+  at the ends, so a rest-to-rest motion reaches it only with velocity jumps.
+* :func:`phase_plane`: velocity and acceleration bounds, by numerical
+  integration of the maximum acceleration and deceleration curves in the
+  :math:`(s, x = \dot s^2)` plane under the maximum velocity curve, with
+  switching points found by bisection (Bobrow, Dubowsky & Gibson 1985;
+  Pfeiffer & Johanni 1987).
+* :func:`phase_plane_grid`: a brute-force forward-backward pass on a uniform
+  grid (first order in the grid step), used as an independent check.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from itertools import combinations
+
+import numpy as np
+from scipy.integrate import solve_ivp
+from scipy.optimize import brentq
+
+from kinematics.errors import InfeasibleBoundsError, InvalidInputError
+
+from .bounds import JointBounds
+from .paths import PolynomialPath
+
+
+def _real_roots(poly: np.polynomial.Polynomial, lo=0.0, hi=1.0) -> list[float]:
+    if poly.degree() < 1 or np.allclose(poly.coef, 0):
+        return []
+    r = np.atleast_1d(poly.roots())
+    return [float(x.real) for x in r if abs(x.imag) <= 1e-10 and lo < x.real < hi]
+
+
+@dataclass(frozen=True)
+class VelocityMinTime:
+    r"""Closed-form fixed-path minimum time with velocity bounds only."""
+
+    T: float
+    breakpoints: tuple[float, ...]
+    active_joint: tuple[int, ...]
+    sdot: object = field(repr=False)
+    note: str = ("infimum: the optimal path speed is non-zero at s = 0 and s = 1, so a "
+                 "rest-to-rest motion reaches this time only with velocity jumps at the ends")
+
+
+def min_time_velocity(path: PolynomialPath, V) -> VelocityMinTime:
+    r"""Closed-form :math:`T = \int_0^1 \max_i |q_i'(s)|/V_i\,ds` for a polynomial path.
+
+    Breakpoints are the roots of every :math:`q_i'` (sign changes) and of
+    :math:`q_i'/V_i \pm q_j'/V_j` (changes of the active joint); on each piece
+    the integrand is :math:`\sigma q_k'/V_k` for a fixed joint and sign, whose
+    integral is :math:`\sigma (q_k(b) - q_k(a))/V_k`.
+    """
+    if not isinstance(path, PolynomialPath):
+        raise InvalidInputError("path: the closed form needs a PolynomialPath")
+    V = JointBounds(V).v
+    if V.size != path.dof:
+        raise InvalidInputError(f"V: {V.size} bounds for a {path.dof}-joint path")
+    r = [path.joint_polynomial(i, 1) / V[i] for i in range(path.dof)]
+    pts = {0.0, 1.0}
+    for i in range(path.dof):
+        pts.update(_real_roots(r[i]))
+    for i, j in combinations(range(path.dof), 2):
+        pts.update(_real_roots(r[i] - r[j]))
+        pts.update(_real_roots(r[i] + r[j]))
+    bps = sorted(pts)
+    q = [path.joint_polynomial(i, 0) for i in range(path.dof)]
+    total, active = 0.0, []
+    for a, b in zip(bps[:-1], bps[1:]):
+        m = 0.5 * (a + b)
+        vals = [abs(ri(m)) for ri in r]
+        k = int(np.argmax(vals))
+        sign = 1.0 if r[k](m) >= 0 else -1.0
+        total += sign * (q[k](b) - q[k](a)) / V[k]
+        active.append(k)
+
+    def sdot(s):
+        s = np.asarray(s, dtype=float)
+        return 1.0 / np.max(np.abs(path(s, 1)) / V, axis=-1)
+
+    return VelocityMinTime(float(total), tuple(bps), tuple(active), sdot)
+
+
+# ---------------------------------------------------------------- phase plane
+class _PhasePlane:
+    """Constraint geometry in the (s, x = sdot^2) plane for velocity and acceleration."""
+
+    def __init__(self, path, bounds: JointBounds):
+        self.path, self.V, self.A = path, bounds.v, bounds.a
+        if isinstance(path, PolynomialPath):          # fast path: no per-call validation
+            self._c1 = path.derivative_coefficients(1)
+            self._c2 = path.derivative_coefficients(2)
+            self._scalar = [(list(self._c1[::-1, i]), list(self._c2[::-1, i]), float(self.A[i]))
+                            for i in range(path.dof)]
+        else:
+            self._c1 = None
+
+    def derivs(self, s):
+        s = np.asarray(s, dtype=float)
+        if self._c1 is None:
+            return self.path(s, 1), self.path(s, 2)
+        pv = np.polynomial.polynomial.polyval
+        return pv(s, self._c1).T, pv(s, self._c2).T
+
+    def mvc_terms(self, s):
+        r"""Every bound on :math:`x` as a row ``(k, len(s))``: one per joint for the
+        velocity bounds, then the acceleration bounds (joints at rest on the path,
+        then each ordered pair of joints)."""
+        s = np.atleast_1d(np.asarray(s, dtype=float))
+        d1, d2 = self.derivs(s)
+        n = d1.shape[-1]
+        rows = []
+        with np.errstate(divide="ignore", invalid="ignore"):
+            for i in range(n):
+                rows.append(np.where(d1[:, i] != 0, (self.V[i] / d1[:, i]) ** 2, np.inf))
+            for i in range(n):
+                rows.append(np.where((d1[:, i] == 0) & (d2[:, i] != 0),
+                                     self.A[i] / np.abs(d2[:, i]), np.inf))
+            for i in range(n):
+                for j in range(n):
+                    if i != j:
+                        c = d2[:, i] / d1[:, i] - d2[:, j] / d1[:, j]
+                        lim = (self.A[i] / np.abs(d1[:, i]) + self.A[j] / np.abs(d1[:, j])) / -c
+                        rows.append(np.where(np.isfinite(c) & (c < 0), lim, np.inf))
+        return np.array(rows)
+
+    def mvc(self, s):
+        r"""Maximum velocity curve :math:`x_{max}(s)` (velocity and acceleration parts)."""
+        return np.min(self.mvc_terms(s), axis=0)
+
+    def accel_ranges(self, s, x):
+        r"""``(u_min, u_max)`` of :math:`\ddot s` allowed at each (s, x), vectorised."""
+        d1, d2 = self.derivs(np.atleast_1d(s))
+        x = np.asarray(x, dtype=float)[..., None]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            lo = (-self.A * np.sign(d1) - d2 * x) / d1
+            hi = (self.A * np.sign(d1) - d2 * x) / d1
+        lo, hi = np.minimum(lo, hi), np.maximum(lo, hi)
+        zero = d1 == 0
+        lo, hi = np.where(zero, -np.inf, lo), np.where(zero, np.inf, hi)
+        return np.max(lo, axis=-1), np.min(hi, axis=-1)
+
+    def accel_candidates(self, s, x):
+        r"""Per-joint lower and upper bounds on :math:`\ddot s`, each ``(len(s), n)``."""
+        d1, d2 = self.derivs(np.atleast_1d(s))
+        x = np.asarray(x, dtype=float)[..., None]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            lo = (-self.A * np.sign(d1) - d2 * x) / d1
+            hi = (self.A * np.sign(d1) - d2 * x) / d1
+        zero = d1 == 0
+        return (np.where(zero, -np.inf, np.minimum(lo, hi)),
+                np.where(zero, np.inf, np.maximum(lo, hi)))
+
+    def accel_range(self, s, x):
+        r"""Scalar ``(u_min, u_max)`` at one (s, x): plain floats, the ODE's hot path."""
+        s = float(np.asarray(s).reshape(-1)[0])
+        if self._c1 is None:
+            lo, hi = self.accel_ranges(s, x)
+            return float(lo[0]), float(hi[0])
+        lo, hi = -math.inf, math.inf
+        for c1, c2, A in self._scalar:
+            d1 = 0.0
+            for c in c1:
+                d1 = d1 * s + c
+            d2 = 0.0
+            for c in c2:
+                d2 = d2 * s + c
+            if d1 == 0.0:
+                continue
+            a, b = (-A - d2 * x) / d1, (A - d2 * x) / d1
+            if d1 < 0:
+                a, b = b, a
+            lo, hi = max(lo, a), min(hi, b)
+        return lo, hi
+
+
+@dataclass(frozen=True)
+class PhasePlaneResult:
+    r"""Optimal :math:`\dot s(s)` along a fixed path under velocity and acceleration bounds."""
+
+    T: float
+    status: str
+    s: np.ndarray = field(repr=False)
+    sdot: np.ndarray = field(repr=False)
+    switching_points: tuple[float, ...] = ()
+    profile: object = field(default=None, repr=False)
+    mvc: object = field(default=None, repr=False)
+    message: str = ""
+
+
+def _integrate(pp, s0, x0, direction, rtol):
+    """Max-accel (direction +1) or max-decel (-1, backwards) curve from (s0, x0)."""
+    end = 1.0 if direction > 0 else 0.0
+    if abs(end - s0) < 1e-15:
+        return None
+
+    def rhs(s, x):
+        lo, hi = pp.accel_range(s, max(x[0], 0.0))
+        return [2 * (hi if direction > 0 else lo)]
+
+    def hit(s, x):
+        if abs(s - s0) < 1e-10:
+            return -1.0
+        return x[0] - float(pp.mvc(s)[0]) * (1 + 1e-12)
+
+    hit.terminal, hit.direction = True, 1
+
+    def floor(s, x):
+        return x[0] + 1e-300 if abs(s - s0) > 1e-10 else 1.0
+
+    floor.terminal, floor.direction = True, -1
+    sol = solve_ivp(rhs, (s0, end), [x0], method="DOP853", rtol=rtol, atol=1e-13,
+                    dense_output=True, events=(hit, floor))
+    if not sol.success:
+        raise InfeasibleBoundsError(f"phase plane: integration failed ({sol.message})")
+    s_end = float(sol.t[-1])
+    return (min(s0, s_end), max(s0, s_end), sol.sol)
+
+
+def phase_plane(path, bounds: JointBounds, *, grid: int = 2001,
+                rtol: float = 1e-11) -> PhasePlaneResult:
+    r"""Time-optimal rest-to-rest :math:`\dot s(s)` under velocity and acceleration bounds.
+
+    The optimal :math:`x^*(s) = \dot s^2` is the lower envelope of the maximum
+    velocity curve (MVC), the maximum-acceleration curve from :math:`(0, 0)`,
+    the maximum-deceleration curve into :math:`(1, 0)`, and the curves started
+    at the switching points on the MVC: points where the MVC slope leaves the
+    admissible cone :math:`[2\ddot s_{min}, 2\ddot s_{max}]`, located on a grid of
+    ``grid`` points and refined by bisection.  Each integrated curve bounds every
+    feasible profile on its domain (comparison theorem), and the envelope is
+    feasible.  :math:`T = \int_0^1 ds / \sqrt{x^*(s)}` by adaptive quadrature.
+
+    Returns
+    -------
+    PhasePlaneResult
+        ``status`` is ``"optimal"``; bounds that leave no motion raise
+        :class:`InfeasibleBoundsError`.
+    """
+    if not isinstance(bounds, JointBounds):
+        raise InvalidInputError("bounds: expected JointBounds")
+    if not np.all(np.isfinite(bounds.a)):
+        raise InvalidInputError("bounds: the phase-plane reference needs finite acceleration "
+                                "bounds for every joint; use min_time_velocity otherwise")
+    pp = _PhasePlane(path, bounds)
+    sg = np.linspace(0, 1, grid)
+    mvc_g = pp.mvc(sg)
+    if np.any(mvc_g <= 0):
+        raise InfeasibleBoundsError("bounds: the maximum velocity curve touches zero")
+    h = 1e-7
+
+    def gaps(s):
+        """MVC one-sided slopes minus the admissible slopes, vectorised over s:
+        forward (slope to the right - 2 u_max) and backward (slope to the left - 2 u_min)."""
+        s = np.clip(np.atleast_1d(s), h, 1 - h)
+        x = pp.mvc(s)
+        lo, hi = pp.accel_ranges(s, x)
+        return (pp.mvc(s + h) - x) / h - 2 * hi, (x - pp.mvc(s - h)) / h - 2 * lo
+
+    gf, gb = gaps(sg)
+    starts, ends = [], []
+    for k in range(grid - 1):
+        if gf[k] <= 0 < gf[k + 1]:
+            starts.append(brentq(lambda s: gaps(s)[0][0], sg[k], sg[k + 1], xtol=1e-13))
+        if gb[k] < 0 <= gb[k + 1]:
+            ends.append(brentq(lambda s: gaps(s)[1][0], sg[k], sg[k + 1], xtol=1e-13))
+    curves = [c for c in (_integrate(pp, 0.0, 0.0, +1, rtol), _integrate(pp, 1.0, 0.0, -1, rtol))
+              if c is not None]
+    for s0 in starts:
+        c = _integrate(pp, s0, float(pp.mvc(s0)[0]), +1, rtol)
+        if c is not None:
+            curves.append(c)
+    for s0 in ends:
+        c = _integrate(pp, s0, float(pp.mvc(s0)[0]), -1, rtol)
+        if c is not None:
+            curves.append(c)
+
+    def profile(s):
+        s = np.atleast_1d(np.asarray(s, dtype=float))
+        x = pp.mvc(s)
+        for lo, hi, f in curves:
+            m = (s >= lo) & (s <= hi)
+            if np.any(m):
+                x = np.where(m, np.minimum(x, np.maximum(f(np.where(m, s, lo))[0], 0.0)), x)
+        return x
+
+    # pieces of the envelope: where its active member changes, refined by Brent
+    fine = np.linspace(0, 1, 4001)
+
+    def members(s):
+        s = np.atleast_1d(np.asarray(s, dtype=float))
+        rows = [pp.mvc(s)]
+        for lo, hi, f in curves:
+            m = (s >= lo) & (s <= hi)
+            rows.append(np.where(m, np.maximum(f(np.clip(s, lo, hi))[0], 0.0), np.inf))
+        return np.array(rows)
+
+    pts = {0.0, 1.0, *starts, *ends, *[c[0] for c in curves], *[c[1] for c in curves]}
+    def along_lo(s):
+        """Per-joint bounds on sddot along the envelope: the joint that limits an
+        integrated curve changes at a kink of x''(s)."""
+        return -pp.accel_candidates(s, profile(s))[0].T
+
+    def along_hi(s):
+        return pp.accel_candidates(s, profile(s))[1].T
+
+    for fun in (members, pp.mvc_terms, along_lo, along_hi):   # all kinks of the integrand
+        act = np.argmin(fun(fine), axis=0)
+        for k in np.flatnonzero(act[1:] != act[:-1]):
+            i, j = act[k], act[k + 1]
+            d = lambda x, i=i, j=j, f=fun: float(np.subtract(*f(x)[[i, j], 0]))  # noqa: E731
+            a, b = fine[k], fine[k + 1]
+            if np.isfinite(d(a)) and np.isfinite(d(b)) and d(a) * d(b) < 0:
+                pts.add(brentq(d, a, b, xtol=1e-14))
+            else:
+                pts.add(0.5 * (a + b))
+    pts = sorted(p for p in pts if 0 <= p <= 1)
+    T = _time_integral(profile, pts)
+    xs = profile(fine)
+    if not np.isfinite(T):
+        raise InfeasibleBoundsError("bounds: the optimal profile reaches zero speed mid-path")
+    err = abs(T - _time_integral(profile, pts, nodes=48))
+    sw = tuple(sorted(starts + ends))
+    return PhasePlaneResult(float(T), "optimal", fine, np.sqrt(np.maximum(xs, 0)), sw,
+                            lambda s: np.sqrt(np.maximum(profile(s), 0.0)),
+                            lambda s: np.sqrt(pp.mvc(s)),
+                            f"{len(curves)} curves, {len(sw)} switching points, quadrature "
+                            f"error estimate {err:.1e}")
+
+
+def _time_integral(profile, pts, nodes: int = 96) -> float:
+    r""":math:`\int_0^1 ds/\sqrt{x(s)}` by Gauss-Legendre on each piece.
+
+    The first and last pieces use :math:`s = a + (b-a)\sigma^2` (resp. mirrored),
+    which removes the :math:`1/\sqrt{s}` behaviour of rest-to-rest ends.
+    """
+    g, w = np.polynomial.legendre.leggauss(nodes)
+    u, w = 0.5 * (g + 1), 0.5 * w                        # nodes on [0, 1]
+    total = 0.0
+    last = len(pts) - 2
+    for k, (a, b) in enumerate(zip(pts[:-1], pts[1:])):
+        if b - a <= 0:
+            continue
+        if k == 0:
+            s, jac = a + (b - a) * u**2, 2 * (b - a) * u
+        elif k == last:
+            s, jac = b - (b - a) * u**2, 2 * (b - a) * u
+        else:
+            s, jac = a + (b - a) * u, np.full_like(u, b - a)
+        x = profile(s)
+        total += float(np.sum(w * jac / np.sqrt(np.maximum(x, 1e-300))))
+    return total
+
+
+def phase_plane_grid(path, bounds: JointBounds, n: int = 100_000) -> float:
+    r"""Brute-force reference: forward-backward pass on ``n`` uniform intervals.
+
+    On each interval :math:`x_{k+1} \le x_k + 2\Delta\,\ddot s_{max}(s_k, x_k)` forward and
+    :math:`x_k \le x_{k+1} - 2\Delta\,\ddot s_{min}(s_{k+1}, x_{k+1})` backward, all under
+    the MVC; time by the exact formula for constant :math:`\ddot s` per interval.
+    First order in :math:`1/n`; independent of :func:`phase_plane`'s curve logic.
+    """
+    pp = _PhasePlane(path, bounds)
+    s = np.linspace(0, 1, n + 1)
+    ds = 1.0 / n
+    xmax = pp.mvc(s)
+    d1, d2 = pp.derivs(s)
+    A = bounds.a
+
+    def urange(k, x):
+        with np.errstate(divide="ignore", invalid="ignore"):
+            lo = (-A * np.sign(d1[k]) - d2[k] * x) / d1[k]
+            hi = (A * np.sign(d1[k]) - d2[k] * x) / d1[k]
+        z = d1[k] == 0
+        return (np.max(np.where(z, -np.inf, np.minimum(lo, hi))),
+                np.min(np.where(z, np.inf, np.maximum(lo, hi))))
+
+    x = np.zeros(n + 1)
+    for k in range(n):
+        x[k + 1] = min(xmax[k + 1], x[k] + 2 * ds * urange(k, x[k])[1])
+    x[n] = 0.0
+    for k in range(n - 1, -1, -1):
+        x[k] = min(x[k], x[k + 1] - 2 * ds * urange(k + 1, x[k + 1])[0])
+    v = np.sqrt(np.maximum(x, 0))
+    return float(np.sum(2 * ds / (v[1:] + v[:-1])))

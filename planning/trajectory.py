@@ -1,0 +1,135 @@
+r"""Trajectories :math:`q(t)` on :math:`[0, T]` with derivatives up to jerk.
+
+Every trajectory is called as ``traj(t, order)`` (``order`` 0..``max_order``)
+and lists the ``breakpoints`` (times) where a derivative may jump, so that
+peak searches work piece by piece.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from kinematics._validate import as_array
+from kinematics.errors import InvalidInputError
+
+from .bounds import check_positive_time
+from .timing import TimingLaw
+
+
+class Trajectory:
+    r"""Base class: ``duration`` [s], ``breakpoints`` [s], ``max_order``, ``__call__``."""
+
+    duration: float
+    max_order: int = 3
+    dof: int
+
+    @property
+    def breakpoints(self) -> tuple[float, ...]:
+        return (0.0, self.duration)
+
+    def _check_t(self, t) -> np.ndarray:
+        t = as_array("t", t)
+        if np.any(t < -1e-12 * max(1, self.duration)) or \
+                np.any(t > self.duration * (1 + 1e-12) + 1e-15):
+            raise InvalidInputError(f"t: must lie in [0, {self.duration:.6g}] s, got {t}")
+        return np.clip(t, 0.0, self.duration)
+
+    def __call__(self, t, order: int = 0) -> np.ndarray:  # pragma: no cover
+        raise NotImplementedError
+
+    def sample(self, n: int = 1001):
+        r"""``(t, q, qd, qdd)`` on ``n`` uniform times."""
+        t = np.linspace(0, self.duration, n)
+        return t, self(t, 0), self(t, 1), self(t, 2)
+
+
+@dataclass(frozen=True)
+class PathTrajectory(Trajectory):
+    r"""Path :math:`q(s)` composed with a timing law :math:`s(\tau)`, :math:`\tau = t/T`.
+
+    :math:`\dot q = q' \dot s`, :math:`\ddot q = q'' \dot s^2 + q' \ddot s`,
+    :math:`\dddot q = q''' \dot s^3 + 3 q'' \dot s \ddot s + q' \dddot s`.
+    """
+
+    path: object
+    timing: TimingLaw
+    T: float
+    max_order: int = field(default=3, init=False)
+
+    def __post_init__(self):
+        object.__setattr__(self, "T", check_positive_time("T", self.T))
+
+    @property
+    def duration(self) -> float:
+        return self.T
+
+    @property
+    def dof(self) -> int:
+        return int(np.asarray(self.path(0.0)).shape[-1])
+
+    @property
+    def breakpoints(self) -> tuple[float, ...]:
+        return tuple(b * self.T for b in self.timing.breakpoints)
+
+    def __call__(self, t, order: int = 0) -> np.ndarray:
+        t = self._check_t(t)
+        tau = t / self.T
+        s = np.clip(self.timing(tau), 0.0, 1.0)
+        if order == 0:
+            return self.path(s, 0)
+        sd = (np.asarray(self.timing(tau, 1)) / self.T)[..., None]
+        if order == 1:
+            return self.path(s, 1) * sd
+        sdd = (np.asarray(self.timing(tau, 2)) / self.T**2)[..., None]
+        if order == 2:
+            return self.path(s, 2) * sd**2 + self.path(s, 1) * sdd
+        if order == 3:
+            sddd = (np.asarray(self.timing(tau, 3)) / self.T**3)[..., None]
+            return (self.path(s, 3) * sd**3 + 3 * self.path(s, 2) * sd * sdd
+                    + self.path(s, 1) * sddd)
+        raise InvalidInputError(f"order: must be 0..3, got {order!r}")
+
+
+@dataclass(frozen=True)
+class FunctionTrajectory(Trajectory):
+    r"""A trajectory given by a function ``f(t, order)`` (solver outputs)."""
+
+    function: object
+    T: float
+    n_dof: int
+    max_order: int = 2
+    knots: tuple[float, ...] = ()
+
+    def __post_init__(self):
+        object.__setattr__(self, "T", check_positive_time("T", self.T))
+
+    @property
+    def duration(self) -> float:
+        return self.T
+
+    @property
+    def dof(self) -> int:
+        return self.n_dof
+
+    @property
+    def breakpoints(self) -> tuple[float, ...]:
+        k = sorted({0.0, self.T, *[float(x) for x in self.knots if 0 < x < self.T]})
+        return tuple(k)
+
+    def __call__(self, t, order: int = 0) -> np.ndarray:
+        if order > self.max_order:
+            raise InvalidInputError(f"order: this trajectory has derivatives up to "
+                                    f"{self.max_order}, asked for {order}")
+        t = self._check_t(t)
+        return np.asarray(self.function(t, order), dtype=float).reshape(t.shape + (self.n_dof,))
+
+
+def ppoly_trajectory(ppoly, max_order: int = 3) -> FunctionTrajectory:
+    r"""Wrap a ``scipy.interpolate.PPoly`` of shape ``(dof,)`` starting at t = 0."""
+    T = float(ppoly.x[-1] - ppoly.x[0])
+    dof = int(np.prod(ppoly.c.shape[2:])) if ppoly.c.ndim > 2 else 1
+    derivs = [ppoly] + [ppoly.derivative(k) for k in range(1, max_order + 1)]
+    return FunctionTrajectory(lambda t, order: derivs[order](t), T, dof, max_order,
+                              tuple(ppoly.x[1:-1]))

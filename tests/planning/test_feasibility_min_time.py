@@ -1,0 +1,120 @@
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from scipy.integrate import quad
+
+from kinematics import InvalidInputError
+from planning.bounds import JointBounds
+from planning.feasibility import peak, peak_report
+from planning.fixed_path import min_time_velocity, phase_plane, phase_plane_grid
+from planning.paths import cubic_hermite_path
+from planning.scaling import exam_uniform_scaling_time, min_uniform_time
+from planning.timing import cubic_law, quintic_law, trapezoidal_law
+from planning.trajectory import PathTrajectory
+from planning.verify import BoundaryConditions, verify
+from studies.ex3 import tangent_problem
+
+PROB = tangent_problem()
+V = JointBounds((2.0, 3.0))
+
+
+@pytest.mark.parametrize("law", [cubic_law(), quintic_law(), trapezoidal_law(0.3)],
+                         ids=lambda law: law.name)
+def test_exact_peaks_against_dense_sampling(law):
+    tr = PathTrajectory(PROB.path, law, 2.0)
+    t = np.linspace(0, 2, 400_001)
+    # one-sided limits at the law's breakpoints (accelerations may jump there)
+    bp = np.array(tr.breakpoints)
+    t = np.sort(np.concatenate([t, np.clip(np.concatenate([bp - 1e-12, bp + 1e-12]), 0, 2)]))
+    for order in (1, 2):
+        dense = np.max(np.abs(tr(t, order)), axis=0)
+        for j in range(2):
+            p = peak(tr, order, j)
+            assert p.value >= dense[j] * (1 - 1e-10)
+            assert p.value <= dense[j] * (1 + 1e-7) + 1e-12
+            assert np.isclose(abs(tr(p.t, order)[j]), p.value)
+
+
+def random_path(draw_seed):
+    rng = np.random.default_rng(draw_seed)
+    return cubic_hermite_path(*rng.uniform(-3, 3, size=(4, 2)))
+
+
+@settings(max_examples=40, deadline=None)
+@given(seed=st.integers(0, 10**6), v1=st.floats(0.5, 5), v2=st.floats(0.5, 5),
+       law=st.sampled_from(["cubic", "quintic", "trapezoidal"]))
+def test_exact_uniform_time_binding_joint_touches(seed, v1, v2, law):
+    path = random_path(seed)
+    timing = {"cubic": cubic_law(), "quintic": quintic_law(),
+              "trapezoidal": trapezoidal_law(0.3)}[law]
+    b = JointBounds((v1, v2))
+    res = min_uniform_time(path, timing, b)
+    rep = peak_report(PathTrajectory(path, timing, res.T), b)
+    r = rep.ratios[1]
+    assert abs(r[res.binding_joint] - 1.0) <= 1e-9
+    assert max(r) <= 1 + 1e-9
+    # the exam's eq. (23) is an upper bound of the exact uniform time
+    assert exam_uniform_scaling_time(path, timing, b.v) >= res.T * (1 - 1e-12)
+
+
+def test_uniform_time_with_acceleration_and_jerk():
+    b = JointBounds((2.0, 3.0), (10.0, 10.0), (100.0, 100.0))
+    res = min_uniform_time(PROB.path, quintic_law(), b)
+    rep = peak_report(PathTrajectory(PROB.path, quintic_law(), res.T), b)
+    worst = max(max(v) for v in rep.ratios.values())
+    assert abs(worst - 1) < 1e-9
+
+
+def test_closed_form_velocity_time_against_quadrature():
+    res = min_time_velocity(PROB.path, V.v)
+    f = lambda s: np.max(np.abs(PROB.path(s, 1)) / V.v)  # noqa: E731
+    ref, err = quad(f, 0, 1, limit=500, epsabs=1e-14, epsrel=1e-13)
+    assert abs(res.T - ref) <= 1e-10 * ref
+    rng = np.random.default_rng(3)
+    for _ in range(5):
+        p = cubic_hermite_path(*rng.uniform(-3, 3, size=(4, 3)))
+        vb = rng.uniform(0.5, 4, size=3)
+        r = min_time_velocity(p, vb)
+        ref, _ = quad(lambda s, p=p, vb=vb: np.max(np.abs(p(s, 1)) / vb), 0, 1, limit=1000,
+                      points=r.breakpoints[1:-1], epsabs=1e-14, epsrel=1e-13)
+        assert abs(r.T - ref) <= 1e-10 * ref
+
+
+@pytest.mark.parametrize("A", [10.0, 50.0])
+def test_phase_plane_against_brute_force_grid(A):
+    b = JointBounds((2.0, 3.0), (A, A))
+    ref = phase_plane(PROB.path, b)
+    g1, g2 = phase_plane_grid(PROB.path, b, 8000), phase_plane_grid(PROB.path, b, 16000)
+    extrapolated = 2 * g2 - g1                # first-order scheme: Richardson
+    assert abs(ref.T - extrapolated) <= 2e-6 * ref.T
+    assert abs(ref.T - g2) <= 5e-4 * ref.T
+    # more acceleration: faster, and never below the velocity-only infimum
+    assert ref.T > min_time_velocity(PROB.path, b.v).T
+
+
+def test_phase_plane_converges_to_velocity_infimum():
+    Tv = min_time_velocity(PROB.path, V.v).T
+    Ts = [phase_plane(PROB.path, JointBounds(V.v, (A, A))).T for A in (10, 100, 1000)]
+    assert Ts[0] > Ts[1] > Ts[2] > Tv
+    assert Ts[2] - Tv < 0.05 * Tv
+
+
+def test_phase_plane_needs_acceleration_bounds():
+    with pytest.raises(InvalidInputError, match="acceleration"):
+        phase_plane(PROB.path, V)
+
+
+def test_verifier_flags_violations_and_boundary_conditions():
+    bc = PROB.boundary_conditions()
+    bad = verify(PathTrajectory(PROB.path, cubic_law(), 2.0), V, bc)
+    assert not bad.feasible and bad.boundary_ok
+    assert np.isclose(bad.worst_violation["velocity"], 4.019879772200449 / 3 - 1, rtol=1e-6)
+    good = verify(PathTrajectory(PROB.path, cubic_law(), 2.6886326631326103), V, bc)
+    assert good.ok
+    from planning.paths import straight_path
+    wrong = verify(PathTrajectory(straight_path(PROB.q_A, PROB.q_B), cubic_law(), 3.0), V, bc)
+    assert wrong.feasible and not wrong.boundary_ok
+    assert wrong.boundary["departure_direction_deg"][0] > 179
+    other = BoundaryConditions((0.0, 0.0), (1.0, 1.0))
+    assert not verify(PathTrajectory(PROB.path, cubic_law(), 3.0), V, other).boundary_ok

@@ -1,0 +1,50 @@
+r"""Exercise 3: the printed numbers to their digits; discrepancies verified."""
+
+import numpy as np
+import pytest
+
+from studies.exam_planning import exercise3
+from studies.problems import PRINTED
+
+from .test_exam_kinematics import close_to_printed
+
+
+@pytest.fixture(scope="module")
+def e3():
+    return exercise3()
+
+
+@pytest.mark.parametrize("key", ["q_A", "q_B", "dq_A", "dq_B", "coefficients",
+                                 "max_abs_dq_ds", "s_at_max", "tau_star", "exam_check_qdot2",
+                                 "T_star_exam", "sdot_max_T_star"])
+def test_printed_digits(e3, key):
+    assert close_to_printed(e3[key], PRINTED["exercise3"][key], 4)
+
+
+def test_feasibility_verdicts(e3):
+    assert e3["violated_T2"] == [False, True]
+    # true peak above the exam's product at t* (which is a lower bound)
+    assert e3["peak_qdot_T2"][1] > e3["exam_check_qdot2"]
+    assert round(e3["peak_qdot_T2"][1], 4) == 4.0199
+    assert close_to_printed(e3["peak_qdot_T_star"][1], PRINTED["exercise3"]["peak_qdot2_T_star"], 4)
+    assert e3["peak_qdot_T_star"][1] < 3 and e3["peak_qdot_T_star"][0] < 2
+
+
+def test_minimum_times_ordering(e3):
+    u = e3["T_min_uniform"]
+    assert u["cubic"] < e3["T_star_exam"]                 # eq. (23) is conservative
+    assert e3["T_min_fixed_path_velocity"] < e3["T_min_fixed_path_vel_acc"]["50"]["T"] \
+        < e3["T_min_fixed_path_vel_acc"]["10"]["T"] < u["cubic"]
+
+
+def test_near_cusp_erratum(e3):
+    # errata E2: the minimum of |p'(s)| is 0.0300 m at s = 0.2011, not zero, and the
+    # configuration there is folded with q2 close to pi (not q2 = 0)
+    assert round(e3["s_at_min_abs_dp_ds"], 1) == PRINTED["exercise3"]["s_at_min_abs_dp_ds"]
+    assert 0.02 < e3["min_abs_dp_ds"] < 0.04
+    assert abs(e3["q_at_min_abs_dp_ds"][1] - np.pi) < 0.01
+
+
+def test_tangents(e3):
+    assert e3["departure_angle_deg"] < 0.01 and e3["arrival_angle_deg"] < 0.01
+    assert e3["straight_path_departure_angle_deg"] > 179.9
