@@ -39,6 +39,9 @@ def peak(traj, order: int, joint: int, samples_per_piece: int = 1001) -> Peak:
         raise InvalidInputError(f"order: must be 1..{traj.max_order}, got {order!r}")
     if not 0 <= joint < traj.dof:
         raise InvalidInputError(f"joint: must be 0..{traj.dof - 1}, got {joint!r}")
+    polys = traj.joint_polynomials(joint) if hasattr(traj, "joint_polynomials") else None
+    if polys is not None:
+        return _polynomial_peak(polys, order, joint)
     f = lambda t: traj(t, order)[..., joint]                    # noqa: E731
     have_next = order + 1 <= traj.max_order
     bps = traj.breakpoints
@@ -63,6 +66,22 @@ def peak(traj, order: int, joint: int, samples_per_piece: int = 1001) -> Peak:
             res = minimize_scalar(lambda x: -abs(float(f(np.array([x]))[0])), bounds=(lo, hi),
                                   method="bounded", options={"xatol": 1e-14})
             cand += [t[k], float(res.x)]
+        vals = f(np.array(cand))
+        k = int(np.argmax(np.abs(vals)))
+        if abs(vals[k]) > best[0]:
+            best = (float(abs(vals[k])), float(cand[k]), float(vals[k]))
+    return Peak(joint, order, best[0], best[1], best[2])
+
+
+def _polynomial_peak(polys, order: int, joint: int) -> Peak:
+    """Exact peak for piecewise-polynomial trajectories: roots of the next derivative."""
+    best = (-1.0, 0.0, 0.0)
+    for a, b, q in polys:
+        f, g = q.deriv(order), q.deriv(order + 1)
+        cand = [a, b]
+        if g.degree() >= 1 and np.any(g.coef != 0):
+            cand += [r.real for r in np.atleast_1d(g.roots())
+                     if abs(r.imag) <= 1e-9 * max(1.0, abs(r)) and a < r.real < b]
         vals = f(np.array(cand))
         k = int(np.argmax(np.abs(vals)))
         if abs(vals[k]) > best[0]:

@@ -73,6 +73,21 @@ class PathTrajectory(Trajectory):
     def breakpoints(self) -> tuple[float, ...]:
         return tuple(b * self.T for b in self.timing.breakpoints)
 
+    def joint_polynomials(self, joint: int):
+        r"""Exact pieces ``[(t_a, t_b, q_joint(t) as Polynomial in t)]`` when the path
+        is polynomial (composition of polynomials), else ``None``."""
+        from .paths import PolynomialPath
+
+        if not isinstance(self.path, PolynomialPath):
+            return None
+        q = self.path.joint_polynomial(joint)
+        scale = np.polynomial.Polynomial([0.0, 1.0 / self.T])      # tau = t / T
+        out = []
+        bps = self.breakpoints
+        for (a, b), piece in zip(zip(bps[:-1], bps[1:]), self.timing.pieces):
+            out.append((a, b, q(piece(scale))))
+        return out
+
     def __call__(self, t, order: int = 0) -> np.ndarray:
         t = self._check_t(t)
         tau = t / self.T

@@ -33,7 +33,8 @@ def test_exact_peaks_against_dense_sampling(law):
             p = peak(tr, order, j)
             assert p.value >= dense[j] * (1 - 1e-10)
             assert p.value <= dense[j] * (1 + 1e-7) + 1e-12
-            assert np.isclose(abs(tr(p.t, order)[j]), p.value)
+            near = [abs(tr(np.clip(p.t + d, 0, 2), order)[j]) for d in (-1e-12, 0, 1e-12)]
+            assert np.any(np.isclose(near, p.value))      # one-sided at a breakpoint
 
 
 def random_path(draw_seed):
