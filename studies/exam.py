@@ -105,9 +105,10 @@ def exercise4() -> dict:
 def compute() -> dict:
     r"""All sections of ``exam.json``."""
     from .exam_planning import exercise3
+    from .exam_tracking import exercise4_tracking
 
     return {"exercise1": exercise1(), "exercise2": exercise2(), "exercise3": exercise3(),
-            "exercise4": exercise4()}
+            "exercise4": {**exercise4(), **exercise4_tracking()}}
 
 
 def run(out_dir: Path, *, figures: bool = True) -> dict:

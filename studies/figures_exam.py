@@ -129,4 +129,38 @@ def make_figures(data: dict, out: Path) -> list[Path]:
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7)
     figs.append(_save(fig, out / "phase_plane.png"))
+    figs += tracking_figures(out)
+    return figs
+
+
+def tracking_figures(out: Path) -> list[Path]:
+    r"""Exercise 4: Frenet errors (log scale) with the commanded rates, 3D paths, q-dot."""
+    from .exam_tracking import exam_simulation
+    from .problems import EX4
+
+    sim = exam_simulation()
+    figs = []
+    fig, ax = plt.subplots(figsize=(7, 4))
+    for i, (name, k) in enumerate(zip("tnb", EX4["K"])):
+        ax.semilogy(sim.t, np.abs(sim.e_F[:, i]), color=COLORS[i], label=f"|e_{name}|")
+        ax.semilogy(sim.t, abs(sim.e_F[0, i]) * np.exp(-k * sim.t), color=COLORS[i], ls=":",
+                    label=f"|e_{name}(0)| exp(-{k:g} t)")
+    ax.set(xlabel="t [s]", ylabel="error [m]", title="Frenet-frame errors vs commanded decay")
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=7)
+    figs.append(_save(fig, out / "ex4_frenet_errors.png"))
+    fig = plt.figure(figsize=(6, 5))
+    ax = fig.add_subplot(projection="3d")
+    ax.plot(*sim.p_d.T, color="k", lw=1, label="desired helix")
+    ax.plot(*sim.p.T, color="tab:red", lw=1, label="end effector (simulated)")
+    ax.set(xlabel="x [m]", ylabel="y [m]", zlabel="z [m]")
+    ax.legend(fontsize=7)
+    figs.append(_save(fig, out / "ex4_helix_3d.png"))
+    fig, ax = plt.subplots(figsize=(7, 3.5))
+    for i in range(3):
+        ax.plot(sim.t, sim.qdot[:, i], color=COLORS[i], label=f"dq{i + 1}/dt")
+    ax.set(xlabel="t [s]", ylabel="rad/s", title="Joint velocity commands")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7)
+    figs.append(_save(fig, out / "ex4_joint_velocities.png"))
     return figs

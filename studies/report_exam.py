@@ -71,15 +71,26 @@ def write_markdown(data: dict, path: Path, figures: list[Path]) -> Path:
                                           "dist_highest": 4, "J0": 4, "RF0": 4, "omega": 4,
                                           "gain_base_frame": 4, "qdot0": 4})), "",
                   f"Whole helix inside the workspace: {fmt(e['workspace_ok'])} (minimum "
-                  f"distance to the boundary {fmt(e['min_distance_to_workspace_boundary'])}).",
+                  f"distance to the boundary "
+                  f"{e['min_distance_to_workspace_boundary']['value']:.4f} m at s = "
+                  f"{e['min_distance_to_workspace_boundary']['s']:.4f}, checked along the "
+                  "whole helix).",
                   "",
                   f"Minimum distance to a singularity: "
                   f"{e['min_distance_to_singularity']['value']:.4f} m at s = "
                   f"{e['min_distance_to_singularity']['s']:.4f} "
                   f"({e['min_distance_to_singularity']['measure']}).", ""]
         if "decay_rates" in e:
-            lines += [f"Measured decay rates (t, n, b): {fmt(e['decay_rates'])} 1/s; "
-                      f"error norm at t = 3 s: {e['max_error_at_T']:.3e} m.", ""]
+            lines += [f"Closed-loop simulation ({e['simulation']['solver']}, rtol "
+                      f"{e['simulation']['rtol']:g}): measured decay rates (t, n, b) "
+                      f"{fmt(e['decay_rates'])} 1/s against the commanded "
+                      f"{fmt(e['decay_rates_commanded'], 1)}; error norm at t = 3 s: "
+                      f"{e['max_error_at_T']:.3e} m; min |det J| along the motion "
+                      f"{e['min_abs_det_J']:.4f}.", "",
+                      f"The exam's eq. (32) as printed gives q-dot(0) = "
+                      f"{fmt(e['qdot0_printed_law'])} (the printed numbers), but its two "
+                      "feedback terms have the wrong signs: the law verified by simulation "
+                      f"gives {fmt(e['qdot0'])} (erratum E4).", ""]
     if figures:
         lines += ["## Figures", ""]
         lines += [f"![{f.stem}](figures/{f.name})" for f in figures]

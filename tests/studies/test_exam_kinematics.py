@@ -75,3 +75,18 @@ def test_exercise4_items_a_b():
                       atol=1e-10)
     robot = spatial_3r(EX4["d1"], EX4["a2"], EX4["a3"])
     assert np.allclose(e["p0"], robot.position(EX4["q0"]))
+
+
+def test_exercise4_items_c_d():
+    from studies.exam_tracking import exercise4_tracking
+    e = exercise4_tracking()
+    for key in ("RF0", "omega", "gain_base_frame"):
+        assert close_to_printed(e[key], PRINTED["exercise4"][key], 4), key
+    assert np.allclose(e["omega"], e["omega_check_darboux"])
+    # erratum E4: the verified command differs from the printed one
+    assert not close_to_printed(e["qdot0"], PRINTED["exercise4"]["qdot0"], 4)
+    assert np.allclose(e["qdot0"], [6.4576, -1.1110, -1.6437], atol=5e-5)
+    assert close_to_printed(e["qdot0_printed_law"], PRINTED["exercise4"]["qdot0"], 4)
+    assert np.allclose(e["qdot0"], e["qdot0_compiled"])
+    assert np.allclose(e["decay_rates"], [2, 5, 5], rtol=0.01)
+    assert e["max_error_at_T"] < 2e-4
