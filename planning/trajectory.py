@@ -148,3 +148,65 @@ def ppoly_trajectory(ppoly, max_order: int = 3) -> FunctionTrajectory:
     derivs = [ppoly] + [ppoly.derivative(k) for k in range(1, max_order + 1)]
     return FunctionTrajectory(lambda t, order: derivs[order](t), T, dof, max_order,
                               tuple(ppoly.x[1:-1]))
+
+
+@dataclass(frozen=True)
+class ProfileTrajectory(Trajectory):
+    r"""A path traversed with a phase-plane profile :math:`\dot s_k` at gridpoints
+    :math:`s_k` and constant :math:`\ddot s` on each interval (toppra's
+    ``ParametrizeConstAccel`` convention, Verscheure et al.'s discretisation).
+
+    :math:`\Delta t_k = 2\Delta s_k / (\dot s_k + \dot s_{k+1})`,
+    :math:`\ddot s_k = (\dot s_{k+1}^2 - \dot s_k^2) / (2\Delta s_k)`.
+    """
+
+    path: object
+    s: np.ndarray
+    sdot: np.ndarray
+    max_order: int = field(default=2, init=False)
+
+    def __post_init__(self):
+        s = as_array("s", self.s, shape=(None,))
+        sd = as_array("sdot", self.sdot, shape=(s.size,))
+        if np.any(np.diff(s) <= 0) or np.any(sd < 0):
+            raise InvalidInputError("s, sdot: need increasing s and non-negative sdot")
+        if np.any((sd[1:] + sd[:-1]) <= 0):
+            raise InvalidInputError("sdot: two consecutive zero speeds, the motion stops")
+        ds = np.diff(s)
+        dt = 2 * ds / (sd[1:] + sd[:-1])
+        object.__setattr__(self, "s", s)
+        object.__setattr__(self, "sdot", sd)
+        object.__setattr__(self, "_t", np.concatenate([[0.0], np.cumsum(dt)]))
+        object.__setattr__(self, "_u", (sd[1:] ** 2 - sd[:-1] ** 2) / (2 * ds))
+
+    @property
+    def duration(self) -> float:
+        return float(self._t[-1])
+
+    @property
+    def dof(self) -> int:
+        return int(np.asarray(self.path(0.0)).shape[-1])
+
+    @property
+    def breakpoints(self) -> tuple[float, ...]:
+        return tuple(float(x) for x in self._t)
+
+    def _state(self, t):
+        k = np.clip(np.searchsorted(self._t, t, side="right") - 1, 0, self.s.size - 2)
+        tau = t - self._t[k]
+        u = self._u[k]
+        sd = self.sdot[k] + u * tau
+        s = np.clip(self.s[k] + self.sdot[k] * tau + 0.5 * u * tau**2, 0.0, 1.0)
+        return s, sd, u
+
+    def __call__(self, t, order: int = 0) -> np.ndarray:
+        t = self._check_t(t)
+        s, sd, u = self._state(t)
+        if order == 0:
+            return self.path(s)
+        if order == 1:
+            return self.path(s, 1) * sd[..., None]
+        if order == 2:
+            return self.path(s, 2) * (sd**2)[..., None] + self.path(s, 1) * u[..., None]
+        raise InvalidInputError(f"order: a constant-acceleration profile has derivatives up "
+                                f"to 2, asked for {order}")

@@ -1,0 +1,333 @@
+r"""casadi adapter: minimum-time nonlinear programs solved by IPOPT (``nlpsol``, SX).
+
+* :func:`fixed_path_min_time`: the convex formulation of Verscheure et al.
+  (IEEE TAC 2009) in :math:`b = \dot s^2` and :math:`a = \ddot s` on a grid;
+  :math:`b_0 = b_N = 0` are constants, not variables, so no :math:`\sqrt{0}`
+  appears in the gradient.  Velocity bounds are variable bounds on
+  :math:`b_k`; acceleration bounds are imposed at the interval midpoints
+  (``acc_at="midpoint"``, second order, may exceed the bounds by O(h^2) between
+  nodes) or at both interval ends (``"ends"``, conservative, first order).
+* :func:`free_path_min_time`: a minimum-time joint trajectory from
+  :math:`q_A` to :math:`q_B` at rest by multiple shooting with exact
+  integration of piecewise-constant acceleration (or jerk): velocities are
+  piecewise linear, so the node constraints bound them everywhere.  The final
+  time is a bounded decision variable.  The Cartesian departure and arrival
+  directions are enforced over a finite arc as cones.
+
+Every solve returns a :class:`~planning.results.MinTimeResult` with IPOPT's
+status, iteration count and wall time; a failed solve says so.
+casadi is imported lazily.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.interpolate import PPoly
+
+from kinematics.errors import InvalidInputError, SolverFailedError
+
+from .bounds import JointBounds
+from .paths import PolynomialPath
+from .results import MinTimeResult, Status
+from .topp import gridpoints
+from .trajectory import ProfileTrajectory, ppoly_trajectory
+
+IPOPT_DEFAULTS = {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes",
+                  "ipopt.tol": 1e-10, "ipopt.max_iter": 3000}
+
+
+def _casadi():
+    try:
+        import casadi
+    except ImportError as exc:  # pragma: no cover - casadi is a dependency
+        raise SolverFailedError("casadi is not installed: pip install casadi") from exc
+    return casadi
+
+
+def _stats(solver):
+    st = solver.stats()
+    return (bool(st.get("success", False)), str(st.get("return_status", "unknown")),
+            int(st.get("iter_count", -1)))
+
+
+# ------------------------------------------------------------------ fixed path
+def fixed_path_min_time(path: PolynomialPath, bounds: JointBounds, *, n: int = 400,
+                        grid: str = "chebyshev", acc_at: str = "midpoint",
+                        ipopt: dict | None = None) -> MinTimeResult:
+    r"""Verscheure et al.'s fixed-path minimum-time problem, solved by IPOPT."""
+    ca = _casadi()
+    if not isinstance(bounds, JointBounds):
+        raise InvalidInputError("bounds: expected JointBounds")
+    if acc_at not in ("midpoint", "ends"):
+        raise InvalidInputError(f"acc_at: 'midpoint' or 'ends', got {acc_at!r}")
+    acc = bounds.has_acceleration
+    name = "casadi-fixed-path-vel-acc" if acc else "casadi-fixed-path-velocity"
+    s = gridpoints(n, grid)
+    ds = np.diff(s)
+    d1 = path(s, 1)
+    with np.errstate(divide="ignore"):
+        bmax = np.min(np.where(d1 != 0, (bounds.v / d1) ** 2, np.inf), axis=1)
+    bmax = np.where(np.isfinite(bmax), bmax, 1e20)      # IPOPT's "no bound" convention
+    bi = ca.SX.sym("b", n - 1)                            # b_1 .. b_{N-1}
+    b = ca.vertcat(0, bi, 0)
+    sq = ca.vertcat(0, ca.sqrt(bi), 0)
+    J = ca.sum1(2 * ca.DM(ds) / (sq[:-1] + sq[1:]))
+    x, lbx, ubx, g, lbg, ubg = bi, [0.0] * (n - 1), list(bmax[1:-1]), [], [], []
+    if acc:
+        a = ca.SX.sym("a", n)
+        x = ca.vertcat(bi, a)
+        lbx += [-np.inf] * n
+        ubx += [np.inf] * n
+        g.append(b[1:] - b[:-1] - 2 * ca.DM(ds) * a)
+        lbg += [0.0] * n
+        ubg += [0.0] * n
+        if acc_at == "midpoint":
+            sm = 0.5 * (s[:-1] + s[1:])
+            pts = [(path(sm, 1), path(sm, 2), 0.5 * (b[:-1] + b[1:]))]
+        else:
+            pts = [(path(s[:-1], 1), path(s[:-1], 2), b[:-1]),
+                   (path(s[1:], 1), path(s[1:], 2), b[1:])]
+        for p1, p2, bb in pts:
+            for i in range(path.dof):
+                if np.isfinite(bounds.a[i]):
+                    g.append(ca.DM(p1[:, i]) * a + ca.DM(p2[:, i]) * bb)
+                    lbg += [-bounds.a[i]] * n
+                    ubg += [bounds.a[i]] * n
+    nlp = {"x": x, "f": J, "g": ca.vertcat(*g) if g else ca.SX(0, 1)}
+    opts = {**IPOPT_DEFAULTS, **(ipopt or {})}
+    x0 = np.concatenate([0.5 * np.minimum(bmax[1:-1], 1e3), np.zeros(n if acc else 0)])
+    t0 = time.perf_counter()
+    solver = ca.nlpsol("verscheure", "ipopt", nlp, opts)
+    t1 = time.perf_counter()
+    sol = solver(x0=x0, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg)
+    dt = time.perf_counter() - t1
+    ok, status, iters = _stats(solver)
+    if not ok:
+        return MinTimeResult(name, Status.FAILED, None, solve_time_s=dt, iterations=iters,
+                             message=f"IPOPT: {status}")
+    bk = np.concatenate([[0.0], np.maximum(np.array(sol["x"]).ravel()[: n - 1], 0.0), [0.0]])
+    traj = ProfileTrajectory(path, s, np.sqrt(bk))
+    return MinTimeResult(name, Status.OPTIMAL, traj.duration, traj, dt, iters,
+                         f"IPOPT: {status}; {grid} grid of {n} intervals, acceleration "
+                         f"constraints at {acc_at}",
+                         {"objective": float(sol["f"]), "build_time_s": t1 - t0, "n": n})
+
+
+# ------------------------------------------------------------------- free path
+@dataclass(frozen=True)
+class Cone:
+    r"""Direction cone: motion within ``half_angle_deg`` of ``direction`` over the first
+    (departure) or last (arrival) ``fraction`` of the motion."""
+
+    direction: tuple
+    half_angle_deg: float
+    fraction: float
+
+    def __post_init__(self):
+        d = np.asarray(self.direction, dtype=float)
+        if d.ndim != 1 or not np.all(np.isfinite(d)) or np.linalg.norm(d) == 0:
+            raise InvalidInputError(f"direction: need a non-zero finite vector, got "
+                                    f"{self.direction!r}")
+        if not 0 < self.half_angle_deg < 90:
+            raise InvalidInputError(f"half_angle_deg: must be in (0, 90), got "
+                                    f"{self.half_angle_deg!r}")
+        if not 0 < self.fraction < 1:
+            raise InvalidInputError(f"fraction: must be in (0, 1), got {self.fraction!r}")
+
+
+def bang_bang_bound(q_a, q_b, bounds: JointBounds) -> float:
+    r"""Lower bound :math:`\max_i T_i` of any rest-to-rest motion, ignoring tangents:
+    :math:`T_i = D_i/V_i + V_i/A_i` if :math:`D_i \ge V_i^2/A_i`, else
+    :math:`2\sqrt{D_i/A_i}` (velocity-only: :math:`D_i/V_i`)."""
+    D = np.abs(np.asarray(q_b, float) - np.asarray(q_a, float))
+    V, A = bounds.v, bounds.a
+    with np.errstate(divide="ignore", invalid="ignore"):
+        T = np.where(D >= V**2 / A, D / V + V / A, 2 * np.sqrt(D / A))
+    return float(np.max(np.where(np.isfinite(A), T, D / V)))
+
+
+def free_path_min_time(q_a, q_b, bounds: JointBounds, *, fk=None, departure: Cone | None = None,
+                       arrival: Cone | None = None, n: int = 60, T_max: float = 100.0,
+                       T_min: float = 1e-3, initial=None, warm: MinTimeResult | None = None,
+                       ipopt: dict | None = None) -> MinTimeResult:
+    r"""Minimum-time rest-to-rest joint trajectory (free path) by multiple shooting.
+
+    Parameters
+    ----------
+    fk : callable
+        Forward kinematics written with casadi operations (``q -> p``), needed
+        for the cones, e.g. ``lambda q: table.fk_symbolic(q)[0][:2, 3]``.
+    departure, arrival : Cone, optional
+    n : int
+        Shooting intervals (uniform in time, ``h = T / n``).
+    T_max, T_min : float
+        Bounds of the final time [s] (an unbounded T lets IPOPT "succeed" at T < 0).
+    initial : Trajectory, optional
+        Initial guess sampled at the nodes (e.g. the exam's path, time-scaled).
+    warm : MinTimeResult, optional
+        A previous result of the same size: its primal and dual values start IPOPT.
+    """
+    ca = _casadi()
+    q_a, q_b = np.asarray(q_a, float), np.asarray(q_b, float)
+    nq = q_a.size
+    if q_b.shape != (nq,) or bounds.n != nq:
+        raise InvalidInputError(f"q_a, q_b, bounds: expected {nq} joints each")
+    if not bounds.has_acceleration or not np.all(np.isfinite(bounds.a)):
+        raise InvalidInputError("bounds: the free-path problem needs finite acceleration "
+                                "bounds (without them the infimum is not attained)")
+    if (departure or arrival) and fk is None:
+        raise InvalidInputError("fk: needed for the departure/arrival cones")
+    if not 0 < T_min < T_max:
+        raise InvalidInputError(f"T_min, T_max: need 0 < T_min < T_max, got {T_min}, {T_max}")
+    jerk = bounds.has_jerk
+    T = ca.SX.sym("T")
+    h = T / n
+    Q, Vv = ca.SX.sym("q", nq, n + 1), ca.SX.sym("v", nq, n + 1)
+    if jerk:
+        Acc, U = ca.SX.sym("a", nq, n + 1), ca.SX.sym("j", nq, n)
+    else:
+        Acc, U = None, ca.SX.sym("u", nq, n)
+    g, lbg, ubg = [], [], []
+
+    def eq(expr):
+        g.append(ca.vec(expr))
+        lbg.extend([0.0] * expr.numel())
+        ubg.extend([0.0] * expr.numel())
+
+    def ineq(expr, lo, hi):
+        g.append(ca.vec(expr))
+        lbg.extend([lo] * expr.numel())
+        ubg.extend([hi] * expr.numel())
+
+    if jerk:
+        eq(Q[:, 1:] - (Q[:, :-1] + h * Vv[:, :-1] + h**2 / 2 * Acc[:, :-1] + h**3 / 6 * U))
+        eq(Vv[:, 1:] - (Vv[:, :-1] + h * Acc[:, :-1] + h**2 / 2 * U))
+        eq(Acc[:, 1:] - (Acc[:, :-1] + h * U))
+        # velocity is quadratic on each interval: bound it at the midpoints too
+        vm = Vv[:, :-1] + h / 2 * Acc[:, :-1] + h**2 / 8 * U
+        for i in range(nq):
+            ineq(vm[i, :], -bounds.v[i], bounds.v[i])
+    else:
+        eq(Q[:, 1:] - (Q[:, :-1] + h * Vv[:, :-1] + h**2 / 2 * U))
+        eq(Vv[:, 1:] - (Vv[:, :-1] + h * U))
+    for expr, sign in ((departure, +1), (arrival, -1)):
+        if expr is None:
+            continue
+        d = np.asarray(expr.direction, float)
+        d = d / np.linalg.norm(d)
+        k_max = max(1, int(math.ceil(expr.fraction * n)))
+        p_ref = fk(ca.DM(q_a)) if sign > 0 else fk(ca.DM(q_b))
+        tan2 = math.tan(math.radians(expr.half_angle_deg)) ** 2
+        ks = range(1, k_max + 1) if sign > 0 else range(n - k_max, n)
+        for k in ks:
+            dp = (fk(Q[:, k]) - p_ref) * sign
+            along = ca.dot(dp, ca.DM(d))
+            perp = dp - along * ca.DM(d)
+            ineq(along, 0.0, np.inf)
+            ineq(tan2 * along**2 - ca.dot(perp, perp), 0.0, np.inf)
+    parts = [T, ca.vec(Q), ca.vec(Vv)] + ([ca.vec(Acc)] if jerk else []) + [ca.vec(U)]
+    x = ca.vertcat(*parts)
+
+    def box(lo_q, hi_q, lo_v, hi_v, lo_a=None, hi_a=None, lo_u=None, hi_u=None):
+        lo = [T_min] + lo_q + lo_v + (lo_a or []) + lo_u
+        hi = [T_max] + hi_q + hi_v + (hi_a or []) + hi_u
+        return lo, hi
+
+    inf = np.inf
+    lo_q, hi_q = [-inf] * (nq * (n + 1)), [inf] * (nq * (n + 1))
+    for i in range(nq):                  # boundary positions (column-major vec)
+        lo_q[i] = hi_q[i] = q_a[i]
+        lo_q[nq * n + i] = hi_q[nq * n + i] = q_b[i]
+    lo_v = list(np.tile(-bounds.v, n + 1))
+    hi_v = list(np.tile(bounds.v, n + 1))
+    for i in range(nq):
+        lo_v[i] = hi_v[i] = lo_v[nq * n + i] = hi_v[nq * n + i] = 0.0
+    if jerk:
+        lo_a, hi_a = list(np.tile(-bounds.a, n + 1)), list(np.tile(bounds.a, n + 1))
+        for i in range(nq):
+            lo_a[i] = hi_a[i] = lo_a[nq * n + i] = hi_a[nq * n + i] = 0.0
+        lo_u, hi_u = list(np.tile(-bounds.j, n)), list(np.tile(bounds.j, n))
+        lbx, ubx = box(lo_q, hi_q, lo_v, hi_v, lo_a, hi_a, lo_u, hi_u)
+    else:
+        lo_u, hi_u = list(np.tile(-bounds.a, n)), list(np.tile(bounds.a, n))
+        lbx, ubx = box(lo_q, hi_q, lo_v, hi_v, None, None, lo_u, hi_u)
+    nlp = {"x": x, "f": T, "g": ca.vertcat(*g)}
+    opts = {**IPOPT_DEFAULTS, **(ipopt or {})}
+    x0 = _initial_guess(q_a, q_b, n, jerk, initial, T_max)
+    args = dict(x0=x0, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg)
+    if warm is not None and warm.details.get("x") is not None \
+            and np.size(warm.details["x"]) == x.numel() \
+            and np.size(warm.details["lam_g"]) == len(lbg):
+        args.update(x0=warm.details["x"], lam_x0=warm.details["lam_x"],
+                    lam_g0=warm.details["lam_g"])
+        opts.update({"ipopt.warm_start_init_point": "yes", "ipopt.warm_start_bound_push": 1e-9,
+                     "ipopt.warm_start_mult_bound_push": 1e-9, "ipopt.mu_init": 1e-6})
+    t0 = time.perf_counter()
+    solver = ca.nlpsol("free_path", "ipopt", nlp, opts)
+    t1 = time.perf_counter()
+    sol = solver(**args)
+    dt = time.perf_counter() - t1
+    ok, status, iters = _stats(solver)
+    xs = np.array(sol["x"]).ravel()
+    det = {"x": xs, "lam_x": np.array(sol["lam_x"]).ravel(),
+           "lam_g": np.array(sol["lam_g"]).ravel(), "build_time_s": t1 - t0, "n": n,
+           "warm_started": warm is not None}
+    name = "casadi-free-path"
+    if not ok:
+        return MinTimeResult(name, Status.FAILED, None, solve_time_s=dt, iterations=iters,
+                             message=f"IPOPT: {status}", details=det)
+    Tn = float(xs[0])
+    if Tn >= T_max * (1 - 1e-9):
+        return MinTimeResult(name, Status.FAILED, None, solve_time_s=dt, iterations=iters,
+                             message=f"IPOPT: {status}, but T hit its upper bound {T_max} s",
+                             details=det)
+    traj = _shooting_trajectory(xs, nq, n, jerk)
+    return MinTimeResult(name, Status.OPTIMAL, Tn, traj, dt, iters,
+                         f"IPOPT: {status}; multiple shooting, {n} intervals, piecewise-"
+                         f"constant {'jerk' if jerk else 'acceleration'}", det)
+
+
+def _initial_guess(q_a, q_b, n, jerk, initial, T_max):
+    if initial is None:
+        T0 = min(2.0, T_max / 2)
+        tau = np.linspace(0, 1, n + 1)
+        sfun = 3 * tau**2 - 2 * tau**3
+        q = q_a[None] + (q_b - q_a)[None] * sfun[:, None]
+        v = (q_b - q_a)[None] * (6 * tau * (1 - tau) / T0)[:, None]
+        a = (q_b - q_a)[None] * ((6 - 12 * tau) / T0**2)[:, None]
+    else:
+        T0 = initial.duration
+        t = np.linspace(0, T0, n + 1)
+        q, v, a = initial(t, 0), initial(t, 1), initial(t, 2)
+    h = T0 / n
+    if jerk:
+        u = np.diff(a, axis=0) / h
+        parts = [q.ravel(), v.ravel(), a.ravel(), u.ravel()]
+    else:
+        u = np.diff(v, axis=0) / h
+        parts = [q.ravel(), v.ravel(), u.ravel()]
+    return np.concatenate([[T0], *parts])
+
+
+def _shooting_trajectory(xs, nq, n, jerk):
+    T = xs[0]
+    o = 1
+    q = xs[o:o + nq * (n + 1)].reshape(n + 1, nq)
+    o += nq * (n + 1)
+    v = xs[o:o + nq * (n + 1)].reshape(n + 1, nq)
+    o += nq * (n + 1)
+    if jerk:
+        a = xs[o:o + nq * (n + 1)].reshape(n + 1, nq)
+        o += nq * (n + 1)
+        j = xs[o:o + nq * n].reshape(n, nq)
+        c = np.stack([j / 6, a[:-1] / 2, v[:-1], q[:-1]])
+        order = 3
+    else:
+        u = xs[o:o + nq * n].reshape(n, nq)
+        c = np.stack([u / 2, v[:-1], q[:-1]])
+        order = 2
+    return ppoly_trajectory(PPoly(c, np.linspace(0, T, n + 1)), max_order=order)

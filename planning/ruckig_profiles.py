@@ -1,0 +1,185 @@
+r"""ruckig adapter: jerk-limited profiles (Berscheid & Kroeger 2021).
+
+Two uses:
+
+* :func:`ruckig_path_timing`: a jerk-limited timing law :math:`s(t)` along a fixed
+  path, with path-speed, -acceleration and -jerk limits derived from the joint
+  bounds so that the joint bounds *provably* hold (triangle inequality on
+  :math:`\dot q = q'\dot s`, :math:`\ddot q = q''\dot s^2 + q'\ddot s`,
+  :math:`\dddot q = q'''\dot s^3 + 3q''\dot s\ddot s + q'\dddot s` with the
+  path's exact maxima of :math:`|q^{(k)}|`).  The split of the budgets is
+  optimised by a bounded scalar search over the speed fraction.
+* :func:`ruckig_joint_space`: point-to-point in joint space at rest with phase
+  synchronisation: a **straight joint path that ignores the Cartesian tangents**.
+
+A dropped constraint is passed to ruckig as ``inf``, never as a huge number;
+``RuckigError`` becomes :class:`~kinematics.errors.SolverFailedError`.
+ruckig is imported lazily.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+from scipy.interpolate import PPoly
+from scipy.optimize import minimize_scalar
+
+from kinematics.errors import InvalidInputError, SolverFailedError
+
+from .bounds import JointBounds
+from .paths import PolynomialPath
+from .results import MinTimeResult, Status
+from .trajectory import FunctionTrajectory, PathTrajectory, ppoly_trajectory
+
+
+def _ruckig():
+    try:
+        import ruckig
+    except ImportError as exc:  # pragma: no cover - ruckig is a dependency
+        raise SolverFailedError("ruckig is not installed: pip install ruckig") from exc
+    return ruckig
+
+
+def _solve(start, goal, v, a, j, sync: bool):
+    rk = _ruckig()
+    n = len(start)
+    inp = rk.InputParameter(n)
+    inp.current_position, inp.target_position = list(start), list(goal)
+    inp.current_velocity = inp.current_acceleration = [0.0] * n
+    inp.target_velocity = inp.target_acceleration = [0.0] * n
+    inp.max_velocity, inp.max_acceleration, inp.max_jerk = list(v), list(a), list(j)
+    if sync:
+        inp.synchronization = rk.Synchronization.Phase
+    otg, traj = rk.Ruckig(n), rk.Trajectory(n)
+    try:
+        res = otg.calculate(inp, traj)
+    except rk.RuckigError as exc:
+        raise SolverFailedError(f"ruckig rejected the input: {exc}") from exc
+    if res not in (rk.Result.Working, rk.Result.Finished):
+        raise SolverFailedError(f"ruckig failed: {res}")
+    return traj
+
+
+def _to_ppoly(traj) -> PPoly:
+    r"""Exact piecewise-cubic representation of a ruckig trajectory (rest start)."""
+    knots = {0.0, float(traj.duration)}
+    per_dof = []
+    for prof in traj.profiles[0]:
+        t = np.concatenate([[0.0], np.cumsum(prof.t)])
+        knots.update(float(x) for x in t if x < traj.duration)
+        per_dof.append((t, prof))
+    x = np.array(sorted(knots))
+    c = np.zeros((4, x.size - 1, len(per_dof)))
+    for d, (t, prof) in enumerate(per_dof):
+        for k in range(x.size - 1):
+            a0 = x[k]
+            ph = min(int(np.searchsorted(t, a0, side="right") - 1), 6)
+            dt = a0 - t[ph]
+            j, a, v, p = prof.j[ph], prof.a[ph], prof.v[ph], prof.p[ph]
+            if ph >= 7 or t[ph] >= traj.duration:
+                j = a = v = 0.0
+                p = prof.pf
+            # state at a0, then the cubic with constant jerk j
+            pa = p + v * dt + a * dt**2 / 2 + j * dt**3 / 6
+            va = v + a * dt + j * dt**2 / 2
+            aa = a + j * dt
+            c[:, k, d] = [j / 6, aa / 2, va, pa]
+    return PPoly(c, x)
+
+
+def ruckig_joint_space(q_a, q_b, bounds: JointBounds) -> MinTimeResult:
+    r"""Time-optimal jerk-limited rest-to-rest motion in joint space, phase-synchronised.
+
+    The result follows the **straight joint path** from ``q_a`` to ``q_b``: it
+    ignores any Cartesian departure/arrival tangent.
+    """
+    q_a, q_b = np.asarray(q_a, float), np.asarray(q_b, float)
+    if q_a.shape != q_b.shape or q_a.shape != (bounds.n,):
+        raise InvalidInputError(f"q_a, q_b: expected {bounds.n} joints each")
+    t0 = time.perf_counter()
+    try:
+        traj = _solve(q_a, q_b, bounds.v, bounds.a, bounds.j, sync=True)
+    except SolverFailedError as exc:
+        return MinTimeResult("ruckig-joint-space", Status.FAILED, None,
+                             solve_time_s=time.perf_counter() - t0, message=str(exc))
+    dt = time.perf_counter() - t0
+    pp = _to_ppoly(traj)
+    return MinTimeResult("ruckig-joint-space", Status.SUCCESS, float(traj.duration),
+                         ppoly_trajectory(pp), dt, None,
+                         "ruckig, phase synchronisation: straight joint path, ignores tangents",
+                         {"path": "straight joint path (tangents ignored)"})
+
+
+def path_limits(path: PolynomialPath, bounds: JointBounds, fraction: float):
+    r"""Path limits :math:`(\dot s_{max}, \ddot s_{max}, \dddot s_{max})` that imply the joint
+    bounds, with :math:`\dot s_{max}` a ``fraction`` of its velocity-only maximum."""
+    M = [path.max_abs_derivative(k)[0] for k in (1, 2, 3)]
+    with np.errstate(divide="ignore"):
+        sd = fraction * np.min(bounds.v / M[0])
+        sdd = np.min((bounds.a - M[1] * sd**2) / M[0])
+        sddd = np.min((bounds.j - M[2] * sd**3 - 3 * M[1] * sd * sdd) / M[0])
+    return float(sd), float(sdd), float(sddd)
+
+
+def ruckig_path_timing(path: PolynomialPath, bounds: JointBounds) -> MinTimeResult:
+    r"""Jerk-limited timing law along ``path`` whose joint bounds hold by construction."""
+    t0 = time.perf_counter()
+
+    def duration(frac):
+        sd, sdd, sddd = path_limits(path, bounds, frac)
+        if not (sdd > 0 and sddd > 0):
+            return np.inf, None
+        traj = _solve([0.0], [1.0], [sd], [sdd], [sddd], sync=False)
+        return float(traj.duration), traj
+
+    try:
+        if bounds.has_acceleration or bounds.has_jerk:
+            res = minimize_scalar(lambda f: duration(f)[0], bounds=(1e-3, 1.0),
+                                  method="bounded", options={"xatol": 1e-6})
+            frac = float(res.x) if np.isfinite(res.fun) else 1.0
+        else:
+            frac = 1.0
+        T, traj = duration(frac)
+    except SolverFailedError as exc:
+        return MinTimeResult("ruckig-path", Status.FAILED, None,
+                             solve_time_s=time.perf_counter() - t0, message=str(exc))
+    dt = time.perf_counter() - t0
+    if traj is None:
+        return MinTimeResult("ruckig-path", Status.INFEASIBLE, None, solve_time_s=dt,
+                             message="no positive path limits satisfy the joint bounds")
+    pp = _to_ppoly(traj)
+    timing = _PPolyTiming(pp)
+    out = _TimedPath(path, timing, T)
+    return MinTimeResult("ruckig-path", Status.SUCCESS, T, out, dt, None,
+                         "ruckig jerk-limited s(t) with path limits implied by the joint bounds",
+                         {"speed_fraction": frac, "limits": path_limits(path, bounds, frac)})
+
+
+class _PPolyTiming:
+    """Adapter: a ruckig s(t) as a function of t (not normalised)."""
+
+    def __init__(self, pp: PPoly):
+        self.pp = pp
+        self.d = [pp] + [pp.derivative(k) for k in (1, 2, 3)]
+
+
+class _TimedPath(FunctionTrajectory):
+    """Path composed with a ruckig s(t), exact derivatives up to jerk."""
+
+    def __init__(self, path, timing: _PPolyTiming, T: float):
+        def f(t, order):
+            s = np.clip(timing.d[0](t).reshape(-1), 0.0, 1.0)
+            sd, sdd, sddd = (timing.d[k](t).reshape(-1)[:, None] for k in (1, 2, 3))
+            if order == 0:
+                return path(s)
+            if order == 1:
+                return path(s, 1) * sd
+            if order == 2:
+                return path(s, 2) * sd**2 + path(s, 1) * sdd
+            return path(s, 3) * sd**3 + 3 * path(s, 2) * sd * sdd + path(s, 1) * sddd
+
+        super().__init__(f, T, path.dof, 3, tuple(timing.pp.x[1:-1]))
+
+
+__all__ = ["ruckig_joint_space", "ruckig_path_timing", "path_limits", "PathTrajectory"]

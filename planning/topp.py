@@ -1,0 +1,110 @@
+r"""toppra adapter: time-optimal path parametrization (Pham & Pham 2018).
+
+The exam's polynomial path is handed to toppra exactly (a
+:class:`toppra.PolynomialPath` built from its coefficients, never a spline
+through samples); the output uses ``ParametrizeConstAccel`` (toppra's default
+spline parametrizer overshoots velocity bounds by several percent here).
+
+Grid strategy
+-------------
+toppra's error on this problem is first order in the grid step and is largest
+where the optimal :math:`\ddot s` changes fast, near the rest-to-rest ends.  The
+default grid clusters points there with Chebyshev spacing
+:math:`s_k = (1 - \cos(\pi k/N))/2`, which for the same N is 4x more accurate
+than a uniform grid on the exam's path.
+
+toppra is imported lazily: ``import planning`` never loads it.
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+
+import numpy as np
+
+from kinematics.errors import InvalidInputError, SolverFailedError
+
+from .bounds import JointBounds
+from .paths import PolynomialPath
+from .results import MinTimeResult, Status
+from .trajectory import FunctionTrajectory
+
+
+def _toppra():
+    try:
+        import toppra
+        import toppra.algorithm
+        import toppra.constraint
+    except ImportError as exc:  # pragma: no cover - toppra is a dependency
+        raise SolverFailedError("toppra is not installed: pip install toppra") from exc
+    logging.getLogger("toppra").setLevel(logging.ERROR)
+    return toppra
+
+
+def gridpoints(n: int, kind: str = "chebyshev") -> np.ndarray:
+    r"""``n + 1`` gridpoints on [0, 1]: ``"uniform"`` or ``"chebyshev"`` (clustered at the ends)."""
+    n = int(n)
+    if n < 2:
+        raise InvalidInputError(f"n: need at least 2 intervals, got {n}")
+    u = np.linspace(0.0, 1.0, n + 1)
+    if kind == "uniform":
+        return u
+    if kind == "chebyshev":
+        g = 0.5 * (1.0 - np.cos(np.pi * u))
+        g[0], g[-1] = 0.0, 1.0
+        return g
+    raise InvalidInputError(f"kind: 'uniform' or 'chebyshev', got {kind!r}")
+
+
+def toppra_path(path: PolynomialPath):
+    r"""The same polynomial as a :class:`toppra.PolynomialPath` (coefficients per joint)."""
+    ta = _toppra()
+    if not isinstance(path, PolynomialPath):
+        raise InvalidInputError("path: toppra adapter needs a PolynomialPath")
+    return ta.PolynomialPath(path.coefficients.T.copy())
+
+
+def toppra_min_time(path: PolynomialPath, bounds: JointBounds, *, n: int | None = None,
+                    grid: str = "chebyshev", method: str | None = None) -> MinTimeResult:
+    r"""Minimum-time rest-to-rest parametrization of ``path`` by TOPP-RA.
+
+    Parameters
+    ----------
+    n : int, optional
+        Grid intervals; default 400 (velocity only) or 1400 (with acceleration).
+    grid : {"chebyshev", "uniform"}
+    """
+    _toppra()
+    import toppra.algorithm as algo
+    import toppra.constraint as tc
+
+    if not isinstance(bounds, JointBounds):
+        raise InvalidInputError("bounds: expected JointBounds")
+    acc = bounds.has_acceleration
+    n = (1400 if acc else 400) if n is None else n
+    name = method or ("toppra-vel-acc" if acc else "toppra-velocity")
+    cons = [tc.JointVelocityConstraint(np.stack([-bounds.v, bounds.v], axis=1))]
+    if acc:
+        cons.append(tc.JointAccelerationConstraint(np.stack([-bounds.a, bounds.a], axis=1)))
+    g = gridpoints(n, grid)
+    t0 = time.perf_counter()
+    try:
+        inst = algo.TOPPRA(cons, toppra_path(path), gridpoints=g,
+                           parametrizer="ParametrizeConstAccel")
+        out = inst.compute_trajectory(0.0, 0.0)
+    except Exception as exc:  # noqa: BLE001 - toppra raises assorted errors
+        return MinTimeResult(name, Status.FAILED, None, solve_time_s=time.perf_counter() - t0,
+                             message=f"toppra raised {type(exc).__name__}: {exc}")
+    dt = time.perf_counter() - t0
+    code = str(getattr(inst.problem_data, "return_code", ""))
+    if out is None or not np.isfinite(out.duration):
+        return MinTimeResult(name, Status.INFEASIBLE if "Uncontrollable" in code else
+                             Status.FAILED, None, solve_time_s=dt,
+                             message=f"toppra returned no trajectory ({code})")
+    T = float(out.duration)
+    traj = FunctionTrajectory(lambda t, order: out(np.atleast_1d(t), order), T, path.dof, 2,
+                              tuple(float(x) for x in out._ts[1:-1]))
+    return MinTimeResult(name, Status.SUCCESS, T, traj, dt, None,
+                         f"TOPP-RA, {grid} grid of {n} intervals, ParametrizeConstAccel",
+                         {"n": n, "grid": grid, "return_code": code})
