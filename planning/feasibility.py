@@ -42,35 +42,60 @@ def peak(traj, order: int, joint: int, samples_per_piece: int = 1001) -> Peak:
     polys = traj.joint_polynomials(joint) if hasattr(traj, "joint_polynomials") else None
     if polys is not None:
         return _polynomial_peak(polys, order, joint)
-    f = lambda t: traj(t, order)[..., joint]                    # noqa: E731
+    return _sampled_peak(traj, order, joint, samples_per_piece)
+
+
+def _best(mask, score, k):
+    """Indices of the (at most k) highest-scoring True entries of a 2-D mask."""
+    idx = np.argwhere(mask)
+    if len(idx) > k:
+        idx = idx[np.argsort(-score[mask])[:k]]
+    return [tuple(x) for x in idx]
+
+
+def _sampled_peak(traj, order: int, joint: int, samples_per_piece: int,
+                  total: int = 40_000, near: float = 1e-2, refine: int = 12) -> Peak:
+    r"""Peak for general trajectories, vectorised over all pieces.
+
+    Every piece is sampled (``min(samples_per_piece, total / pieces)`` points, at
+    least 9, strictly inside the piece so that one-sided limits are used); the
+    brackets whose sampled :math:`|f|` is within ``near`` (relative) of the sampled
+    maximum (at most ``refine`` of them, the highest first) are refined: by Brent's
+    method on the next derivative when the trajectory has it, else by a bounded
+    scalar maximisation.
+    """
+    bps = np.asarray(traj.breakpoints, dtype=float)
+    a, b = bps[:-1], bps[1:]
+    keep = b - a > 0
+    a, b = a[keep], b[keep]
+    m = int(max(9, min(samples_per_piece, total // max(1, a.size))))
+    eps = 1e-12 * np.maximum(1.0, b)
+    u = np.linspace(0.0, 1.0, m)
+    t = ((a + eps)[:, None] + (b - a - 2 * eps)[:, None] * u[None, :])      # (pieces, m)
+    f = traj(t.ravel(), order)[..., joint].reshape(t.shape)
+    af = np.abs(f)
+    top = af.max()
+    cand_t = [t.ravel()[np.argmax(af)]]
     have_next = order + 1 <= traj.max_order
-    bps = traj.breakpoints
-    best = (-1.0, 0.0, 0.0)
-    for a, b in zip(bps[:-1], bps[1:]):
-        if b - a <= 0:
-            continue
-        # stay strictly inside the piece so that one-sided values are used
-        eps = 1e-12 * max(1.0, b)
-        t = np.linspace(a + eps, b - eps, samples_per_piece)
-        cand = [t[0], t[-1]]
-        if have_next:
-            g = traj(t, order + 1)[..., joint]
-            gfun = lambda x: float(traj(np.array([x]), order + 1)[0, joint])  # noqa: E731
-            for k in np.flatnonzero(np.sign(g[:-1]) * np.sign(g[1:]) < 0):
-                cand.append(brentq(gfun, t[k], t[k + 1], xtol=1e-15, rtol=1e-15))
-            cand += list(t[np.abs(g) == 0])
-        else:
-            v = np.abs(f(t))
-            k = int(np.argmax(v))
-            lo, hi = t[max(k - 1, 0)], t[min(k + 1, t.size - 1)]
-            res = minimize_scalar(lambda x: -abs(float(f(np.array([x]))[0])), bounds=(lo, hi),
-                                  method="bounded", options={"xatol": 1e-14})
-            cand += [t[k], float(res.x)]
-        vals = f(np.array(cand))
-        k = int(np.argmax(np.abs(vals)))
-        if abs(vals[k]) > best[0]:
-            best = (float(abs(vals[k])), float(cand[k]), float(vals[k]))
-    return Peak(joint, order, best[0], best[1], best[2])
+    if have_next:
+        g = traj(t.ravel(), order + 1)[..., joint].reshape(t.shape)
+        fun = lambda x: float(traj(np.array([x]), order + 1)[0, joint])  # noqa: E731
+        hi = np.maximum(af[:, :-1], af[:, 1:])
+        sc = (np.sign(g[:, :-1]) * np.sign(g[:, 1:]) < 0) & (hi >= (1 - near) * top)
+        for i, k in _best(sc, hi, refine):
+            r = brentq(fun, t[i, k], t[i, k + 1], xtol=1e-15, rtol=1e-15)
+            cand_t.append(r)
+    else:
+        fv = lambda x: -abs(float(traj(np.array([x]), order)[0, joint]))  # noqa: E731
+        for i, k in _best(af >= (1 - near) * top, af, refine):
+            lo, hi = t[i, max(k - 1, 0)], t[i, min(k + 1, m - 1)]
+            if hi > lo:
+                res = minimize_scalar(fv, bounds=(lo, hi), method="bounded",
+                                      options={"xatol": 1e-14})
+                cand_t.append(float(res.x))
+    vals = traj(np.array(cand_t), order)[..., joint]
+    k = int(np.argmax(np.abs(vals)))
+    return Peak(joint, order, float(abs(vals[k])), float(cand_t[k]), float(vals[k]))
 
 
 def _polynomial_peak(polys, order: int, joint: int) -> Peak:

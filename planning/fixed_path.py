@@ -192,6 +192,38 @@ class PhasePlaneResult:
     profile: object = field(default=None, repr=False)
     mvc: object = field(default=None, repr=False)
     message: str = ""
+    path: object = field(default=None, repr=False)
+    sddot: object = field(default=None, repr=False)
+    breakpoints: tuple = ()
+
+    def trajectory(self, n: int = 4000):
+        r"""The optimal motion as a trajectory: :math:`t(s)` integrated piece by piece
+        (Gauss-Legendre), :math:`s(t)` a cubic Hermite spline through
+        :math:`(t_k, s_k, \dot s_k)`, and :math:`\dot q = q'\dot s(s)`,
+        :math:`\ddot q = q''\dot s^2 + q'\ddot s(s)` from the profile itself."""
+        from scipy.interpolate import CubicHermiteSpline
+
+        from .topp import gridpoints
+        from .trajectory import FunctionTrajectory
+
+        sk = np.unique(np.concatenate([gridpoints(n, "chebyshev"),
+                                       np.asarray(self.breakpoints, dtype=float)]))
+        dt = _piece_times(lambda s: self.profile(s) ** 2, sk)
+        tk = np.concatenate([[0.0], np.cumsum(dt)])
+        spline = CubicHermiteSpline(tk, sk, self.profile(sk))
+        path, prof, acc = self.path, self.profile, self.sddot
+
+        def f(t, order):
+            t = np.atleast_1d(t)
+            s = np.clip(spline(t), 0.0, 1.0)
+            if order == 0:
+                return path(s)
+            sd = prof(s)[:, None]
+            if order == 1:
+                return path(s, 1) * sd
+            return path(s, 2) * sd**2 + path(s, 1) * acc(s)[:, None]
+
+        return FunctionTrajectory(f, float(tk[-1]), path.dof, 2, tuple(tk[1:-1]))
 
 
 def _integrate(pp, s0, x0, direction, rtol):
@@ -220,7 +252,7 @@ def _integrate(pp, s0, x0, direction, rtol):
     if not sol.success:
         raise InfeasibleBoundsError(f"phase plane: integration failed ({sol.message})")
     s_end = float(sol.t[-1])
-    return (min(s0, s_end), max(s0, s_end), sol.sol)
+    return (min(s0, s_end), max(s0, s_end), sol.sol, direction)
 
 
 def phase_plane(path, bounds: JointBounds, *, grid: int = 2001,
@@ -283,7 +315,7 @@ def phase_plane(path, bounds: JointBounds, *, grid: int = 2001,
     def profile(s):
         s = np.atleast_1d(np.asarray(s, dtype=float))
         x = pp.mvc(s)
-        for lo, hi, f in curves:
+        for lo, hi, f, _ in curves:
             m = (s >= lo) & (s <= hi)
             if np.any(m):
                 x = np.where(m, np.minimum(x, np.maximum(f(np.where(m, s, lo))[0], 0.0)), x)
@@ -295,7 +327,7 @@ def phase_plane(path, bounds: JointBounds, *, grid: int = 2001,
     def members(s):
         s = np.atleast_1d(np.asarray(s, dtype=float))
         rows = [pp.mvc(s)]
-        for lo, hi, f in curves:
+        for lo, hi, f, _ in curves:
             m = (s >= lo) & (s <= hi)
             rows.append(np.where(m, np.maximum(f(np.clip(s, lo, hi))[0], 0.0), np.inf))
         return np.array(rows)
@@ -326,11 +358,26 @@ def phase_plane(path, bounds: JointBounds, *, grid: int = 2001,
         raise InfeasibleBoundsError("bounds: the optimal profile reaches zero speed mid-path")
     err = abs(T - _time_integral(profile, pts, nodes=48))
     sw = tuple(sorted(starts + ends))
+
+    def sddot(s):
+        r""":math:`\ddot s(s)` of the optimal profile: the bang value on integrated
+        curves, half the MVC slope where the profile slides along the MVC."""
+        s = np.atleast_1d(np.asarray(s, dtype=float))
+        M = members(s)
+        act = np.argmin(M, axis=0)
+        x = M[act, np.arange(s.size)]
+        lo, hi = pp.accel_ranges(s, x)
+        sp, sm = np.clip(s + h, 0, 1), np.clip(s - h, 0, 1)
+        u = 0.5 * (pp.mvc(sp) - pp.mvc(sm)) / np.maximum(sp - sm, 1e-300)
+        for k, c in enumerate(curves, start=1):
+            u = np.where(act == k, hi if c[3] > 0 else lo, u)
+        return u
+
     return PhasePlaneResult(float(T), "optimal", fine, np.sqrt(np.maximum(xs, 0)), sw,
                             lambda s: np.sqrt(np.maximum(profile(s), 0.0)),
                             lambda s: np.sqrt(pp.mvc(s)),
                             f"{len(curves)} curves, {len(sw)} switching points, quadrature "
-                            f"error estimate {err:.1e}")
+                            f"error estimate {err:.1e}", path, sddot, tuple(pts))
 
 
 def _time_integral(profile, pts, nodes: int = 96) -> float:
@@ -355,6 +402,21 @@ def _time_integral(profile, pts, nodes: int = 96) -> float:
         x = profile(s)
         total += float(np.sum(w * jac / np.sqrt(np.maximum(x, 1e-300))))
     return total
+
+
+def _piece_times(profile, pts, nodes: int = 12) -> np.ndarray:
+    r"""Time spent on each piece ``[pts[k], pts[k+1]]`` (vectorised Gauss-Legendre, with
+    the square-root substitution on the first and last piece)."""
+    pts = np.asarray(pts, dtype=float)
+    g, w = np.polynomial.legendre.leggauss(nodes)
+    u, w = 0.5 * (g + 1), 0.5 * w
+    a, b = pts[:-1, None], pts[1:, None]
+    s = a + (b - a) * u[None]
+    jac = np.broadcast_to(b - a, s.shape).copy()
+    s[0], jac[0] = a[0] + (b[0] - a[0]) * u**2, 2 * (b[0] - a[0]) * u
+    s[-1], jac[-1] = b[-1] - (b[-1] - a[-1]) * u**2, 2 * (b[-1] - a[-1]) * u
+    x = profile(s.ravel()).reshape(s.shape)
+    return np.sum(w * jac / np.sqrt(np.maximum(x, 1e-300)), axis=1)
 
 
 def phase_plane_grid(path, bounds: JointBounds, n: int = 100_000) -> float:

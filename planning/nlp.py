@@ -207,10 +207,11 @@ def free_path_min_time(q_a, q_b, bounds: JointBounds, *, fk=None, departure: Con
         eq(Q[:, 1:] - (Q[:, :-1] + h * Vv[:, :-1] + h**2 / 2 * Acc[:, :-1] + h**3 / 6 * U))
         eq(Vv[:, 1:] - (Vv[:, :-1] + h * Acc[:, :-1] + h**2 / 2 * U))
         eq(Acc[:, 1:] - (Acc[:, :-1] + h * U))
-        # velocity is quadratic on each interval: bound it at the midpoints too
-        vm = Vv[:, :-1] + h / 2 * Acc[:, :-1] + h**2 / 8 * U
+        # velocity is quadratic on each interval: bound its middle Bernstein control
+        # point too, so that (convex hull property) |v| <= V holds everywhere
+        vb = Vv[:, :-1] + h / 2 * Acc[:, :-1]
         for i in range(nq):
-            ineq(vm[i, :], -bounds.v[i], bounds.v[i])
+            ineq(vb[i, :], -bounds.v[i], bounds.v[i])
     else:
         eq(Q[:, 1:] - (Q[:, :-1] + h * Vv[:, :-1] + h**2 / 2 * U))
         eq(Vv[:, 1:] - (Vv[:, :-1] + h * U))

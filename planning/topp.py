@@ -107,4 +107,5 @@ def toppra_min_time(path: PolynomialPath, bounds: JointBounds, *, n: int | None 
                               tuple(float(x) for x in out._ts[1:-1]))
     return MinTimeResult(name, Status.SUCCESS, T, traj, dt, None,
                          f"TOPP-RA, {grid} grid of {n} intervals, ParametrizeConstAccel",
-                         {"n": n, "grid": grid, "return_code": code})
+                         {"n": n, "grid": grid, "return_code": code,
+                          "toppra_trajectory": out})

@@ -78,6 +78,17 @@ class FeasibilityReport:
         return self.feasible and self.boundary_ok
 
     @property
+    def positions_ok(self) -> bool:
+        """Positions and rest conditions hold (directions not considered)."""
+        return all(ok for k, (_, ok) in self.boundary.items() if "direction" not in k)
+
+    @property
+    def directions_ok(self) -> bool | None:
+        """Departure and arrival directions hold (None if none were required)."""
+        d = [ok for k, (_, ok) in self.boundary.items() if "direction" in k]
+        return all(d) if d else None
+
+    @property
     def max_violation(self) -> float:
         return max(self.worst_violation.values(), default=0.0)
 

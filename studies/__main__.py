@@ -14,6 +14,13 @@ def _parser() -> argparse.ArgumentParser:
     e = sub.add_parser("exam", help="recompute the exam; writes DIR/exam.json and exam.md")
     e.add_argument("--out", type=Path, default=Path("results"))
     e.add_argument("--no-figures", action="store_true")
+    c = sub.add_parser("compare", help="every minimum-time method on exercise 3; writes "
+                       "DIR/compare.json, compare.csv, compare.md")
+    c.add_argument("--out", type=Path, default=Path("results"))
+    c.add_argument("--accel", type=float, nargs=2, metavar=("A1", "A2"), default=(10.0, 10.0))
+    c.add_argument("--jerk", type=float, nargs=2, metavar=("J1", "J2"), default=(100.0, 100.0))
+    c.add_argument("--repeats", type=int, default=5, help="timing repeats (median)")
+    c.add_argument("--no-figures", action="store_true")
     return p
 
 
@@ -24,6 +31,16 @@ def main(argv=None) -> int:
         from .summary import print_exam_summary
         data = run(args.out, figures=not args.no_figures)
         print_exam_summary(data, args.out)
+    elif args.command == "compare":
+        from .compare import run_comparison, write_outputs
+        from .summary import print_compare_summary
+        try:
+            data = run_comparison(tuple(args.accel), tuple(args.jerk), repeats=args.repeats)
+        except ValueError as exc:        # InvalidInputError included: bad bounds
+            print(f"error: {exc}", file=sys.stderr)
+            return 2
+        write_outputs(data, args.out, figures=not args.no_figures)
+        print_compare_summary(data, args.out)
     return 0
 
 

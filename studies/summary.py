@@ -17,3 +17,14 @@ def print_exam_summary(data: dict, out_dir) -> None:
                 v = {kk: (fmt(vv) if not isinstance(vv, str) else vv) for kk, vv in v.items()}
             print(f"  {k}: {fmt(v) if not isinstance(v, (str, dict)) else v}")
     print(f"wrote {out_dir}/exam.json and {out_dir}/exam.md")
+
+
+def print_compare_summary(data: dict, out_dir) -> None:
+    print(f"{'method':42s} {'T [s]':>10s} {'ratio':>8s} {'verified':>9s} {'time [ms]':>10s}")
+    for r in data["rows"]:
+        T = "n/a" if r["T"] is None else f"{r['T']:.6f}"
+        ratio = "n/a" if r["ratio_to_reference"] is None else f"{r['ratio_to_reference']:.5f}"
+        ver = "n/a" if r["verified"] is None else ("yes" if r["verified"] else "NO")
+        ms = "n/a" if r["solve_time_s"] is None else f"{1e3 * r['solve_time_s']:.2f}"
+        print(f"{r['method']:42s} {T:>10s} {ratio:>8s} {ver:>9s} {ms:>10s}")
+    print(f"wrote {out_dir}/compare.json, compare.csv, compare.md")
