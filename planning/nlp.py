@@ -28,6 +28,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.interpolate import PPoly
 
+from kinematics._validate import as_array
 from kinematics.errors import InvalidInputError, SolverFailedError
 
 from .bounds import JointBounds
@@ -172,10 +173,11 @@ def free_path_min_time(q_a, q_b, bounds: JointBounds, *, fk=None, departure: Con
         A previous result of the same size: its primal and dual values start IPOPT.
     """
     ca = _casadi()
-    q_a, q_b = np.asarray(q_a, float), np.asarray(q_b, float)
-    nq = q_a.size
-    if q_b.shape != (nq,) or bounds.n != nq:
-        raise InvalidInputError(f"q_a, q_b, bounds: expected {nq} joints each")
+    if not isinstance(bounds, JointBounds):
+        raise InvalidInputError("bounds: expected JointBounds")
+    nq = bounds.n
+    q_a = as_array("q_a", q_a, shape=(nq,))
+    q_b = as_array("q_b", q_b, shape=(nq,))
     if not bounds.has_acceleration or not np.all(np.isfinite(bounds.a)):
         raise InvalidInputError("bounds: the free-path problem needs finite acceleration "
                                 "bounds (without them the infimum is not attained)")

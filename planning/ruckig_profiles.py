@@ -25,7 +25,8 @@ import numpy as np
 from scipy.interpolate import PPoly
 from scipy.optimize import minimize_scalar
 
-from kinematics.errors import InvalidInputError, SolverFailedError
+from kinematics._validate import as_array
+from kinematics.errors import SolverFailedError
 
 from .bounds import JointBounds
 from .paths import PolynomialPath
@@ -94,9 +95,8 @@ def ruckig_joint_space(q_a, q_b, bounds: JointBounds) -> MinTimeResult:
     The result follows the **straight joint path** from ``q_a`` to ``q_b``: it
     ignores any Cartesian departure/arrival tangent.
     """
-    q_a, q_b = np.asarray(q_a, float), np.asarray(q_b, float)
-    if q_a.shape != q_b.shape or q_a.shape != (bounds.n,):
-        raise InvalidInputError(f"q_a, q_b: expected {bounds.n} joints each")
+    q_a = as_array("q_a", q_a, shape=(bounds.n,))
+    q_b = as_array("q_b", q_b, shape=(bounds.n,))
     t0 = time.perf_counter()
     try:
         traj = _solve(q_a, q_b, bounds.v, bounds.a, bounds.j, sync=True)

@@ -131,6 +131,8 @@ def exercise3_markdown(e: dict) -> str:
               f"{e['departure_angle_deg']:.2e} / {e['arrival_angle_deg']:.2e} deg; a straight "
               f"joint path would leave A at {e['straight_path_departure_angle_deg']:.2f} deg "
               "from the required direction (the trap of Fig. 8).", ""]
-    if "compare_link" in e:
-        lines += [e["compare_link"], ""]
+    lines += ["The exam's analytical solution is compared with toppra, ruckig and casadi "
+              "minimum-time methods, all judged by the same verifier, in "
+              "[compare.md](compare.md) (written by `python -m studies compare` into the "
+              "same output folder).", ""]
     return "\n".join(lines)

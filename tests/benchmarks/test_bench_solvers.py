@@ -1,0 +1,43 @@
+r"""One benchmark per method at the comparison settings."""
+
+import pytest
+
+from kinematics.robots import planar_2r
+from planning.bounds import JointBounds
+from planning.nlp import Cone, fixed_path_min_time, free_path_min_time
+from planning.ruckig_profiles import ruckig_joint_space, ruckig_path_timing
+from planning.topp import toppra_min_time
+from studies.ex3 import tangent_problem
+
+PROB = tangent_problem()
+V = JointBounds((2.0, 3.0))
+VA = JointBounds((2.0, 3.0), (10.0, 10.0))
+VAJ = JointBounds((2.0, 3.0), (10.0, 10.0), (100.0, 100.0))
+TABLE = planar_2r(2.0, 1.0)
+
+
+@pytest.mark.parametrize("bounds", [V, VA], ids=["velocity", "vel-acc"])
+def test_bench_toppra(benchmark, bounds):
+    assert benchmark(toppra_min_time, PROB.path, bounds).ok
+
+
+@pytest.mark.parametrize("bounds", [V, VA], ids=["velocity", "vel-acc"])
+def test_bench_casadi_fixed_path(benchmark, bounds):
+    assert benchmark(fixed_path_min_time, PROB.path, bounds, n=200).ok
+
+
+def test_bench_casadi_free_path(benchmark):
+    def run():
+        return free_path_min_time(PROB.q_A, PROB.q_B, VA,
+                                  fk=lambda q: TABLE.fk_symbolic(q)[0][:2, 3],
+                                  departure=Cone(PROB.dp_A, 20, 0.1),
+                                  arrival=Cone(PROB.dp_B, 20, 0.1))
+    assert benchmark(run).ok
+
+
+def test_bench_ruckig_path(benchmark):
+    assert benchmark(ruckig_path_timing, PROB.path, VAJ).ok
+
+
+def test_bench_ruckig_joint_space(benchmark):
+    assert benchmark(ruckig_joint_space, PROB.q_A, PROB.q_B, VAJ).ok

@@ -1,0 +1,129 @@
+r"""toppra, casadi and ruckig adapters: accuracy against the exact references,
+verification of every output, failure paths."""
+
+import numpy as np
+import pytest
+
+from kinematics import InvalidInputError, SolverFailedError
+from kinematics.robots import planar_2r
+from planning.bounds import JointBounds
+from planning.fixed_path import min_time_velocity, phase_plane
+from planning.nlp import Cone, bang_bang_bound, fixed_path_min_time, free_path_min_time
+from planning.results import Status
+from planning.ruckig_profiles import _solve, ruckig_joint_space, ruckig_path_timing
+from planning.topp import gridpoints, toppra_min_time
+from planning.verify import verify
+from studies.ex3 import tangent_problem
+
+PROB = tangent_problem()
+V = JointBounds((2.0, 3.0))
+VA = JointBounds((2.0, 3.0), (10.0, 10.0))
+VAJ = JointBounds((2.0, 3.0), (10.0, 10.0), (100.0, 100.0))
+T_V = min_time_velocity(PROB.path, V.v).T
+T_VA = phase_plane(PROB.path, VA).T
+TABLE = planar_2r(2.0, 1.0)
+
+
+def fk(q):
+    return TABLE.fk_symbolic(q)[0][:2, 3]
+
+
+@pytest.mark.parametrize("bounds,ref,tol", [(V, T_V, 1e-4), (VA, T_VA, 1.5e-4)])
+def test_toppra_accuracy_and_verification(bounds, ref, tol):
+    r = toppra_min_time(PROB.path, bounds)
+    assert r.status is Status.SUCCESS
+    assert abs(r.T - ref) <= tol * ref
+    rep = verify(r.trajectory, bounds, PROB.boundary_conditions())
+    assert rep.positions_ok and rep.directions_ok
+    assert rep.max_violation < 1e-3          # ConstAccel: O(h^2) between gridpoints
+
+
+def test_toppra_chebyshev_grid_beats_uniform():
+    e = [abs(toppra_min_time(PROB.path, VA, n=400, grid=g).T - T_VA) for g in
+         ("uniform", "chebyshev")]
+    assert e[1] < e[0] / 2
+    g = gridpoints(10)
+    assert g[0] == 0 and g[-1] == 1 and np.all(np.diff(g) > 0)
+
+
+@pytest.mark.parametrize("bounds,ref", [(V, T_V), (VA, T_VA)])
+def test_casadi_fixed_path_accuracy(bounds, ref):
+    r = fixed_path_min_time(PROB.path, bounds, n=200)
+    assert r.status is Status.OPTIMAL and r.iterations > 0
+    assert abs(r.T - ref) <= 1e-4 * ref
+    assert abs(r.T - r.details["objective"]) <= 1e-9 * ref
+    rep = verify(r.trajectory, bounds)
+    assert rep.max_violation < 0.1              # midpoint constraints: reported, not hidden
+
+
+def test_casadi_fixed_path_conservative_variant():
+    r = fixed_path_min_time(PROB.path, VA, n=200, acc_at="ends")
+    assert r.T > T_VA
+    assert verify(r.trajectory, VA).max_violation < 1e-3
+
+
+def test_free_path_cones_lower_bound_and_warm_start():
+    bb = bang_bang_bound(PROB.q_A, PROB.q_B, VA)
+    r1 = free_path_min_time(PROB.q_A, PROB.q_B, VA, fk=fk, departure=Cone(PROB.dp_A, 20, 0.1),
+                            arrival=Cone(PROB.dp_B, 20, 0.1))
+    assert r1.status is Status.OPTIMAL and r1.T >= bb * (1 - 1e-6)
+    rep = verify(r1.trajectory, VA, PROB.boundary_conditions(direction_tol_deg=20))
+    assert rep.ok
+    assert abs(r1.T - r1.trajectory.duration) < 1e-12
+    # no cones: the optimum approaches the bang-bang bound
+    r0 = free_path_min_time(PROB.q_A, PROB.q_B, VA)
+    assert r0.T >= bb * (1 - 1e-6) and r0.T < r1.T
+    # a narrower cone costs time; a warm start from r1 needs fewer iterations
+    r2 = free_path_min_time(PROB.q_A, PROB.q_B, VA, fk=fk, departure=Cone(PROB.dp_A, 20, 0.1),
+                            arrival=Cone(PROB.dp_B, 20, 0.1), warm=r1)
+    assert r2.details["warm_started"] and r2.iterations < r1.iterations
+    assert abs(r2.T - r1.T) < 1e-6
+
+
+def test_free_path_with_jerk_is_verified_feasible():
+    r = free_path_min_time(PROB.q_A, PROB.q_B, VAJ, fk=fk, departure=Cone(PROB.dp_A, 20, 0.1),
+                           arrival=Cone(PROB.dp_B, 20, 0.1))
+    assert r.ok
+    assert verify(r.trajectory, VAJ, PROB.boundary_conditions(direction_tol_deg=20)).ok
+
+
+def test_free_path_failures_are_reported():
+    r = free_path_min_time(PROB.q_A, PROB.q_B, VA, T_max=0.5)    # below the bang-bang bound
+    assert r.status is Status.FAILED and r.T is None and "IPOPT" in r.message
+    r = free_path_min_time(PROB.q_A, PROB.q_B, VA, ipopt={"ipopt.max_iter": 2})
+    assert r.status is Status.FAILED and "Maximum_Iterations" in r.message
+    with pytest.raises(InvalidInputError, match="acceleration"):
+        free_path_min_time(PROB.q_A, PROB.q_B, V)
+    with pytest.raises(InvalidInputError, match="fk"):
+        free_path_min_time(PROB.q_A, PROB.q_B, VA, departure=Cone(PROB.dp_A, 20, 0.1))
+    with pytest.raises(InvalidInputError, match="half_angle"):
+        Cone((1, 0), 95, 0.1)
+
+
+def test_ruckig_path_timing_feasible_by_construction():
+    r = ruckig_path_timing(PROB.path, VAJ)
+    assert r.status is Status.SUCCESS
+    rep = verify(r.trajectory, VAJ, PROB.boundary_conditions())
+    assert rep.ok and r.T > T_VA                # conservative against the V+A reference
+
+
+def test_ruckig_joint_space_matches_bang_bang_bound():
+    # without a jerk bound, ruckig's straight joint path is the per-joint bang-coast-bang
+    r = ruckig_joint_space(PROB.q_A, PROB.q_B, VA)
+    assert abs(r.T - bang_bang_bound(PROB.q_A, PROB.q_B, VA)) < 1e-9
+    rep = verify(r.trajectory, VA, PROB.boundary_conditions())
+    assert rep.feasible and rep.positions_ok and rep.directions_ok is False  # ignores tangents
+    rj = ruckig_joint_space(PROB.q_A, PROB.q_B, VAJ)
+    assert rj.T > r.T and verify(rj.trajectory, VAJ).feasible
+
+
+def test_ruckig_errors_become_toolkit_errors():
+    with pytest.raises(SolverFailedError, match="ruckig"):
+        _solve([0.0], [1.0], [-1.0], [1.0], [1.0], sync=False)
+    with pytest.raises(InvalidInputError, match="q_a"):
+        ruckig_joint_space([0.0, np.nan], [1.0, 1.0], VA)
+
+
+def test_infeasible_bounds_refused():
+    with pytest.raises(InvalidInputError):
+        JointBounds((2.0, 3.0), (0.0, 10.0))
