@@ -53,9 +53,13 @@ def _best(mask, score, k):
     return [tuple(x) for x in idx]
 
 
-def _sampled_peak(traj, order: int, joint: int, samples_per_piece: int,
-                  total: int = 40_000, near: float = 1e-2, refine: int = 12) -> Peak:
-    r"""Peak for general trajectories, vectorised over all pieces.
+def _sampled_peak(traj, order: int, joint: int, samples_per_piece: int, **kw) -> Peak:
+    return _sampled_peaks(traj, order, samples_per_piece, joints=[joint], **kw)[0]
+
+
+def _sampled_peaks(traj, order: int, samples_per_piece: int = 1001, joints=None,
+                   total: int = 20_000, near: float = 2e-3, refine: int = 6) -> list[Peak]:
+    r"""Peaks for general trajectories, vectorised over all pieces and joints.
 
     Every piece is sampled (``min(samples_per_piece, total / pieces)`` points, at
     least 9, strictly inside the piece so that one-sided limits are used); the
@@ -64,6 +68,7 @@ def _sampled_peak(traj, order: int, joint: int, samples_per_piece: int,
     method on the next derivative when the trajectory has it, else by a bounded
     scalar maximisation.
     """
+    joints = list(range(traj.dof)) if joints is None else list(joints)
     bps = np.asarray(traj.breakpoints, dtype=float)
     a, b = bps[:-1], bps[1:]
     keep = b - a > 0
@@ -72,30 +77,33 @@ def _sampled_peak(traj, order: int, joint: int, samples_per_piece: int,
     eps = 1e-12 * np.maximum(1.0, b)
     u = np.linspace(0.0, 1.0, m)
     t = ((a + eps)[:, None] + (b - a - 2 * eps)[:, None] * u[None, :])      # (pieces, m)
-    f = traj(t.ravel(), order)[..., joint].reshape(t.shape)
-    af = np.abs(f)
-    top = af.max()
-    cand_t = [t.ravel()[np.argmax(af)]]
+    F = traj(t.ravel(), order).reshape(t.shape + (traj.dof,))
     have_next = order + 1 <= traj.max_order
-    if have_next:
-        g = traj(t.ravel(), order + 1)[..., joint].reshape(t.shape)
-        fun = lambda x: float(traj(np.array([x]), order + 1)[0, joint])  # noqa: E731
-        hi = np.maximum(af[:, :-1], af[:, 1:])
-        sc = (np.sign(g[:, :-1]) * np.sign(g[:, 1:]) < 0) & (hi >= (1 - near) * top)
-        for i, k in _best(sc, hi, refine):
-            r = brentq(fun, t[i, k], t[i, k + 1], xtol=1e-15, rtol=1e-15)
-            cand_t.append(r)
-    else:
-        fv = lambda x: -abs(float(traj(np.array([x]), order)[0, joint]))  # noqa: E731
-        for i, k in _best(af >= (1 - near) * top, af, refine):
-            lo, hi = t[i, max(k - 1, 0)], t[i, min(k + 1, m - 1)]
-            if hi > lo:
-                res = minimize_scalar(fv, bounds=(lo, hi), method="bounded",
-                                      options={"xatol": 1e-14})
-                cand_t.append(float(res.x))
-    vals = traj(np.array(cand_t), order)[..., joint]
-    k = int(np.argmax(np.abs(vals)))
-    return Peak(joint, order, float(abs(vals[k])), float(cand_t[k]), float(vals[k]))
+    G = traj(t.ravel(), order + 1).reshape(t.shape + (traj.dof,)) if have_next else None
+    out = []
+    for joint in joints:
+        af = np.abs(F[..., joint])
+        top = af.max()
+        cand_t = [t.ravel()[np.argmax(af)]]
+        if have_next:
+            g = G[..., joint]
+            fun = lambda x, j=joint: float(traj(np.array([x]), order + 1)[0, j])  # noqa: E731
+            hi = np.maximum(af[:, :-1], af[:, 1:])
+            sc = (np.sign(g[:, :-1]) * np.sign(g[:, 1:]) < 0) & (hi >= (1 - near) * top)
+            for i, k in _best(sc, hi, refine):
+                cand_t.append(brentq(fun, t[i, k], t[i, k + 1], xtol=1e-15, rtol=1e-15))
+        else:
+            fv = lambda x, j=joint: -abs(float(traj(np.array([x]), order)[0, j]))  # noqa: E731
+            for i, k in _best(af >= (1 - near) * top, af, refine):
+                lo, hi_ = t[i, max(k - 1, 0)], t[i, min(k + 1, m - 1)]
+                if hi_ > lo:
+                    res = minimize_scalar(fv, bounds=(lo, hi_), method="bounded",
+                                          options={"xatol": 1e-14})
+                    cand_t.append(float(res.x))
+        vals = traj(np.array(cand_t), order)[..., joint]
+        k = int(np.argmax(np.abs(vals)))
+        out.append(Peak(joint, order, float(abs(vals[k])), float(cand_t[k]), float(vals[k])))
+    return out
 
 
 def _polynomial_peak(polys, order: int, joint: int) -> Peak:
@@ -141,7 +149,12 @@ def peak_report(traj, bounds: JointBounds, tol: float = 1e-9) -> PeakReport:
             continue
         if order > traj.max_order:
             continue
-        pk = tuple(peak(traj, order, j) for j in range(traj.dof))
+        polys = [traj.joint_polynomials(j) if hasattr(traj, "joint_polynomials") else None
+                 for j in range(traj.dof)]
+        if all(p is not None for p in polys):
+            pk = tuple(_polynomial_peak(p, order, j) for j, p in enumerate(polys))
+        else:
+            pk = tuple(_sampled_peaks(traj, order))
         r = tuple(float(p.value / L) for p, L in zip(pk, lim))
         peaks[order], ratios[order] = pk, r
         violated[order] = tuple(x > 1 + tol for x in r)

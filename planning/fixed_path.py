@@ -157,6 +157,24 @@ class _PhasePlane:
         return (np.where(zero, -np.inf, np.minimum(lo, hi)),
                 np.where(zero, np.inf, np.maximum(lo, hi)))
 
+    def minimax_accel(self, s: float, x: float) -> float:
+        r"""The :math:`\ddot s` minimising :math:`\max_i |q_i'\ddot s + q_i'' x| / A_i`
+        (convex, piecewise linear: the minimum is at a crossing of two pieces)."""
+        d1, d2 = self.derivs(np.array([s]))
+        a, b = d1[0] / self.A, d2[0] * x / self.A
+        cand = [0.0]
+        for i in range(a.size):
+            if a[i] != 0:
+                cand.append(-b[i] / a[i])
+            for j in range(i + 1, a.size):
+                for sg in (1.0, -1.0):
+                    den = a[i] - sg * a[j]
+                    if den != 0:
+                        cand.append((sg * b[j] - b[i]) / den)
+        cand = np.array(cand)
+        worst = np.max(np.abs(a[None] * cand[:, None] + b[None]), axis=1)
+        return float(cand[int(np.argmin(worst))])
+
     def accel_range(self, s, x):
         r"""Scalar ``(u_min, u_max)`` at one (s, x): plain floats, the ODE's hot path."""
         s = float(np.asarray(s).reshape(-1)[0])
@@ -249,7 +267,10 @@ def _integrate(pp, s0, x0, direction, rtol):
     floor.terminal, floor.direction = True, -1
     sol = solve_ivp(rhs, (s0, end), [x0], method="DOP853", rtol=rtol, atol=1e-13,
                     dense_output=True, events=(hit, floor))
-    if not sol.success:
+    # A failed step (the bound on sddot blows up where some q_i' -> 0 above the MVC)
+    # ends the curve where it stopped, as a hit does: the switching points beyond it
+    # start the next curves.  Only a curve that made no progress at all is an error.
+    if not sol.success and (sol.sol is None or len(sol.t) < 2):
         raise InfeasibleBoundsError(f"phase plane: integration failed ({sol.message})")
     s_end = float(sol.t[-1])
     return (min(s0, s_end), max(s0, s_end), sol.sol, direction)
@@ -303,14 +324,28 @@ def phase_plane(path, bounds: JointBounds, *, grid: int = 2001,
             ends.append(brentq(lambda s: gaps(s)[1][0], sg[k], sg[k + 1], xtol=1e-13))
     curves = [c for c in (_integrate(pp, 0.0, 0.0, +1, rtol), _integrate(pp, 1.0, 0.0, -1, rtol))
               if c is not None]
-    for s0 in starts:
-        c = _integrate(pp, s0, float(pp.mvc(s0)[0]), +1, rtol)
-        if c is not None:
-            curves.append(c)
-    for s0 in ends:
-        c = _integrate(pp, s0, float(pp.mvc(s0)[0]), -1, rtol)
-        if c is not None:
-            curves.append(c)
+    # From every switching point, on both of its sides, integrate both ways: every
+    # curve started on the MVC bounds all feasible profiles on its domain, so extra
+    # curves are harmless, and at a kink of the MVC (e.g. where some q_i' = 0) the
+    # segment that needs the curve may lie on either side of the bracketed point.
+    eps = 1e-9
+    merged = []
+    for s0 in sorted(set(starts) | set(ends)):       # one kink is bracketed twice
+        if not merged or s0 - merged[-1][-1] > 1e-7:
+            merged.append([s0])
+        else:
+            merged[-1].append(s0)
+    for group in merged:
+        for s1 in (max(group[0] - eps, 0.0), min(group[-1] + eps, 1.0)):
+            x1 = float(pp.mvc(s1)[0])
+            g_f, g_b = (float(v[0]) for v in gaps(s1))
+            for direction in (+1, -1):
+                # a curve that would leave the MVC upwards at once bounds nothing
+                if (direction > 0 and g_f <= 0) or (direction < 0 and g_b >= 0):
+                    continue
+                c = _integrate(pp, s1, x1, direction, rtol)
+                if c is not None and c[1] - c[0] > 1e-12:
+                    curves.append(c)
 
     def profile(s):
         s = np.atleast_1d(np.asarray(s, dtype=float))
@@ -324,13 +359,17 @@ def phase_plane(path, bounds: JointBounds, *, grid: int = 2001,
     # pieces of the envelope: where its active member changes, refined by Brent
     fine = np.linspace(0, 1, 4001)
 
+    def member(k, s):
+        """Envelope member k (0: the MVC, k >= 1: curve k-1; inf off its domain)."""
+        if k == 0:
+            return pp.mvc(s)
+        lo, hi, f, _ = curves[k - 1]
+        m = (s >= lo) & (s <= hi)
+        return np.where(m, np.maximum(f(np.clip(s, lo, hi))[0], 0.0), np.inf)
+
     def members(s):
         s = np.atleast_1d(np.asarray(s, dtype=float))
-        rows = [pp.mvc(s)]
-        for lo, hi, f, _ in curves:
-            m = (s >= lo) & (s <= hi)
-            rows.append(np.where(m, np.maximum(f(np.clip(s, lo, hi))[0], 0.0), np.inf))
-        return np.array(rows)
+        return np.array([member(k, s) for k in range(len(curves) + 1)])
 
     pts = {0.0, 1.0, *starts, *ends, *[c[0] for c in curves], *[c[1] for c in curves]}
     def along_lo(s):
@@ -341,11 +380,16 @@ def phase_plane(path, bounds: JointBounds, *, grid: int = 2001,
     def along_hi(s):
         return pp.accel_candidates(s, profile(s))[1].T
 
+    def pair(fun, i, j):
+        if fun is members:                     # evaluate only the two members compared
+            return lambda x: float(member(i, np.array([x]))[0] - member(j, np.array([x]))[0])
+        return lambda x: float(np.subtract(*fun(x)[[i, j], 0]))
+
     for fun in (members, pp.mvc_terms, along_lo, along_hi):   # all kinks of the integrand
         act = np.argmin(fun(fine), axis=0)
         for k in np.flatnonzero(act[1:] != act[:-1]):
             i, j = act[k], act[k + 1]
-            d = lambda x, i=i, j=j, f=fun: float(np.subtract(*f(x)[[i, j], 0]))  # noqa: E731
+            d = pair(fun, i, j)
             a, b = fine[k], fine[k + 1]
             if np.isfinite(d(a)) and np.isfinite(d(b)) and d(a) * d(b) < 0:
                 pts.add(brentq(d, a, b, xtol=1e-14))
@@ -371,6 +415,12 @@ def phase_plane(path, bounds: JointBounds, *, grid: int = 2001,
         u = 0.5 * (pp.mvc(sp) - pp.mvc(sm)) / np.maximum(sp - sm, 1e-300)
         for k, c in enumerate(curves, start=1):
             u = np.where(act == k, hi if c[3] > 0 else lo, u)
+        # the optimal sddot lies in the admissible interval at (s, x); the finite
+        # difference of the MVC is only an estimate next to its sharp features
+        # (zero-inertia points, where some q_i' = 0), so keep it inside
+        u = np.clip(u, lo, np.maximum(lo, hi))
+        for k in np.flatnonzero(lo > hi):       # empty by rounding, on the MVC next to
+            u[k] = pp.minimax_accel(s[k], x[k])  # a zero-inertia point
         return u
 
     return PhasePlaneResult(float(T), "optimal", fine, np.sqrt(np.maximum(xs, 0)), sw,

@@ -28,7 +28,7 @@ from kinematics.errors import InvalidInputError, SolverFailedError
 from .bounds import JointBounds
 from .paths import PolynomialPath
 from .results import MinTimeResult, Status
-from .trajectory import FunctionTrajectory
+from .trajectory import ProfileTrajectory
 
 
 def _toppra():
@@ -103,8 +103,10 @@ def toppra_min_time(path: PolynomialPath, bounds: JointBounds, *, n: int | None 
                              Status.FAILED, None, solve_time_s=dt,
                              message=f"toppra returned no trajectory ({code})")
     T = float(out.duration)
-    traj = FunctionTrajectory(lambda t, order: out(np.atleast_1d(t), order), T, path.dof, 2,
-                              tuple(float(x) for x in out._ts[1:-1]))
+    # toppra's ConstAccel output, evaluated by the toolkit's vectorised equivalent
+    # (same gridpoints and speeds, constant sddot per interval; the tests check
+    # that both evaluate to the same q(t), q'(t), q''(t))
+    traj = ProfileTrajectory(path, np.asarray(out._ss, float), np.asarray(out._velocities, float))
     return MinTimeResult(name, Status.SUCCESS, T, traj, dt, None,
                          f"TOPP-RA, {grid} grid of {n} intervals, ParametrizeConstAccel",
                          {"n": n, "grid": grid, "return_code": code,

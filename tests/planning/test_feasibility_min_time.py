@@ -119,3 +119,39 @@ def test_verifier_flags_violations_and_boundary_conditions():
     assert wrong.boundary["departure_direction_deg"][0] > 179
     other = BoundaryConditions((0.0, 0.0), (1.0, 1.0))
     assert not verify(PathTrajectory(PROB.path, cubic_law(), 3.0), V, other).boundary_ok
+
+
+def _random_problem(pt):
+    import math
+    A = (pt["rA"] * math.cos(pt["thA"]), pt["rA"] * math.sin(pt["thA"]))
+    B = (pt["rB"] * math.cos(pt["thB"]), pt["rB"] * math.sin(pt["thB"]))
+    dA = (pt["magA"] * math.cos(pt["dirA"]), pt["magA"] * math.sin(pt["dirA"]))
+    dB = (pt["magB"] * math.cos(pt["dirB"]), pt["magB"] * math.sin(pt["dirB"]))
+    return tangent_problem(2.0, 1.0, A, B, dA, dB)
+
+
+# seeded random tasks that once broke the phase plane: zero-inertia points (some
+# q_i' = 0) where the MVC has sharp kinks, and switching points bracketed twice
+HARD = [7, 8, 10, 35]
+
+
+@pytest.mark.parametrize("k", HARD + [0, 3])
+def test_phase_plane_on_random_tasks(k):
+    from studies.sweeps import _random_space
+    prob = _random_problem(_random_space(40).points()[k])
+    b = JointBounds((2.0, 3.0), (10.0, 10.0))
+    r = phase_plane(prob.path, b)
+    rep = verify(r.trajectory(), b)           # its own trajectory meets every bound
+    assert rep.feasible, rep.summary()
+    assert abs(r.trajectory().duration - r.T) < 1e-9 * r.T
+    g1, g2 = phase_plane_grid(prob.path, b, 4000), phase_plane_grid(prob.path, b, 8000)
+    assert abs(r.T - (2 * g2 - g1)) < 5e-5 * r.T
+
+
+def test_phase_plane_small_tangents():
+    prob = tangent_problem(dp_A=(0.5, 0.0), dp_B=(0.0, -0.2))
+    b = JointBounds((2.0, 3.0), (10.0, 10.0))
+    r = phase_plane(prob.path, b)
+    assert verify(r.trajectory(), b).feasible
+    g1, g2 = phase_plane_grid(prob.path, b, 4000), phase_plane_grid(prob.path, b, 8000)
+    assert abs(r.T - (2 * g2 - g1)) < 5e-5 * r.T

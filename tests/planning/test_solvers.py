@@ -127,3 +127,12 @@ def test_ruckig_errors_become_toolkit_errors():
 def test_infeasible_bounds_refused():
     with pytest.raises(InvalidInputError):
         JointBounds((2.0, 3.0), (0.0, 10.0))
+
+
+def test_toppra_output_equals_its_constaccel_evaluation():
+    r = toppra_min_time(PROB.path, VA, n=300)
+    out = r.details["toppra_trajectory"]
+    t = np.linspace(0, r.T, 777)
+    assert abs(out.duration - r.T) < 1e-12
+    for order in (0, 1, 2):
+        assert np.allclose(out(t, order), r.trajectory(t, order), atol=1e-9)
