@@ -58,7 +58,7 @@ def _sampled_peak(traj, order: int, joint: int, samples_per_piece: int, **kw) ->
 
 
 def _sampled_peaks(traj, order: int, samples_per_piece: int = 1001, joints=None,
-                   total: int = 20_000, near: float = 2e-3, refine: int = 6) -> list[Peak]:
+                   total: int = 20_000, near: float = 2e-3, refine: int = 3) -> list[Peak]:
     r"""Peaks for general trajectories, vectorised over all pieces and joints.
 
     Every piece is sampled (``min(samples_per_piece, total / pieces)`` points, at

@@ -74,6 +74,11 @@ class ParameterSpace:
         return out
 
 
+def evaluate_points(study_name: str, points: list[dict], settings: dict) -> list[list[dict]]:
+    r"""A chunk of points on one worker (fewer round trips to the scheduler)."""
+    return [evaluate_point(study_name, p, settings) for p in points]
+
+
 def evaluate_point(study_name: str, point: dict, settings: dict) -> list[dict]:
     r"""Run one point of a registered study (on a worker); never raises."""
     from .sweeps import STUDIES
@@ -143,11 +148,13 @@ def _client(workers: int | None, scheduler: str | None):
 def run_sweep(name: str, space: ParameterSpace, out_dir: Path, *, columns: list[str],
               settings: dict | None = None, workers: int | None = None,
               scheduler: str | None = None, progress: bool = True,
-              max_in_flight: int | None = None) -> SweepSummary:
+              max_in_flight: int | None = None, chunk: int | None = None) -> SweepSummary:
     r"""Evaluate every point not yet in ``out_dir/name.csv`` and append its rows.
 
     ``columns``: the extra result columns after the common ones
-    (``method, T, verified, status, solve_time_s, error``).
+    (``method, T, verified, status, solve_time_s, error``).  Points go to the
+    workers in chunks of ``chunk`` (default: about 1/(16 x workers) of the sweep,
+    at most 8) and are written as each chunk returns.
     """
     from dask.distributed import as_completed
     from tqdm import tqdm
@@ -174,28 +181,33 @@ def run_sweep(name: str, space: ParameterSpace, out_dir: Path, *, columns: list[
             if new_file:
                 w.writerow(header)
                 fh.flush()
-            limit = max_in_flight or 8 * len(client.scheduler_info()["workers"]) or 16
-            queue = iter(todo)
+            nw = max(1, len(client.scheduler_info()["workers"]))
+            size = chunk or int(min(8, max(1, len(todo) // (16 * nw))))
+            chunks = [todo[i:i + size] for i in range(0, len(todo), size)]
+            limit = max_in_flight or 4 * nw
+            queue = iter(chunks)
             futures = as_completed()
-            for p in itertools.islice(queue, limit):
-                futures.add(client.submit(evaluate_point, name, p, settings or {}, pure=False))
+            for c in itertools.islice(queue, limit):
+                futures.add(client.submit(evaluate_points, name, c, settings or {},
+                                          pure=False))
             for fut in futures:
                 try:
-                    rows = fut.result()
-                except Exception as exc:  # noqa: BLE001 - a killed worker, etc.
-                    rows = [{"point": None, "method": "*", "status": "error",
-                             "error": f"worker failure: {exc}"}]
-                if rows and rows[0].get("point") is not None:
+                    results = fut.result()
+                except Exception as exc:  # noqa: BLE001 - a killed worker: retried on rerun
+                    results = []
+                    failed += 1
+                    bar.write(f"worker failure, points left for a rerun: {exc}")
+                for rows in results:
                     lines = [[_fmt(r.get(c)) for c in header] for r in rows]
                     w.writerows(lines)
-                    fh.flush()
                     written += 1
                     failed += any(r.get("status") == "error" for r in rows)
-                bar.update(1)
+                fh.flush()
+                bar.update(len(results))
                 bar.set_postfix(failures=failed)
                 nxt = next(queue, None)
                 if nxt is not None:
-                    futures.add(client.submit(evaluate_point, name, nxt, settings or {},
+                    futures.add(client.submit(evaluate_points, name, nxt, settings or {},
                                               pure=False))
     except KeyboardInterrupt:
         interrupted = True

@@ -1,0 +1,33 @@
+r"""Throughput of the velocity-bounds sweep with 1 and 2 local workers.
+
+The grid is ``SWEEP_BENCH_POINTS`` values per axis (default 10, i.e. 100 points, so
+that the plain test run stays short); the issue's target is measured with
+``SWEEP_BENCH_POINTS=50`` (2,500 points):
+
+    SWEEP_BENCH_POINTS=50 python -m pytest tests/benchmarks/test_bench_sweeps.py \
+        --benchmark-enable
+"""
+
+import os
+
+import pytest
+
+from studies.sweep import run_sweep
+from studies.sweeps import STUDIES
+
+N = int(os.environ.get("SWEEP_BENCH_POINTS", "10"))
+
+
+@pytest.mark.parametrize("workers", [1, 2])
+def test_bench_velocity_bounds_sweep(benchmark, tmp_path_factory, workers):
+    st = STUDIES["velocity-bounds"]
+
+    def run():
+        out = tmp_path_factory.mktemp(f"sweep{workers}")
+        return run_sweep("velocity-bounds", st.space(N), out, columns=st.columns,
+                         workers=workers, progress=False)
+
+    s = benchmark.pedantic(run, rounds=1, iterations=1)
+    benchmark.extra_info["points"] = s.total
+    benchmark.extra_info["points_per_second"] = s.written / s.seconds
+    assert s.written == N * N and s.failed == 0
