@@ -92,3 +92,22 @@ def exam_velocity_check(path: PolynomialPath, timing: TimingLaw, T: float,
     tau = timing.invert(float(np.clip(s_star[joint], 0, 1)))
     qd = abs(float(path(np.clip(s_star[joint], 0, 1), 1)[joint])) * float(timing(tau, 1)) / T
     return ExamCheck(s_star, m, where, tau, tau * T, qd, joint)
+
+
+def scale_to_bounds(traj, report):
+    r"""Uniformly slow ``traj`` down so that every bound of a verifier ``report`` holds.
+
+    With peak ratios :math:`r_v, r_a, r_j` (peak/bound) the factor is
+    :math:`k = \max(1, r_v, \sqrt{r_a}, \sqrt[3]{r_j})`; the returned trajectory is
+    :math:`q(t/k)` on :math:`[0, kT]`.  Returns ``(trajectory, k)``.
+    """
+    from .trajectory import FunctionTrajectory
+
+    k = 1.0
+    for kind, p in (("velocity", 1), ("acceleration", 2), ("jerk", 3)):
+        if kind in report.ratios:
+            k = max(k, max(report.ratios[kind]) ** (1.0 / p))
+    sc = FunctionTrajectory(lambda t, o: traj(np.asarray(t) / k, o) / k**o,
+                            traj.duration * k, traj.dof, traj.max_order,
+                            tuple(b * k for b in traj.breakpoints[1:-1]))
+    return sc, k

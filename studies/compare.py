@@ -25,7 +25,7 @@ from planning.fixed_path import min_time_velocity, phase_plane
 from planning.nlp import Cone, bang_bang_bound, fixed_path_min_time, free_path_min_time
 from planning.results import MinTimeResult
 from planning.ruckig_profiles import ruckig_joint_space, ruckig_path_timing
-from planning.scaling import exam_uniform_scaling_time, min_uniform_time
+from planning.scaling import exam_uniform_scaling_time, min_uniform_time, scale_to_bounds
 from planning.timing import LAWS, cubic_law
 from planning.topp import gridpoints, toppra_min_time
 from planning.trajectory import PathTrajectory
@@ -51,19 +51,9 @@ def timed(fn, repeats: int):
 
 
 def scaled_to_bounds(result: MinTimeResult, bounds: JointBounds, report) -> MinTimeResult:
-    r"""Uniformly slow a trajectory down until the verifier passes (velocity ratio r:
-    factor r; acceleration: sqrt(r); jerk: cbrt(r))."""
-    from planning.trajectory import FunctionTrajectory
-
-    k = 1.0
-    for kind, p in (("velocity", 1), ("acceleration", 2), ("jerk", 3)):
-        if kind in report.ratios:
-            k = max(k, max(report.ratios[kind]) ** (1.0 / p))
-    tr = result.trajectory
-    sc = FunctionTrajectory(lambda t, o, tr=tr, k=k: tr(np.asarray(t) / k, o) / k**o,
-                            tr.duration * k, tr.dof, tr.max_order,
-                            tuple(b * k for b in tr.breakpoints[1:-1]))
-    return MinTimeResult(result.method + "-scaled", result.status, tr.duration * k, sc,
+    r"""The result's trajectory uniformly slowed down until the verifier passes."""
+    sc, k = scale_to_bounds(result.trajectory, report)
+    return MinTimeResult(result.method + "-scaled", result.status, sc.duration, sc,
                          result.solve_time_s, result.iterations,
                          result.message + f"; uniformly time-scaled by {k:.6f} to pass the "
                          "verifier", {**result.details, "scale": k})

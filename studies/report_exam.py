@@ -60,7 +60,12 @@ def write_markdown(data: dict, path: Path, figures: list[Path]) -> Path:
                   f"N(J^T) basis {fmt(e['null_JT'])}", "",
                   f"IK of p_d = {fmt(e['p_d'])}: all solutions {fmt(e['ik_solutions'])}; "
                   f"within the limits {fmt(e['ik_limits'])}: "
-                  f"{fmt(e['ik_solutions_within_limits'])}", ""]
+                  f"{fmt(e['ik_solutions_within_limits'])}", "",
+                  f"Item c: over {e['workspace_ik_count']['samples']} points sampled in the "
+                  f"primary workspace under these limits, every point has between "
+                  f"{e['workspace_ik_count']['min']} and {e['workspace_ik_count']['max']} "
+                  "IK solution(s) within the limits (q3 > 0 rules out the second branch).",
+                  ""]
     if "exercise3" in data:
         lines += [exercise3_markdown(data["exercise3"]), ""]
     if "exercise4" in data:

@@ -155,3 +155,15 @@ def test_phase_plane_small_tangents():
     assert verify(r.trajectory(), b).feasible
     g1, g2 = phase_plane_grid(prob.path, b, 4000), phase_plane_grid(prob.path, b, 8000)
     assert abs(r.T - (2 * g2 - g1)) < 5e-5 * r.T
+
+
+def test_scale_to_bounds_repairs_a_violating_trajectory():
+    from planning.scaling import scale_to_bounds
+    b = JointBounds((2.0, 3.0), (10.0, 10.0))
+    tr = PathTrajectory(PROB.path, cubic_law(), 2.0)
+    rep = verify(tr, b)
+    assert not rep.feasible
+    sc, k = scale_to_bounds(tr, rep)
+    rep2 = verify(sc, b)
+    assert rep2.feasible and max(max(v) for v in rep2.ratios.values()) > 1 - 1e-9
+    assert abs(sc.duration - 2.0 * k) < 1e-12

@@ -90,3 +90,8 @@ def test_exercise4_items_c_d():
     assert np.allclose(e["qdot0"], e["qdot0_compiled"])
     assert np.allclose(e["decay_rates"], [2, 5, 5], rtol=0.01)
     assert e["max_error_at_T"] < 2e-4
+
+
+def test_exercise2_item_c_one_solution_in_workspace():
+    e = exam.exercise2()
+    assert e["workspace_ik_count"] == {"samples": 2000, "min": 1, "max": 1}
