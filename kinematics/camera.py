@@ -42,8 +42,8 @@ class PlanarCamera:
 
     @property
     def transform(self) -> np.ndarray:
-        r""":math:`{}^bT_c`, eq. (2), shape ``(4, 4)``."""
-        c, s = np.cos(self.alpha), np.sin(self.alpha)
+        r""":math:`{}^bT_c`, eq. (2), shape ``(4, 4)`` (a fresh copy)."""
+        c, s = math.cos(self.alpha), math.sin(self.alpha)
         px, py = self.position
         return np.array([[c, 0, s, px], [s, 0, -c, py], [0, 1, 0, 0], [0, 0, 0, 1.0]])
 
@@ -87,6 +87,16 @@ class Triangulation:
     condition: float
 
 
+def _scalar(name: str, v) -> float:
+    try:
+        x = float(v)
+    except (TypeError, ValueError) as exc:
+        raise InvalidInputError(f"{name}: expected a number, got {v!r}") from exc
+    if not math.isfinite(x):
+        raise InvalidInputError(f"{name}: must be finite, got {v!r}")
+    return x
+
+
 def triangulation_system(cam1: PlanarCamera, d1: float, cam2: PlanarCamera, d2: float):
     r"""Eq. (5): the 2x2 system in :math:`(X_2, Z_2)`, the point in camera 2's frame.
 
@@ -94,8 +104,7 @@ def triangulation_system(cam1: PlanarCamera, d1: float, cam2: PlanarCamera, d2: 
     through :math:`{}^{c1}T_{c2} = {}^bT_{c1}^{-1}\,{}^bT_{c2}` (eq. (4)); row 2 is
     camera 2's own relation :math:`f_2 X_2 + d_2 Z_2 = d_2 f_2`.
     """
-    d1 = float(as_array("d1", d1, shape=()))
-    d2 = float(as_array("d2", d2, shape=()))
+    d1, d2 = _scalar("d1", d1), _scalar("d2", d2)
     T1, T2 = cam1.transform, cam2.transform
     R1t = T1[:3, :3].T
     T12 = np.empty((3, 4))                      # c1_T_c2 = bT_c1^-1 bT_c2, eq. (4)

@@ -4,10 +4,11 @@ from __future__ import annotations
 
 import numpy as np
 
+from kinematics.robots import planar_2r_det
 from planning.bounds import JointBounds
 from planning.feasibility import peak_report
 from planning.fixed_path import min_time_velocity, phase_plane
-from planning.paths import CartesianImage, angle_between, straight_path
+from planning.paths import CartesianImage, angle_between, singular_points, straight_path
 from planning.scaling import exam_uniform_scaling_time, exam_velocity_check, min_uniform_time
 from planning.timing import LAWS, cubic_law
 from planning.trajectory import PathTrajectory
@@ -35,6 +36,7 @@ def exercise3() -> dict:
         acc[key] = {"T": r.T, "status": r.status, "switching_points": list(r.switching_points)}
     img = prob.image
     vmin, smin = img.min_speed()
+    sing = singular_points(path, lambda q: planar_2r_det(q, prob.l1, prob.l2))
     # the trap of Fig. 8: a straight joint path leaves A in the opposite direction
     straight = CartesianImage(straight_path(prob.q_A, prob.q_B), prob.fk, prob.jacobian)
     return {
@@ -54,6 +56,7 @@ def exercise3() -> dict:
         "T_min_fixed_path_velocity_note": vel.note,
         "T_min_fixed_path_vel_acc": acc,
         "min_abs_dp_ds": vmin, "s_at_min_abs_dp_ds": smin, "q_at_min_abs_dp_ds": path(smin),
+        "singular_points_s": sing, "abs_dp_ds_at_singular_points": [img.speed(x) for x in sing],
         "departure_angle_deg": np.degrees(angle_between(img.direction("start"), prob.dp_A)),
         "arrival_angle_deg": np.degrees(angle_between(img.direction("end"), prob.dp_B)),
         "straight_path_departure_angle_deg": np.degrees(

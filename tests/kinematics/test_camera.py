@@ -37,3 +37,14 @@ def test_degenerate_cameras():
         PlanarCamera((0, 0), 0.0, 0.0)
     with pytest.raises(InvalidInputError, match="position"):
         PlanarCamera((0, 0, 0), 0.0, 0.01)
+
+
+def test_relative_camera_pose_matches_the_exam_formula():
+    H, a1, a2 = 0.8, np.pi / 3, 2 * np.pi / 3
+    c1, c2 = PlanarCamera((0.4, H), a1, 0.01), PlanarCamera((0.4, -H), a2, 0.012)
+    T12 = np.linalg.inv(c1.transform) @ c2.transform
+    d = a1 - a2
+    expected = np.array([[np.cos(d), 0, -np.sin(d), -2 * H * np.sin(a1)],
+                         [0, 1, 0, 0],
+                         [np.sin(d), 0, np.cos(d), 2 * H * np.cos(a1)], [0, 0, 0, 1]])
+    assert np.allclose(T12, expected)

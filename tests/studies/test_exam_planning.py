@@ -48,3 +48,10 @@ def test_near_cusp_erratum(e3):
 def test_tangents(e3):
     assert e3["departure_angle_deg"] < 0.01 and e3["arrival_angle_deg"] < 0.01
     assert e3["straight_path_departure_angle_deg"] > 179.9
+
+
+def test_singular_points_of_the_path(e3):
+    s = e3["singular_points_s"]
+    assert s[0] == 0.0 and s[-1] == 1.0 and len(s) == 3
+    assert abs(s[1] - 0.1984) < 1e-4                      # folded, q2 = pi (errata E2)
+    assert e3["abs_dp_ds_at_singular_points"][1] > 0.05
