@@ -136,14 +136,7 @@ class _PhasePlane:
 
     def accel_ranges(self, s, x):
         r"""``(u_min, u_max)`` of :math:`\ddot s` allowed at each (s, x), vectorised."""
-        d1, d2 = self.derivs(np.atleast_1d(s))
-        x = np.asarray(x, dtype=float)[..., None]
-        with np.errstate(divide="ignore", invalid="ignore"):
-            lo = (-self.A * np.sign(d1) - d2 * x) / d1
-            hi = (self.A * np.sign(d1) - d2 * x) / d1
-        lo, hi = np.minimum(lo, hi), np.maximum(lo, hi)
-        zero = d1 == 0
-        lo, hi = np.where(zero, -np.inf, lo), np.where(zero, np.inf, hi)
+        lo, hi = self.accel_candidates(s, x)
         return np.max(lo, axis=-1), np.min(hi, axis=-1)
 
     def accel_candidates(self, s, x):

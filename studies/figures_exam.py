@@ -4,33 +4,21 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import matplotlib
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+from kinematics import JointLimits
+from kinematics.robots import cylindrical
+from kinematics.workspace import sample_workspace
+from planning.bounds import JointBounds
+from planning.fixed_path import min_time_velocity, phase_plane
+from planning.paths import CartesianImage, straight_path
+from planning.timing import cubic_law
+from planning.trajectory import PathTrajectory
 
-from kinematics import JointLimits  # noqa: E402
-from kinematics.robots import cylindrical  # noqa: E402
-from kinematics.workspace import sample_workspace  # noqa: E402
-from planning.bounds import JointBounds  # noqa: E402
-from planning.fixed_path import min_time_velocity, phase_plane  # noqa: E402
-from planning.paths import CartesianImage, straight_path  # noqa: E402
-from planning.timing import cubic_law  # noqa: E402
-from planning.trajectory import PathTrajectory  # noqa: E402
-
-from .ex3 import tangent_problem  # noqa: E402
-from .problems import EX2, EX3  # noqa: E402
-
-COLORS = ("tab:blue", "tab:red", "tab:green")
-
-
-def _save(fig, path: Path) -> Path:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+from .ex3 import tangent_problem
+from .plotting import COLORS, plt
+from .plotting import save as _save
+from .problems import EX2, EX3
 
 
 def _joint_plot(traj, V, title, path: Path) -> Path:

@@ -85,17 +85,22 @@ def _guard(method, ref, fn):
         return _row(method, None, ref, status="error", error=f"{type(exc).__name__}: {exc}")
 
 
+def _velocity_reference_rows(prob, V: JointBounds):
+    r"""The closed-form velocity-only reference and the exam's T* (eq. (23)) rows."""
+    path, bc = prob.path, prob.boundary_conditions()
+    ref, t_ref = _timed(lambda: min_time_velocity(path, V.v).T)
+    Ts, t = _timed(lambda: exam_uniform_scaling_time(path, cubic_law(), V.v))
+    return ref, bc, [_row("fixed-path-velocity-closed-form", ref, ref, t=t_ref),
+                     _row("exam-uniform-scaling", Ts, ref,
+                          traj=PathTrajectory(path, cubic_law(), Ts), bounds=V, bc=bc, t=t)]
+
+
 # ------------------------------------------------------------- velocity bounds
 def velocity_bounds(point, settings):
     prob = _problem()
     V = JointBounds((point["V1"], point["V2"]))
-    bc = prob.boundary_conditions()
     path = prob.path
-    ref, t_ref = _timed(lambda: min_time_velocity(path, V.v).T)
-    rows = [_row("fixed-path-velocity-closed-form", ref, ref, t=t_ref)]
-    Ts, t = _timed(lambda: exam_uniform_scaling_time(path, cubic_law(), V.v))
-    rows.append(_row("exam-uniform-scaling", Ts, ref, traj=PathTrajectory(path, cubic_law(), Ts),
-                     bounds=V, bc=bc, t=t))
+    ref, bc, rows = _velocity_reference_rows(prob, V)
     u, t = _timed(lambda: min_uniform_time(path, cubic_law(), V))
     rows.append(_row("uniform-scaling-cubic", u.T, ref,
                      traj=PathTrajectory(path, cubic_law(), u.T), bounds=V, bc=bc, t=t))
@@ -117,15 +122,9 @@ def _velocity_space(points):
 # ---------------------------------------------------------- tangent magnitudes
 def tangent_magnitudes(point, settings):
     prob = _problem(point["mag_A"], point["mag_B"])
-    V = JointBounds(EX3["V"])
     VA = JointBounds(EX3["V"], EX3["accel_cases"]["10"])
-    bc = prob.boundary_conditions()
     path = prob.path
-    ref, t_ref = _timed(lambda: min_time_velocity(path, V.v).T)
-    rows = [_row("fixed-path-velocity-closed-form", ref, ref, t=t_ref)]
-    Ts, t = _timed(lambda: exam_uniform_scaling_time(path, cubic_law(), V.v))
-    rows.append(_row("exam-uniform-scaling", Ts, ref, traj=PathTrajectory(path, cubic_law(), Ts),
-                     bounds=V, bc=bc, t=t))
+    ref, bc, rows = _velocity_reference_rows(prob, JointBounds(EX3["V"]))
 
     def pp():
         r, t = _timed(lambda: phase_plane(path, VA))
