@@ -66,7 +66,8 @@ def toppra_path(path: PolynomialPath):
 
 
 def toppra_min_time(path: PolynomialPath, bounds: JointBounds, *, n: int | None = None,
-                    grid: str = "chebyshev", method: str | None = None) -> MinTimeResult:
+                    grid: str = "chebyshev", method: str | None = None,
+                    extrapolate: bool = False) -> MinTimeResult:
     r"""Minimum-time rest-to-rest parametrization of ``path`` by TOPP-RA.
 
     Parameters
@@ -74,6 +75,11 @@ def toppra_min_time(path: PolynomialPath, bounds: JointBounds, *, n: int | None 
     n : int, optional
         Grid intervals; default 400 (velocity only) or 1400 (with acceleration).
     grid : {"chebyshev", "uniform"}
+    extrapolate : bool
+        Also solve on the nested grid of ``n // 2`` intervals and report the
+        Richardson estimate :math:`2T_n - T_{n/2}` of the optimum in
+        ``details["T_extrapolated"]`` (toppra's error is first order in the grid
+        step).  ``T`` and the trajectory stay those of the ``n``-interval solve.
     """
     _toppra()
     import toppra.algorithm as algo
@@ -103,6 +109,12 @@ def toppra_min_time(path: PolynomialPath, bounds: JointBounds, *, n: int | None 
                              Status.FAILED, None, solve_time_s=dt,
                              message=f"toppra returned no trajectory ({code})")
     T = float(out.duration)
+    extra = {}
+    if extrapolate:
+        half = toppra_min_time(path, bounds, n=n // 2, grid=grid)
+        if half.ok:
+            extra = {"T_extrapolated": 2 * T - half.T, "T_half_grid": half.T}
+        dt = time.perf_counter() - t0
     # toppra's ConstAccel output, evaluated by the toolkit's vectorised equivalent
     # (same gridpoints and speeds, constant sddot per interval; the tests check
     # that both evaluate to the same q(t), q'(t), q''(t))
@@ -110,4 +122,4 @@ def toppra_min_time(path: PolynomialPath, bounds: JointBounds, *, n: int | None 
     return MinTimeResult(name, Status.SUCCESS, T, traj, dt, None,
                          f"TOPP-RA, {grid} grid of {n} intervals, ParametrizeConstAccel",
                          {"n": n, "grid": grid, "return_code": code,
-                          "toppra_trajectory": out})
+                          "toppra_trajectory": out, **extra})

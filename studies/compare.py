@@ -142,6 +142,12 @@ def run_comparison(accel=DEFAULT_ACCEL, jerk=DEFAULT_JERK, repeats: int = 5,
             sc = scaled_to_bounds(r, b, rep)
             add(sc.method, "exam cubic (tangents)", "TOPP-RA, time-scaled", sc, key, b,
                 solve_time=t, note="toppra output slowed down to pass the verifier")
+    r, t = timed(lambda: toppra_min_time(path, VA, n=800, extrapolate=True), repeats)
+    if r.ok and "T_extrapolated" in r.details:
+        add("toppra-vel-acc-richardson", "exam cubic (tangents)", "TOPP-RA, 800 and 400 "
+            "intervals, Richardson", r.details["T_extrapolated"], "fixed-path V+A", VA,
+            solve_time=t, note="an estimate of the optimum from two toppra solves "
+                               "(2 T_800 - T_400): a number, not a trajectory")
     for b, key in ((V, "fixed-path V"), (VA, "fixed-path V+A")):
         r, t = timed(lambda b=b: fixed_path_min_time(path, b), repeats)
         add(r.method, "exam cubic (tangents)", "Verscheure NLP (IPOPT)", r, key, b,

@@ -41,3 +41,8 @@ def test_bench_ruckig_path(benchmark):
 
 def test_bench_ruckig_joint_space(benchmark):
     assert benchmark(ruckig_joint_space, PROB.q_A, PROB.q_B, VAJ).ok
+
+
+def test_bench_toppra_richardson(benchmark):
+    r = benchmark(toppra_min_time, PROB.path, VA, n=800, extrapolate=True)
+    assert "T_extrapolated" in r.details

@@ -136,3 +136,9 @@ def test_toppra_output_equals_its_constaccel_evaluation():
     assert abs(out.duration - r.T) < 1e-12
     for order in (0, 1, 2):
         assert np.allclose(out(t, order), r.trajectory(t, order), atol=1e-9)
+
+
+def test_toppra_richardson_estimate():
+    r = toppra_min_time(PROB.path, VA, n=800, extrapolate=True)
+    assert abs(r.details["T_extrapolated"] - T_VA) < 2e-5 * T_VA
+    assert abs(r.T - T_VA) > abs(r.details["T_extrapolated"] - T_VA)
