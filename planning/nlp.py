@@ -263,36 +263,27 @@ def free_path_min_time(q_a, q_b, bounds: JointBounds, *, fk=None, departure: Con
     parts = [T, ca.vec(Q), ca.vec(Vv)] + ([ca.vec(Acc)] if jerk else []) + [ca.vec(U)]
     x = ca.vertcat(*parts)
 
-    def box(lo_q, hi_q, lo_v, hi_v, lo_a=None, hi_a=None, lo_u=None, hi_u=None):
-        lo = [T_min] + lo_q + lo_v + (lo_a or []) + lo_u
-        hi = [T_max] + hi_q + hi_v + (hi_a or []) + hi_u
-        return lo, hi
-
-    inf = np.inf
-    lo_q, hi_q = [-inf] * (nq * (n + 1)), [inf] * (nq * (n + 1))
-    for i in range(nq):                  # boundary positions (column-major vec)
-        lo_q[i] = hi_q[i] = q_a[i]
-        lo_q[nq * n + i] = hi_q[nq * n + i] = q_b[i]
-    lo_v = list(np.tile(-bounds.v, n + 1))
-    hi_v = list(np.tile(bounds.v, n + 1))
-    for i in range(nq):
-        lo_v[i] = hi_v[i] = lo_v[nq * n + i] = hi_v[nq * n + i] = 0.0
-    if jerk:
-        lo_a, hi_a = list(np.tile(-bounds.a, n + 1)), list(np.tile(bounds.a, n + 1))
-        for i in range(nq):
-            lo_a[i] = hi_a[i] = lo_a[nq * n + i] = hi_a[nq * n + i] = 0.0
-        lo_u, hi_u = list(np.tile(-bounds.j, n)), list(np.tile(bounds.j, n))
-        lbx, ubx = box(lo_q, hi_q, lo_v, hi_v, lo_a, hi_a, lo_u, hi_u)
-    else:
-        lo_u, hi_u = list(np.tile(-bounds.a, n)), list(np.tile(bounds.a, n))
-        lbx, ubx = box(lo_q, hi_q, lo_v, hi_v, None, None, lo_u, hi_u)
+    # variable bounds in the order of x (column-major vec: node after node)
+    lbx, ubx = [T_min], [T_max]
+    for name_, nodes in (("q", n + 1), ("v", n + 1)) + ((("a", n + 1),) if jerk else ()):
+        lim = {"q": np.full(nq, np.inf), "v": bounds.v, "a": bounds.a}[name_]
+        lo, hi = np.tile(-lim, nodes), np.tile(lim, nodes)
+        first = q_a if name_ == "q" else np.zeros(nq)      # rest at both ends, at q_A, q_B
+        last = q_b if name_ == "q" else np.zeros(nq)
+        lo[:nq], hi[:nq], lo[-nq:], hi[-nq:] = first, first, last, last
+        lbx += list(lo)
+        ubx += list(hi)
+    ctrl = bounds.j if jerk else bounds.a
+    lbx += list(np.tile(-ctrl, n))
+    ubx += list(np.tile(ctrl, n))
     nlp = {"x": x, "f": T, "g": ca.vertcat(*g)}
     opts = {**IPOPT_DEFAULTS, **(ipopt or {})}
     x0 = _initial_guess(q_a, q_b, n, jerk, initial, T_max)
     args = dict(x0=x0, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg)
-    if warm is not None and warm.details.get("x") is not None \
-            and np.size(warm.details["x"]) == x.numel() \
-            and np.size(warm.details["lam_g"]) == len(lbg):
+    warm_ok = (warm is not None and warm.details.get("x") is not None
+               and np.size(warm.details["x"]) == x.numel()
+               and np.size(warm.details["lam_g"]) == len(lbg))
+    if warm_ok:
         args.update(x0=warm.details["x"], lam_x0=warm.details["lam_x"],
                     lam_g0=warm.details["lam_g"])
         opts.update({"ipopt.warm_start_init_point": "yes", "ipopt.warm_start_bound_push": 1e-9,
@@ -306,7 +297,7 @@ def free_path_min_time(q_a, q_b, bounds: JointBounds, *, fk=None, departure: Con
     xs = np.array(sol["x"]).ravel()
     det = {"x": xs, "lam_x": np.array(sol["lam_x"]).ravel(),
            "lam_g": np.array(sol["lam_g"]).ravel(), "build_time_s": t1 - t0, "n": n,
-           "warm_started": warm is not None}
+           "warm_started": warm_ok}
     name = "casadi-free-path"
     if not ok:
         return MinTimeResult(name, Status.FAILED, None, solve_time_s=dt, iterations=iters,

@@ -106,7 +106,7 @@ def _fmt(v):
     return str(v)
 
 
-def read_done(path: Path, names: list[str]) -> set[int]:
+def read_done(path: Path) -> set[int]:
     r"""Point indices already complete in ``path``; drops a torn last line."""
     if not path.exists():
         return set()
@@ -164,7 +164,7 @@ def run_sweep(name: str, space: ParameterSpace, out_dir: Path, *, columns: list[
     path = out_dir / f"{name}.csv"
     header = ["point", *space.names, *COMMON, *columns]
     pts = space.points()
-    done = read_done(path, space.names)
+    done = read_done(path)
     todo = [p for p in pts if p["point"] not in done]
     t0 = time.perf_counter()
     written = failed = 0

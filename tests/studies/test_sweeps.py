@@ -76,7 +76,7 @@ def test_failing_point_is_recorded_and_the_sweep_goes_on(cluster, tmp_path):
 def test_torn_last_line_is_dropped(tmp_path):
     p = tmp_path / "x.csv"
     p.write_text("point,a\n0,1\n1,2\n2,")
-    assert read_done(p, ["a"]) == {0, 1}
+    assert read_done(p) == {0, 1}
     assert p.read_text().endswith("1,2\n")
 
 
@@ -89,7 +89,7 @@ def test_interrupted_sweep_resumes_every_point_exactly_once(tmp_path, sig):
                             start_new_session=True)
     deadline = time.time() + 120
     while time.time() < deadline:
-        if csvp.exists() and len(read_done(csvp, ["V1", "V2"])) >= 5:
+        if csvp.exists() and len(read_done(csvp)) >= 5:
             break
         time.sleep(0.1)
     if sig == signal.SIGKILL:
@@ -97,7 +97,7 @@ def test_interrupted_sweep_resumes_every_point_exactly_once(tmp_path, sig):
     else:
         proc.send_signal(sig)
     proc.wait(timeout=60)
-    first = read_done(csvp, ["V1", "V2"])
+    first = read_done(csvp)
     assert 5 <= len(first) < 49
     done = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=300)
     assert done.returncode == 0, done.stderr
