@@ -89,7 +89,8 @@ def _fixed_path_solver(path, s, acc: bool, acc_at: str, mask: tuple, ipopt: dict
                 if mask[i]:
                     g.append(ca.DM(p1[:, i]) * a + ca.DM(p2[:, i]) * bb)
                     rows.append(i)
-    nlp = {"x": x, "f": J, "g": ca.vertcat(*g) if g else ca.SX(0, 1)}
+    g.append(0.5 * (b[:-1] + b[1:]))       # velocity bounds at the interval midpoints too
+    nlp = {"x": x, "f": J, "g": ca.vertcat(*g)}
     solver = ca.nlpsol("verscheure", "ipopt", nlp, {**IPOPT_DEFAULTS, **ipopt})
     if len(_SOLVER_CACHE) > 32:
         _SOLVER_CACHE.clear()
@@ -104,7 +105,9 @@ def fixed_path_min_time(path: PolynomialPath, bounds: JointBounds, *, n: int = 4
 
     Minimise :math:`\sum_k 2\Delta s_k / (\sqrt{b_k} + \sqrt{b_{k+1}})` subject to
     :math:`b_{k+1} - b_k = 2 a_k \Delta s_k`, :math:`0 \le b_k \le \min_i V_i^2/q_i'(s_k)^2`
-    and :math:`|q_i' a_k + q_i'' b| \le A_i` (at midpoints or interval ends).
+    at the gridpoints and for :math:`(b_k + b_{k+1})/2` at the interval midpoints (which
+    removes most of the overshoot of the linear-in-b interpolation between nodes), and
+    :math:`|q_i' a_k + q_i'' b| \le A_i` (at midpoints or interval ends).
     The solver is cached per path and grid: only the bounds change between calls.
     """
     if not isinstance(bounds, JointBounds):
@@ -131,6 +134,11 @@ def fixed_path_min_time(path: PolynomialPath, bounds: JointBounds, *, n: int = 4
     for i in rows:
         lbg += [-bounds.a[i]] * n
         ubg += [bounds.a[i]] * n
+    dm = path(0.5 * (s[:-1] + s[1:]), 1)
+    with np.errstate(divide="ignore"):
+        bmid = np.min(np.where(dm != 0, (bounds.v / dm) ** 2, np.inf), axis=1)
+    lbg += [0.0] * n
+    ubg += list(np.where(np.isfinite(bmid), bmid, 1e20))
     x0 = np.concatenate([0.5 * np.minimum(bmax[1:-1], 1e3), np.zeros(n if acc else 0)])
     sol = solver(x0=x0, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg)
     dt = time.perf_counter() - t1

@@ -48,12 +48,13 @@ def test_toppra_chebyshev_grid_beats_uniform():
 
 @pytest.mark.parametrize("bounds,ref", [(V, T_V), (VA, T_VA)])
 def test_casadi_fixed_path_accuracy(bounds, ref):
-    r = fixed_path_min_time(PROB.path, bounds, n=200)
+    r = fixed_path_min_time(PROB.path, bounds)            # 400 Chebyshev intervals
     assert r.status is Status.OPTIMAL and r.iterations > 0
     assert abs(r.T - ref) <= 1e-4 * ref
     assert abs(r.T - r.details["objective"]) <= 1e-9 * ref
     rep = verify(r.trajectory, bounds)
-    assert rep.max_violation < 0.1              # midpoint constraints: reported, not hidden
+    assert rep.worst_violation["velocity"] < 1e-5   # velocity at nodes and midpoints
+    assert rep.max_violation < 0.1              # midpoint accelerations: reported, not hidden
 
 
 def test_casadi_fixed_path_conservative_variant():
