@@ -139,7 +139,11 @@ def fixed_path_min_time(path: PolynomialPath, bounds: JointBounds, *, n: int = 4
         bmid = np.min(np.where(dm != 0, (bounds.v / dm) ** 2, np.inf), axis=1)
     lbg += [0.0] * n
     ubg += list(np.where(np.isfinite(bmid), bmid, 1e20))
-    x0 = np.concatenate([0.5 * np.minimum(bmax[1:-1], 1e3), np.zeros(n if acc else 0)])
+    # start from a feasible profile close to the velocity limit (nodes and midpoints)
+    bm = np.where(np.isfinite(bmid), bmid, 1e3)
+    b_start = 0.95 * np.minimum.reduce([np.minimum(bmax[1:-1], 1e3), bm[:-1], bm[1:]])
+    x0 = np.concatenate([b_start, np.diff(np.concatenate([[0], b_start, [0]])) / (2 * np.diff(s))
+                         if acc else []])
     sol = solver(x0=x0, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg)
     dt = time.perf_counter() - t1
     ok, status, iters = _stats(solver)

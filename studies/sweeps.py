@@ -104,7 +104,7 @@ def velocity_bounds(point, settings):
     u, t = _timed(lambda: min_uniform_time(path, cubic_law(), V))
     rows.append(_row("uniform-scaling-cubic", u.T, ref,
                      traj=PathTrajectory(path, cubic_law(), u.T), bounds=V, bc=bc, t=t))
-    for name, call in (("toppra-velocity", lambda: toppra_min_time(path, V)),
+    for name, call in (("toppra-velocity", lambda: toppra_min_time(path, V, n=200)),
                        ("casadi-fixed-path-velocity",
                         lambda: fixed_path_min_time(path, V, n=200))):
         def one(name=name, call=call):
