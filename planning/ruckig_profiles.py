@@ -31,7 +31,7 @@ from kinematics.errors import SolverFailedError
 from .bounds import JointBounds
 from .paths import PolynomialPath
 from .results import MinTimeResult, Status
-from .trajectory import FunctionTrajectory, PathTrajectory, ppoly_trajectory
+from .trajectory import FunctionTrajectory, ppoly_trajectory
 
 
 def _ruckig():
@@ -63,7 +63,11 @@ def _solve(start, goal, v, a, j, sync: bool):
 
 
 def _to_ppoly(traj) -> PPoly:
-    r"""Exact piecewise-cubic representation of a ruckig trajectory (rest start)."""
+    r"""Exact piecewise-cubic representation of a ruckig trajectory (rest start).
+
+    Each degree of freedom's profile has 7 phases of constant jerk ``prof.j[k]``
+    starting from the state ``(prof.p[k], prof.v[k], prof.a[k])``; the union of all
+    phase boundaries is the breakpoint set (zero-length phases drop out)."""
     knots = {0.0, float(traj.duration)}
     per_dof = []
     for prof in traj.profiles[0]:
@@ -75,12 +79,9 @@ def _to_ppoly(traj) -> PPoly:
     for d, (t, prof) in enumerate(per_dof):
         for k in range(x.size - 1):
             a0 = x[k]
-            ph = min(int(np.searchsorted(t, a0, side="right") - 1), 6)
+            ph = int(np.clip(np.searchsorted(t, a0, side="right") - 1, 0, 6))
             dt = a0 - t[ph]
             j, a, v, p = prof.j[ph], prof.a[ph], prof.v[ph], prof.p[ph]
-            if ph >= 7 or t[ph] >= traj.duration:
-                j = a = v = 0.0
-                p = prof.pf
             # state at a0, then the cubic with constant jerk j
             pa = p + v * dt + a * dt**2 / 2 + j * dt**3 / 6
             va = v + a * dt + j * dt**2 / 2
@@ -182,4 +183,4 @@ class _TimedPath(FunctionTrajectory):
         super().__init__(f, T, path.dof, 3, tuple(timing.pp.x[1:-1]))
 
 
-__all__ = ["ruckig_joint_space", "ruckig_path_timing", "path_limits", "PathTrajectory"]
+__all__ = ["ruckig_joint_space", "ruckig_path_timing", "path_limits"]

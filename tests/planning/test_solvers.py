@@ -143,3 +143,14 @@ def test_toppra_richardson_estimate():
     r = toppra_min_time(PROB.path, VA, n=800, extrapolate=True)
     assert abs(r.details["T_extrapolated"] - T_VA) < 2e-5 * T_VA
     assert abs(r.T - T_VA) > abs(r.details["T_extrapolated"] - T_VA)
+
+
+def test_ruckig_ppoly_matches_ruckig_at_time():
+    from planning.ruckig_profiles import _solve, _to_ppoly
+    tr = _solve(PROB.q_A, PROB.q_B, VAJ.v, VAJ.a, VAJ.j, sync=True)
+    pp = _to_ppoly(tr)
+    for t in np.linspace(0, tr.duration, 37):
+        p, v, a = tr.at_time(float(t))
+        assert np.allclose(pp(t), p, atol=1e-9)
+        assert np.allclose(pp.derivative(1)(t), v, atol=1e-9)
+        assert np.allclose(pp.derivative(2)(t), a, atol=1e-9)
