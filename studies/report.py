@@ -9,8 +9,10 @@ ERRATA = Path(__file__).resolve().parents[1] / "docs" / "errata.md"
 
 
 def _strip_title(md: str) -> str:
+    r"""Drop a document's own title and demote its headings below the report's ``##``."""
     lines = md.splitlines()
-    return "\n".join(lines[1:] if lines and lines[0].startswith("# ") else lines)
+    lines = lines[1:] if lines and lines[0].startswith("# ") else lines
+    return "\n".join("#" + ln if ln.startswith("#") else ln for ln in lines)
 
 
 def build_report(out: Path, *, workers: int | None = None, progress: bool = True) -> Path:

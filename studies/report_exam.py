@@ -45,10 +45,14 @@ def write_markdown(data: dict, path: Path, figures: list[Path]) -> Path:
              "discrepancy is explained in [the errata](../docs/errata.md) "
              "(`docs/errata.md` in the repository).", ""]
     if "exercise1" in data:
+        e = data["exercise1"]
         lines += ["## Exercise 1: stereo triangulation and PPR inverse kinematics", "",
-                  md_table(HEADER, _rows("exercise1", data["exercise1"],
+                  md_table(HEADER, _rows("exercise1", e,
                                          {"A": 6, "b": 6, "c2_p": 4, "c1_p": 4, "b_p": 4,
-                                          "alpha_d": 4, "q": 4})), ""]
+                                          "alpha_d": 4, "q": 4})), "",
+                  f"Both camera chains give the base point {fmt(e['b_p'])} and "
+                  f"{fmt(e['b_p_via_c1'])}; the PPR inverse kinematics has a unique solution: "
+                  f"{fmt(e['ik_unique'])}; alpha_d = {e['alpha_d_deg']:.2f} deg.", ""]
     if "exercise2" in data:
         e = data["exercise2"]
         lines += ["## Exercise 2: cylindrical robot", "",
@@ -57,7 +61,11 @@ def write_markdown(data: dict, path: Path, figures: list[Path]) -> Path:
                   f"T03(q) (casadi): `{e['T03_symbolic'].replace(chr(10), ' ')}`", "",
                   f"det J(q) (casadi, equal to q3 since s1^2 + c1^2 = 1): `{e['det_J']}`", "",
                   f"At q_s = {fmt(e['q_s'])}: N(J) basis {fmt(e['null_J'])}, "
-                  f"N(J^T) basis {fmt(e['null_JT'])}", "",
+                  f"N(J^T) basis {fmt(e['null_JT'])}. Interpretation (item e): a velocity "
+                  "of joint 1 alone does not move P (and keeps the robot in the singularity "
+                  "q3 = 0); a Cartesian force along the N(J^T) direction, horizontal and "
+                  "orthogonal to the arm, needs no joint torque: the structure balances it.",
+                  "",
                   f"IK of p_d = {fmt(e['p_d'])}: all solutions {fmt(e['ik_solutions'])}; "
                   f"within the limits {fmt(e['ik_limits'])}: "
                   f"{fmt(e['ik_solutions_within_limits'])}", "",
