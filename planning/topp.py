@@ -96,30 +96,29 @@ def toppra_min_time(path: PolynomialPath, bounds: JointBounds, *, n: int | None 
     g = gridpoints(n, grid)
     t0 = time.perf_counter()
     try:
-        inst = algo.TOPPRA(cons, toppra_path(path), gridpoints=g,
-                           parametrizer="ParametrizeConstAccel")
-        out = inst.compute_trajectory(0.0, 0.0)
+        inst = algo.TOPPRA(cons, toppra_path(path), gridpoints=g)
+        _, sd, _ = inst.compute_parameterization(0.0, 0.0)
     except Exception as exc:  # noqa: BLE001 - toppra raises assorted errors
         return MinTimeResult(name, Status.FAILED, None, solve_time_s=time.perf_counter() - t0,
                              message=f"toppra raised {type(exc).__name__}: {exc}")
-    dt = time.perf_counter() - t0
     code = str(getattr(inst.problem_data, "return_code", ""))
-    if out is None or not np.isfinite(out.duration):
+    if sd is None or not np.all(np.isfinite(sd)) or np.any((sd[1:] + sd[:-1]) <= 0):
         return MinTimeResult(name, Status.INFEASIBLE if "Uncontrollable" in code else
-                             Status.FAILED, None, solve_time_s=dt,
-                             message=f"toppra returned no trajectory ({code})")
-    T = float(out.duration)
+                             Status.FAILED, None, solve_time_s=time.perf_counter() - t0,
+                             message=f"toppra returned no parametrization ({code})")
+    # toppra's ParametrizeConstAccel output (gridpoints, speeds, constant sddot per
+    # interval), evaluated by the toolkit's vectorised equivalent; the tests check that
+    # toppra's own ParametrizeConstAccel gives the same q(t), q'(t), q''(t)
+    traj = ProfileTrajectory(path, g, np.maximum(np.asarray(sd, float), 0.0))
+    T = traj.duration
+    dt = time.perf_counter() - t0
     extra = {}
     if extrapolate:
         half = toppra_min_time(path, bounds, n=n // 2, grid=grid)
         if half.ok:
             extra = {"T_extrapolated": 2 * T - half.T, "T_half_grid": half.T}
         dt = time.perf_counter() - t0
-    # toppra's ConstAccel output, evaluated by the toolkit's vectorised equivalent
-    # (same gridpoints and speeds, constant sddot per interval; the tests check
-    # that both evaluate to the same q(t), q'(t), q''(t))
-    traj = ProfileTrajectory(path, np.asarray(out._ss, float), np.asarray(out._velocities, float))
     return MinTimeResult(name, Status.SUCCESS, T, traj, dt, None,
                          f"TOPP-RA, {grid} grid of {n} intervals, ParametrizeConstAccel",
-                         {"n": n, "grid": grid, "return_code": code,
-                          "toppra_trajectory": out, **extra})
+                         {"n": n, "grid": grid, "return_code": code, "gridpoints": g,
+                          "sdot": traj.sdot, **extra})

@@ -208,8 +208,7 @@ def _law_profile(law, T):
 
 
 def _toppra_profile(r):
-    out = r.details.get("toppra_trajectory")
-    return None if out is None else (np.asarray(out._ss), np.asarray(out._velocities))
+    return (r.details["gridpoints"], r.details["sdot"]) if "sdot" in r.details else None
 
 
 COLUMNS = ["method", "path", "timing", "T", "ratio_to_reference", "problem", "verified",

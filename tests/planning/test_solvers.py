@@ -131,8 +131,12 @@ def test_infeasible_bounds_refused():
 
 
 def test_toppra_output_equals_its_constaccel_evaluation():
+    from toppra.parametrizer import ParametrizeConstAccel
+
+    from planning.topp import toppra_path
     r = toppra_min_time(PROB.path, VA, n=300)
-    out = r.details["toppra_trajectory"]
+    out = ParametrizeConstAccel(toppra_path(PROB.path), r.details["gridpoints"],
+                                r.details["sdot"])
     t = np.linspace(0, r.T, 777)
     assert abs(out.duration - r.T) < 1e-12
     for order in (0, 1, 2):
