@@ -122,3 +122,41 @@ def test_bad_bounds_in_compare_exit_2():
                         "--out", "/tmp/unused-compare"], cwd=ROOT, capture_output=True,
                        text=True, timeout=120)
     assert r.returncode == 2 and "acceleration" in r.stderr and "Traceback" not in r.stderr
+
+
+def test_killed_worker_loses_no_point(tmp_path):
+    import threading
+
+    from dask.distributed import Client, LocalCluster
+    cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                           dashboard_address=None, silence_logs=50)
+    try:
+        client = Client(cluster)
+        pids = list(client.run(os.getpid).values())
+        client.close()
+        csvp = tmp_path / "velocity-bounds.csv"
+
+        def killer():
+            deadline = time.time() + 60
+            while time.time() < deadline:
+                if csvp.exists() and len(read_done(csvp)) >= 3:
+                    os.kill(pids[0], signal.SIGKILL)      # one worker dies mid-sweep
+                    return
+                time.sleep(0.05)
+
+        th = threading.Thread(target=killer)
+        th.start()
+        s = run_sweep("velocity-bounds", VB.space(6), tmp_path, columns=VB.columns,
+                      scheduler=cluster.scheduler_address, progress=False)
+        th.join()
+        counts, _ = _counts(csvp)
+        # the nanny restarts the worker and dask reruns the tasks it held; anything it
+        # could not rerun is simply missing and a rerun fills it in
+        rerun = run_sweep("velocity-bounds", VB.space(6), tmp_path, columns=VB.columns,
+                          scheduler=cluster.scheduler_address, progress=False)
+        counts, _ = _counts(csvp)
+        assert set(counts) == {str(i) for i in range(36)}
+        assert set(counts.values()) == {5}
+        assert s.written + rerun.written == 36
+    finally:
+        cluster.close()
