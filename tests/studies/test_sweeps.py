@@ -149,7 +149,6 @@ def test_killed_worker_loses_no_point(tmp_path):
         s = run_sweep("velocity-bounds", VB.space(6), tmp_path, columns=VB.columns,
                       scheduler=cluster.scheduler_address, progress=False)
         th.join()
-        counts, _ = _counts(csvp)
         # the nanny restarts the worker and dask reruns the tasks it held; anything it
         # could not rerun is simply missing and a rerun fills it in
         rerun = run_sweep("velocity-bounds", VB.space(6), tmp_path, columns=VB.columns,
