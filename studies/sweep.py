@@ -145,7 +145,7 @@ def _client(workers: int | None, scheduler: str | None):
     # ~15 % of these CPU-bound points; the embedded cluster does not need it
     with dask.config.set({"distributed.worker.profile.enabled": False}):
         cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
-                               dashboard_address=None, silence_logs=40)
+                               dashboard_address=":0", silence_logs=40)
     return Client(cluster), cluster
 
 

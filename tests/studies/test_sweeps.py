@@ -24,7 +24,7 @@ VB = STUDIES["velocity-bounds"]
 def cluster():
     from dask.distributed import LocalCluster
     c = LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                     dashboard_address=None, silence_logs=40)
+                     dashboard_address=":0", silence_logs=40)
     yield c
     c.close()
 
@@ -129,7 +129,7 @@ def test_killed_worker_loses_no_point(tmp_path):
 
     from dask.distributed import Client, LocalCluster
     cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                           dashboard_address=None, silence_logs=50)
+                           dashboard_address=":0", silence_logs=50)
     try:
         client = Client(cluster)
         pids = list(client.run(os.getpid).values())
