@@ -39,6 +39,19 @@ class Trajectory:
     def __call__(self, t, order: int = 0) -> np.ndarray:  # pragma: no cover
         raise NotImplementedError
 
+
+class _FixedDuration(Trajectory):
+    """Mixin for dataclass trajectories with a motion time field ``T`` [s]."""
+
+    T: float
+
+    def __post_init__(self):
+        object.__setattr__(self, "T", check_positive_time("T", self.T))
+
+    @property
+    def duration(self) -> float:
+        return self.T
+
     def sample(self, n: int = 1001):
         r"""``(t, q, qd, qdd)`` on ``n`` uniform times."""
         t = np.linspace(0, self.duration, n)
@@ -46,7 +59,7 @@ class Trajectory:
 
 
 @dataclass(frozen=True)
-class PathTrajectory(Trajectory):
+class PathTrajectory(_FixedDuration):
     r"""Path :math:`q(s)` composed with a timing law :math:`s(\tau)`, :math:`\tau = t/T`.
 
     :math:`\dot q = q' \dot s`, :math:`\ddot q = q'' \dot s^2 + q' \ddot s`,
@@ -57,13 +70,6 @@ class PathTrajectory(Trajectory):
     timing: TimingLaw
     T: float
     max_order: int = field(default=3, init=False)
-
-    def __post_init__(self):
-        object.__setattr__(self, "T", check_positive_time("T", self.T))
-
-    @property
-    def duration(self) -> float:
-        return self.T
 
     @property
     def dof(self) -> int:
@@ -108,7 +114,7 @@ class PathTrajectory(Trajectory):
 
 
 @dataclass(frozen=True)
-class FunctionTrajectory(Trajectory):
+class FunctionTrajectory(_FixedDuration):
     r"""A trajectory given by a function ``f(t, order)`` (solver outputs)."""
 
     function: object
@@ -116,13 +122,6 @@ class FunctionTrajectory(Trajectory):
     n_dof: int
     max_order: int = 2
     knots: tuple[float, ...] = ()
-
-    def __post_init__(self):
-        object.__setattr__(self, "T", check_positive_time("T", self.T))
-
-    @property
-    def duration(self) -> float:
-        return self.T
 
     @property
     def dof(self) -> int:

@@ -13,8 +13,6 @@ the exact reference for that problem:
 
 from __future__ import annotations
 
-import statistics
-import time
 from pathlib import Path
 
 import numpy as np
@@ -32,22 +30,13 @@ from planning.trajectory import PathTrajectory
 from planning.verify import verify
 
 from .ex3 import tangent_problem
+from .io import timed
 from .problems import EX3
 
 DEFAULT_ACCEL = (10.0, 10.0)
 DEFAULT_JERK = (100.0, 100.0)
 DEFAULT_CONE = (20.0, 0.10)            # half-angle [deg], fraction of the motion
 CONE_SETTINGS = ((30.0, 0.10), (10.0, 0.10), (20.0, 0.05), (20.0, 0.20))
-
-
-def timed(fn, repeats: int):
-    r"""Run ``fn`` ``repeats`` times: ``(last result, median wall time [s])``."""
-    times, out = [], None
-    for _ in range(max(1, repeats)):
-        t0 = time.perf_counter()
-        out = fn()
-        times.append(time.perf_counter() - t0)
-    return out, statistics.median(times)
 
 
 def scaled_to_bounds(result: MinTimeResult, bounds: JointBounds, report) -> MinTimeResult:

@@ -8,7 +8,6 @@ Every method's output is judged by :func:`planning.verify.verify`.
 from __future__ import annotations
 
 import math
-import time
 from dataclasses import dataclass
 from functools import lru_cache
 
@@ -27,6 +26,7 @@ from planning.trajectory import PathTrajectory
 from planning.verify import verify
 
 from .ex3 import tangent_problem
+from .io import timed
 from .problems import EX3
 from .sweep import ParameterSpace
 
@@ -50,10 +50,6 @@ def _problem(mA=None, mB=None):
     return tangent_problem(dp_A=(mA, 0.0), dp_B=(0.0, -mB))
 
 
-def _timed(fn):
-    t0 = time.perf_counter()
-    out = fn()
-    return out, time.perf_counter() - t0
 
 
 def _row(method, T, ref, *, traj=None, bounds=None, bc=None, status="optimal", t=None,
@@ -88,8 +84,8 @@ def _guard(method, ref, fn):
 def _velocity_reference_rows(prob, V: JointBounds):
     r"""The closed-form velocity-only reference and the exam's T* (eq. (23)) rows."""
     path, bc = prob.path, prob.boundary_conditions()
-    ref, t_ref = _timed(lambda: min_time_velocity(path, V.v).T)
-    Ts, t = _timed(lambda: exam_uniform_scaling_time(path, cubic_law(), V.v))
+    ref, t_ref = timed(lambda: min_time_velocity(path, V.v).T)
+    Ts, t = timed(lambda: exam_uniform_scaling_time(path, cubic_law(), V.v))
     return ref, bc, [_row("fixed-path-velocity-closed-form", ref, ref, t=t_ref),
                      _row("exam-uniform-scaling", Ts, ref,
                           traj=PathTrajectory(path, cubic_law(), Ts), bounds=V, bc=bc, t=t)]
@@ -101,14 +97,14 @@ def velocity_bounds(point, settings):
     V = JointBounds((point["V1"], point["V2"]))
     path = prob.path
     ref, bc, rows = _velocity_reference_rows(prob, V)
-    u, t = _timed(lambda: min_uniform_time(path, cubic_law(), V))
+    u, t = timed(lambda: min_uniform_time(path, cubic_law(), V))
     rows.append(_row("uniform-scaling-cubic", u.T, ref,
                      traj=PathTrajectory(path, cubic_law(), u.T), bounds=V, bc=bc, t=t))
     for name, call in (("toppra-velocity", lambda: toppra_min_time(path, V, n=200)),
                        ("casadi-fixed-path-velocity",
                         lambda: fixed_path_min_time(path, V, n=200))):
         def one(name=name, call=call):
-            r, t = _timed(call)
+            r, t = timed(call)
             return _result_row(name, r, ref, V, bc, t)
         rows.append(_guard(name, ref, one))
     return rows
@@ -127,7 +123,7 @@ def tangent_magnitudes(point, settings):
     ref, bc, rows = _velocity_reference_rows(prob, JointBounds(EX3["V"]))
 
     def pp():
-        r, t = _timed(lambda: phase_plane(path, VA))
+        r, t = timed(lambda: phase_plane(path, VA))
         return _row("fixed-path-phase-plane", r.T, r.T, traj=r.trajectory(1000), bounds=VA,
                     bc=bc, t=t)
     rows.append(_guard("fixed-path-phase-plane", None, pp))
@@ -153,7 +149,7 @@ def accel_bounds(point, settings):
     VA = JointBounds(EX3["V"], (A, A))
     bc = prob.boundary_conditions()
     path = prob.path
-    r, t = _timed(lambda: phase_plane(path, VA))
+    r, t = timed(lambda: phase_plane(path, VA))
     ref = r.T
     vel_inf = min_time_velocity(path, VA.v).T
     rows = [_row("fixed-path-phase-plane", ref, ref, traj=r.trajectory(1000), bounds=VA, bc=bc,
@@ -165,13 +161,13 @@ def accel_bounds(point, settings):
     }
     for name, call in calls.items():
         def one(name=name, call=call):
-            res, t = _timed(call)
+            res, t = timed(call)
             return _result_row(name, res, ref, VA, bc, t, velocity_infimum=vel_inf)
         rows.append(_guard(name, ref, one))
     bb = bang_bang_bound(prob.q_A, prob.q_B, VA)
 
     def free():
-        res, t = _timed(lambda: free_path_min_time(
+        res, t = timed(lambda: free_path_min_time(
             prob.q_A, prob.q_B, VA, fk=_fk_sym(), departure=Cone(prob.dp_A, 20, 0.1),
             arrival=Cone(prob.dp_B, 20, 0.1)))
         return _result_row("casadi-free-path", res, bb, VA,
@@ -206,7 +202,7 @@ def grid_resolution(point, settings):
             ("toppra-uniform", lambda: toppra_min_time(prob.path, b, n=n, grid="uniform")),
             ("casadi-fixed-path", lambda: fixed_path_min_time(prob.path, b, n=n))):
         def one(name=name, call=call):
-            res, t = _timed(call)
+            res, t = timed(call)
             row = _result_row(name, res, ref, b, None, t)
             row["rel_error"] = None if res.T is None else abs(res.T - ref) / ref
             return row
@@ -233,7 +229,7 @@ def random_tasks(point, settings):
     path = prob.path
     ref_v = min_time_velocity(path, V.v).T
     rows = [_row("fixed-path-velocity-closed-form", ref_v, ref_v)]
-    pp, t = _timed(lambda: phase_plane(path, VA))
+    pp, t = timed(lambda: phase_plane(path, VA))
     ref_a = pp.T
     rows.append(_row("fixed-path-phase-plane", ref_a, ref_a, traj=pp.trajectory(1000),
                      bounds=VA, bc=bc, t=t))
@@ -256,7 +252,7 @@ def random_tasks(point, settings):
     }
     for name, (call, ref, b, bcs) in calls.items():
         def one(name=name, call=call, ref=ref, b=b, bcs=bcs):
-            res, t = _timed(call)
+            res, t = timed(call)
             return _result_row(name, res, ref, b, bcs, t)
         rows.append(_guard(name, ref, one))
     return rows

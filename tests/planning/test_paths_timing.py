@@ -95,3 +95,11 @@ def test_bad_inputs():
     with pytest.raises(InvalidInputError, match="t"):
         PathTrajectory(p, cubic_law(), 1.0)(2.0)
     assert JointBounds((2.0, 3.0), (np.inf, 5.0)).has_acceleration
+
+
+def test_near_cusps_and_min_speed_agree():
+    img = tangent_problem().image
+    v, s = img.min_speed()
+    cusps = img.near_cusps(threshold=0.1)
+    assert len(cusps) == 1
+    assert abs(cusps[0][0] - s) < 1e-6 and abs(cusps[0][1] - v) < 1e-9
