@@ -4,12 +4,8 @@ from .camera import PlanarCamera, Triangulation, pointing_angle, triangulate
 from .dh import DHJoint, DHTable, finite_difference_jacobian
 from .errors import (
                      DegenerateGeometryError,
-                     InfeasibleBoundsError,
                      InvalidInputError,
-                     InvalidTangentError,
-                     PlanningError,
                      SingularConfigurationError,
-                     SolverFailedError,
                      ToolkitError,
                      UnreachableError,
 )
@@ -31,6 +27,5 @@ __all__ = [
     "ik_cylindrical", "ik_planar_2r", "ik_ppr", "ik_spatial_3r", "rank", "is_singular",
     "null_space", "left_null_space", "sigma_min", "SphericalShell", "sample_workspace",
     "spatial_3r_workspace", "ToolkitError", "InvalidInputError", "UnreachableError",
-    "SingularConfigurationError", "DegenerateGeometryError", "PlanningError",
-    "InfeasibleBoundsError", "SolverFailedError", "InvalidTangentError",
+    "SingularConfigurationError", "DegenerateGeometryError",
 ]

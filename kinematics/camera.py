@@ -19,8 +19,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ._validate import as_array, positive
 from .errors import DegenerateGeometryError, InvalidInputError
+from .validation import as_array, positive
 
 #: Triangulation systems with a condition number above this are rejected.
 MAX_CONDITION = 1e10

@@ -21,8 +21,8 @@ from typing import Literal
 
 import numpy as np
 
-from ._validate import as_array
 from .errors import InvalidInputError
+from .validation import as_array
 
 JointKind = Literal["R", "P"]
 

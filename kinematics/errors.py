@@ -26,19 +26,3 @@ class SingularConfigurationError(ToolkitError):
 
 class DegenerateGeometryError(ToolkitError):
     """A geometric construction is ill-posed (parallel camera rays, a straight curve...)."""
-
-
-class PlanningError(ToolkitError):
-    """Base class of trajectory-planning errors."""
-
-
-class InfeasibleBoundsError(PlanningError):
-    """No trajectory can satisfy the requested bounds or boundary conditions."""
-
-
-class SolverFailedError(PlanningError):
-    """An external solver (toppra, ruckig, IPOPT) failed or is not installed."""
-
-
-class InvalidTangentError(PlanningError, ValueError):
-    """A requested Cartesian tangent is not achievable (outside the range of J)."""

@@ -12,8 +12,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ._validate import as_array, positive, wrap_angle
 from .errors import InvalidInputError, UnreachableError
+from .validation import as_array, positive, wrap_angle
 
 #: Relative tolerance used to recognise workspace-boundary targets.
 BOUNDARY_TOL = 1e-9

@@ -9,8 +9,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._validate import as_array, positive
 from .dh import DHJoint, DHTable
+from .validation import as_array, positive
 
 
 def planar_2r(l1: float, l2: float) -> DHTable:

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._validate import as_array
+from .validation import as_array
 
 #: Default relative tolerance: singular values below ``RANK_TOL * max(1, sigma_max)``
 #: count as zero.

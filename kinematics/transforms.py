@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._validate import as_array
+from .validation import as_array
 
 
 def rot_x(angle) -> np.ndarray:

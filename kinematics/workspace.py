@@ -6,9 +6,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ._validate import as_array, positive
 from .errors import InvalidInputError
 from .ik import JointLimits
+from .validation import as_array, positive
 
 
 @dataclass(frozen=True)

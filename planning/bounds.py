@@ -6,8 +6,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from kinematics._validate import as_array
 from kinematics.errors import InvalidInputError
+from kinematics.validation import as_array
 
 
 def _vector(name: str, value, n: int | None, allow_inf: bool) -> tuple[float, ...]:

@@ -6,8 +6,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from kinematics._validate import as_array, positive
 from kinematics.errors import DegenerateGeometryError, InvalidInputError
+from kinematics.validation import as_array, positive
 
 
 class Curve:

@@ -24,9 +24,8 @@ import numpy as np
 from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
-from kinematics.errors import InfeasibleBoundsError, InvalidInputError
-
 from .bounds import JointBounds
+from .errors import InfeasibleBoundsError, InvalidInputError
 from .paths import PolynomialPath
 
 

@@ -28,10 +28,10 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.interpolate import PPoly
 
-from kinematics._validate import as_array
-from kinematics.errors import InvalidInputError, SolverFailedError
+from kinematics.validation import as_array
 
 from .bounds import JointBounds
+from .errors import InvalidInputError, SolverFailedError
 from .paths import PolynomialPath
 from .results import MinTimeResult, Status
 from .topp import gridpoints

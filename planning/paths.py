@@ -13,9 +13,10 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq
 
-from kinematics._numeric import minimize_along
-from kinematics._validate import as_array
-from kinematics.errors import InvalidInputError, InvalidTangentError
+from kinematics.numeric import minimize_along
+from kinematics.validation import as_array
+
+from .errors import InvalidInputError, InvalidTangentError
 
 S_TOL = 1e-12
 

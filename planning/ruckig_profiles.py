@@ -13,7 +13,7 @@ Two uses:
   synchronisation: a **straight joint path that ignores the Cartesian tangents**.
 
 A dropped constraint is passed to ruckig as ``inf``, never as a huge number;
-``RuckigError`` becomes :class:`~kinematics.errors.SolverFailedError`.
+``RuckigError`` becomes :class:`~planning.errors.SolverFailedError`.
 ruckig is imported lazily.
 """
 
@@ -25,10 +25,10 @@ import numpy as np
 from scipy.interpolate import PPoly
 from scipy.optimize import minimize_scalar
 
-from kinematics._validate import as_array
-from kinematics.errors import SolverFailedError
+from kinematics.validation import as_array
 
 from .bounds import JointBounds
+from .errors import SolverFailedError
 from .paths import PolynomialPath
 from .results import MinTimeResult, Status
 from .trajectory import FunctionTrajectory, ppoly_trajectory

@@ -10,8 +10,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from kinematics._validate import as_array
 from kinematics.errors import InvalidInputError
+from kinematics.validation import as_array
 
 P = np.polynomial.Polynomial
 

@@ -23,9 +23,8 @@ import time
 
 import numpy as np
 
-from kinematics.errors import InvalidInputError, SolverFailedError
-
 from .bounds import JointBounds
+from .errors import InvalidInputError, SolverFailedError
 from .paths import PolynomialPath
 from .results import MinTimeResult, Status
 from .trajectory import ProfileTrajectory

@@ -20,9 +20,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from kinematics._validate import as_array, positive
 from kinematics.errors import InvalidInputError, SingularConfigurationError
 from kinematics.transforms import skew
+from kinematics.validation import as_array, positive
 
 from .curves import Curve, frame_angular_velocity
 

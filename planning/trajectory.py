@@ -11,8 +11,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from kinematics._validate import as_array
 from kinematics.errors import InvalidInputError
+from kinematics.validation import as_array
 
 from .bounds import check_positive_time
 from .timing import TimingLaw

@@ -12,8 +12,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from kinematics._validate import as_array
 from kinematics.errors import InvalidInputError
+from kinematics.validation import as_array
 
 from .bounds import JointBounds
 from .feasibility import ORDER_NAMES, peak_report

@@ -22,7 +22,7 @@ from kinematics import (
     pointing_angle,
     triangulate,
 )
-from kinematics._numeric import minimize_along
+from kinematics.numeric import minimize_along
 from kinematics.robots import (
     cylindrical,
     spatial_3r,

@@ -1,9 +1,9 @@
 import numpy as np
 import pytest
 
-from kinematics import InvalidInputError, InvalidTangentError
 from kinematics.robots import planar_2r_jacobian
 from planning.bounds import JointBounds
+from planning.errors import InvalidInputError, InvalidTangentError
 from planning.paths import PolynomialPath, angle_between, cubic_hermite_path, joint_tangent
 from planning.timing import cubic_law, law_from_speed_samples, quintic_law, trapezoidal_law
 from planning.trajectory import PathTrajectory

@@ -4,9 +4,9 @@ verification of every output, failure paths."""
 import numpy as np
 import pytest
 
-from kinematics import InvalidInputError, SolverFailedError
 from kinematics.robots import planar_2r
 from planning.bounds import JointBounds
+from planning.errors import InvalidInputError, SolverFailedError
 from planning.fixed_path import min_time_velocity, phase_plane
 from planning.nlp import Cone, bang_bang_bound, fixed_path_min_time, free_path_min_time
 from planning.results import Status
