@@ -14,10 +14,10 @@ import numpy as np
 
 from kinematics.errors import InvalidInputError
 from kinematics.validation import as_array
+from planning.cartesian import angle_between
 
 from .bounds import JointBounds
 from .feasibility import ORDER_NAMES, peak_report
-from .paths import angle_between
 
 
 @dataclass(frozen=True)

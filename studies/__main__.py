@@ -15,7 +15,7 @@ class _Parser(argparse.ArgumentParser):
 
 
 def _parser() -> argparse.ArgumentParser:
-    from .sweeps import STUDIES
+    from studies.sweeps.studies import STUDIES
 
     p = _Parser(prog="python -m studies", description="Exam report, comparisons and sweeps.")
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
@@ -61,13 +61,13 @@ def _positive_int(text: str) -> int:
 def main(argv=None) -> int:
     args = _parser().parse_args(argv)
     if args.command == "exam":
-        from .exam import run
-        from .summary import print_exam_summary
+        from studies.exam.run import run
+        from studies.summary import print_exam_summary
         data = run(args.out, figures=not args.no_figures)
         print_exam_summary(data, args.out)
     elif args.command == "compare":
-        from .compare import run_comparison, write_outputs
-        from .summary import print_compare_summary
+        from studies.compare.run import run_comparison, write_outputs
+        from studies.summary import print_compare_summary
         try:
             data = run_comparison(tuple(args.accel), tuple(args.jerk), repeats=args.repeats)
         except ValueError as exc:        # InvalidInputError included: bad bounds
@@ -76,7 +76,7 @@ def main(argv=None) -> int:
         write_outputs(data, args.out, figures=not args.no_figures)
         print_compare_summary(data, args.out)
     elif args.command == "sweep":
-        from .run_sweeps import run_named
+        from studies.sweeps.run import run_named
         summary = run_named(args.name, args.out, points=args.points, workers=args.workers,
                             scheduler=args.scheduler, progress=not args.no_progress,
                             figures=not args.no_figures)
@@ -86,7 +86,7 @@ def main(argv=None) -> int:
             print("interrupted: rerun the same command to resume", file=sys.stderr)
             return 130
     elif args.command == "report":
-        from .report import build_report
+        from studies.report import build_report
         path = build_report(args.out, workers=args.workers, progress=not args.no_progress)
         print(f"wrote {path} and {path.with_suffix('.html')}")
     return 0

@@ -20,10 +20,10 @@ def build_report(out: Path, *, workers: int | None = None, progress: bool = True
     ``out/REPORT.md`` and ``out/REPORT.html``."""
     import markdown
 
-    from .compare import run_comparison, write_outputs
-    from .exam import run as run_exam
-    from .run_sweeps import run_named
-    from .sweeps import STUDIES
+    from studies.compare.run import run_comparison, write_outputs
+    from studies.exam.run import run as run_exam
+    from studies.sweeps.run import run_named
+    from studies.sweeps.studies import STUDIES
 
     out = Path(out)
     t0 = time.perf_counter()

@@ -1,9 +1,10 @@
 from planning.bounds import JointBounds
 from planning.feasibility import peak
-from planning.fixed_path import min_time_velocity, phase_plane
+from planning.references.phase_plane import phase_plane
+from planning.references.velocity import min_time_velocity
 from planning.timing import cubic_law
 from planning.trajectory import PathTrajectory
-from studies.ex3 import tangent_problem
+from studies.exam.tangent import tangent_problem
 
 PROB = tangent_problem()
 

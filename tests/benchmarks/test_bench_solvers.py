@@ -4,10 +4,11 @@ import pytest
 
 from kinematics.robots import planar_2r
 from planning.bounds import JointBounds
-from planning.nlp import Cone, fixed_path_min_time, free_path_min_time
-from planning.ruckig_profiles import ruckig_joint_space, ruckig_path_timing
-from planning.topp import toppra_min_time
-from studies.ex3 import tangent_problem
+from planning.solvers.casadi_fixed_path import fixed_path_min_time
+from planning.solvers.casadi_free_path import Cone, free_path_min_time
+from planning.solvers.ruckig_adapter import ruckig_joint_space, ruckig_path_timing
+from planning.solvers.toppra_adapter import toppra_min_time
+from studies.exam.tangent import tangent_problem
 
 PROB = tangent_problem()
 V = JointBounds((2.0, 3.0))

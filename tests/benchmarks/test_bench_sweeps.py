@@ -12,8 +12,8 @@ import os
 
 import pytest
 
-from studies.sweep import run_sweep
-from studies.sweeps import STUDIES
+from studies.sweeps.engine import run_sweep
+from studies.sweeps.studies import STUDIES
 
 N = int(os.environ.get("SWEEP_BENCH_POINTS", "10"))
 

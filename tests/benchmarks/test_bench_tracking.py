@@ -1,7 +1,7 @@
 import numpy as np
 
-from planning.tracking import simulate
-from studies.exam_tracking import exam_tracker
+from planning.tracking.simulation import simulate
+from studies.exam.exercise4_tracking import exam_tracker
 
 Q0 = np.array([0.0, np.pi / 6, -np.pi / 2])
 

@@ -7,13 +7,15 @@ from scipy.integrate import quad
 from kinematics import InvalidInputError
 from planning.bounds import JointBounds
 from planning.feasibility import peak, peak_report
-from planning.fixed_path import min_time_velocity, phase_plane, phase_plane_grid
 from planning.paths import cubic_hermite_path
-from planning.scaling import exam_uniform_scaling_time, min_uniform_time
+from planning.references.phase_plane import phase_plane, phase_plane_grid
+from planning.references.uniform_scaling import min_uniform_time
+from planning.references.velocity import min_time_velocity
 from planning.timing import cubic_law, quintic_law, trapezoidal_law
 from planning.trajectory import PathTrajectory
 from planning.verify import BoundaryConditions, verify
-from studies.ex3 import tangent_problem
+from studies.exam.scaling import exam_uniform_scaling_time
+from studies.exam.tangent import tangent_problem
 
 PROB = tangent_problem()
 V = JointBounds((2.0, 3.0))
@@ -137,7 +139,7 @@ HARD = [7, 8, 10, 35]
 
 @pytest.mark.parametrize("k", HARD + [0, 3])
 def test_phase_plane_on_random_tasks(k):
-    from studies.sweeps import _random_space
+    from studies.sweeps.studies import _random_space
     prob = _random_problem(_random_space(40).points()[k])
     b = JointBounds((2.0, 3.0), (10.0, 10.0))
     r = phase_plane(prob.path, b)
@@ -158,7 +160,7 @@ def test_phase_plane_small_tangents():
 
 
 def test_scale_to_bounds_repairs_a_violating_trajectory():
-    from planning.scaling import scale_to_bounds
+    from planning.references.uniform_scaling import scale_to_bounds
     b = JointBounds((2.0, 3.0), (10.0, 10.0))
     tr = PathTrajectory(PROB.path, cubic_law(), 2.0)
     rep = verify(tr, b)

@@ -3,11 +3,12 @@ import pytest
 
 from kinematics.robots import planar_2r_jacobian
 from planning.bounds import JointBounds
+from planning.cartesian import angle_between, joint_tangent
 from planning.errors import InvalidInputError, InvalidTangentError
-from planning.paths import PolynomialPath, angle_between, cubic_hermite_path, joint_tangent
+from planning.paths import PolynomialPath, cubic_hermite_path
 from planning.timing import cubic_law, law_from_speed_samples, quintic_law, trapezoidal_law
 from planning.trajectory import PathTrajectory
-from studies.ex3 import tangent_problem
+from studies.exam.tangent import tangent_problem
 
 LAWS = [cubic_law(), quintic_law(), trapezoidal_law(0.25), trapezoidal_law(0.5),
         law_from_speed_samples(np.linspace(0, 1, 11), np.sin(np.linspace(0, np.pi, 11)))]

@@ -7,13 +7,17 @@ import pytest
 from kinematics.robots import planar_2r
 from planning.bounds import JointBounds
 from planning.errors import InvalidInputError, SolverFailedError
-from planning.fixed_path import min_time_velocity, phase_plane
-from planning.nlp import Cone, bang_bang_bound, fixed_path_min_time, free_path_min_time
+from planning.grids import gridpoints
+from planning.references.bang_bang import bang_bang_bound
+from planning.references.phase_plane import phase_plane
+from planning.references.velocity import min_time_velocity
 from planning.results import Status
-from planning.ruckig_profiles import _solve, ruckig_joint_space, ruckig_path_timing
-from planning.topp import gridpoints, toppra_min_time
+from planning.solvers.casadi_fixed_path import fixed_path_min_time
+from planning.solvers.casadi_free_path import Cone, free_path_min_time
+from planning.solvers.ruckig_adapter import _solve, ruckig_joint_space, ruckig_path_timing
+from planning.solvers.toppra_adapter import toppra_min_time
 from planning.verify import verify
-from studies.ex3 import tangent_problem
+from studies.exam.tangent import tangent_problem
 
 PROB = tangent_problem()
 V = JointBounds((2.0, 3.0))
@@ -133,7 +137,7 @@ def test_infeasible_bounds_refused():
 def test_toppra_output_equals_its_constaccel_evaluation():
     from toppra.parametrizer import ParametrizeConstAccel
 
-    from planning.topp import toppra_path
+    from planning.solvers.toppra_adapter import toppra_path
     r = toppra_min_time(PROB.path, VA, n=300)
     out = ParametrizeConstAccel(toppra_path(PROB.path), r.details["gridpoints"],
                                 r.details["sdot"])
@@ -150,7 +154,7 @@ def test_toppra_richardson_estimate():
 
 
 def test_ruckig_ppoly_matches_ruckig_at_time():
-    from planning.ruckig_profiles import _solve, _to_ppoly
+    from planning.solvers.ruckig_adapter import _solve, _to_ppoly
     tr = _solve(PROB.q_A, PROB.q_B, VAJ.v, VAJ.a, VAJ.j, sync=True)
     pp = _to_ppoly(tr)
     for t in np.linspace(0, tr.duration, 37):

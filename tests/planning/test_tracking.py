@@ -9,10 +9,11 @@ from kinematics import (
     ik_spatial_3r,
 )
 from kinematics.robots import planar_2r, spatial_3r, spatial_3r_jacobian
-from planning.curves import Helix, SymbolicCurve, frame_angular_velocity
 from planning.timing import quintic_law
-from planning.tracking import ConstantSpeed, FrenetTracker, LawTiming, decay_rates, simulate
-from studies.exam_tracking import exam_printed_law
+from planning.tracking.curves import Helix, SymbolicCurve, frame_angular_velocity
+from planning.tracking.frenet import ConstantSpeed, FrenetTracker, LawTiming
+from planning.tracking.simulation import decay_rates, simulate
+from studies.exam.exercise4_tracking import exam_printed_law
 
 ROBOT = spatial_3r(0.7, 0.5, 0.5)
 HELIX = Helix(0.5, 0.2, 0.4, 3.0)

@@ -4,7 +4,7 @@ import json
 
 import pytest
 
-from studies.compare import run_comparison, write_outputs
+from studies.compare.run import run_comparison, write_outputs
 
 REQUIRED = ["exam-uniform-scaling", "uniform-scaling-cubic", "uniform-scaling-quintic",
             "uniform-scaling-trapezoidal", "fixed-path-velocity-closed-form",

@@ -5,8 +5,8 @@ import pytest
 
 from kinematics import PlanarCamera
 from kinematics.robots import cylindrical, ppr_fk, spatial_3r
-from studies import exam
-from studies.problems import EX1, EX4, PRINTED
+from studies.exam import exercises as exam
+from studies.exam.data import EX1, EX4, PRINTED
 
 
 def close_to_printed(value, printed, digits):
@@ -78,7 +78,7 @@ def test_exercise4_items_a_b():
 
 
 def test_exercise4_items_c_d():
-    from studies.exam_tracking import exercise4_tracking
+    from studies.exam.exercise4_tracking import exercise4_tracking
     e = exercise4_tracking()
     for key in ("RF0", "omega", "gain_base_frame"):
         assert close_to_printed(e[key], PRINTED["exercise4"][key], 4), key

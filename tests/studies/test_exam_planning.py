@@ -3,8 +3,8 @@ r"""Exercise 3: the printed numbers to their digits; discrepancies verified."""
 import numpy as np
 import pytest
 
-from studies.exam_planning import exercise3
-from studies.problems import PRINTED
+from studies.exam.data import PRINTED
+from studies.exam.exercise3 import exercise3
 
 from .test_exam_kinematics import close_to_printed
 

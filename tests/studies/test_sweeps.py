@@ -13,8 +13,8 @@ from pathlib import Path
 import pytest
 
 from kinematics import InvalidInputError
-from studies.sweep import ParameterSpace, load_csv, read_done, run_sweep
-from studies.sweeps import STUDIES
+from studies.sweeps.engine import ParameterSpace, load_csv, read_done, run_sweep
+from studies.sweeps.studies import STUDIES
 
 ROOT = Path(__file__).resolve().parents[2]
 VB = STUDIES["velocity-bounds"]

@@ -8,11 +8,10 @@ import numpy as np
 
 from kinematics.robots import spatial_3r
 from kinematics.transforms import skew
-from planning.curves import frame_angular_velocity
-from planning.tracking import ConstantSpeed, FrenetTracker, decay_rates, simulate
-
-from .exam import exam_helix
-from .problems import EX4
+from planning.tracking.curves import frame_angular_velocity
+from planning.tracking.frenet import ConstantSpeed, FrenetTracker
+from planning.tracking.simulation import decay_rates, simulate
+from studies.exam.data import EX4, exam_helix
 
 
 def exam_tracker(gains=None) -> FrenetTracker:

@@ -50,3 +50,11 @@ PRINTED = {
                   "gain_base_frame": [[5, 0, 0], [0, 2.0479, -0.3759], [0, -0.3759, 4.9521]],
                   "qdot0": [2.7416, 2.4967, 1.0580]},
 }
+
+
+def exam_helix():
+    r"""The helix of exercise 4 as a :class:`planning.tracking.curves.Helix`."""
+    from planning.tracking.curves import Helix
+
+    d = EX4
+    return Helix(d["r"], d["h0"], d["h"], s_end=d["v"] * d["t_end"])

@@ -6,8 +6,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .plotting import plt
-from .plotting import save as _save
+from studies.plotting import plt
+from studies.plotting import save as _save
 
 
 def compare_figures(data: dict, out: Path) -> list[Path]:

@@ -10,15 +10,16 @@ from kinematics import JointLimits
 from kinematics.robots import cylindrical
 from kinematics.workspace import sample_workspace
 from planning.bounds import JointBounds
-from planning.fixed_path import min_time_velocity, phase_plane
-from planning.paths import CartesianImage, straight_path
+from planning.cartesian import CartesianImage
+from planning.paths import straight_path
+from planning.references.phase_plane import phase_plane
+from planning.references.velocity import min_time_velocity
 from planning.timing import cubic_law
 from planning.trajectory import PathTrajectory
-
-from .ex3 import tangent_problem
-from .plotting import COLORS, plt
-from .plotting import save as _save
-from .problems import EX2, EX3
+from studies.exam.data import EX2, EX3
+from studies.exam.tangent import tangent_problem
+from studies.plotting import COLORS, plt
+from studies.plotting import save as _save
 
 
 def _joint_plot(traj, V, title, path: Path) -> Path:
@@ -123,8 +124,8 @@ def make_figures(data: dict, out: Path) -> list[Path]:
 
 def tracking_figures(out: Path) -> list[Path]:
     r"""Exercise 4: Frenet errors (log scale) with the commanded rates, 3D paths, q-dot."""
-    from .exam_tracking import exam_simulation
-    from .problems import EX4
+    from studies.exam.data import EX4
+    from studies.exam.exercise4_tracking import exam_simulation
 
     sim = exam_simulation()
     figs = []

@@ -9,10 +9,10 @@ import numpy as np
 from kinematics import ik_planar_2r
 from kinematics.robots import planar_2r_fk, planar_2r_jacobian
 from planning.bounds import JointBounds
-from planning.paths import CartesianImage, PolynomialPath, cubic_hermite_path, joint_tangent
+from planning.cartesian import CartesianImage, joint_tangent
+from planning.paths import PolynomialPath, cubic_hermite_path
 from planning.verify import BoundaryConditions
-
-from .problems import EX3
+from studies.exam.data import EX3
 
 
 @dataclass(frozen=True)

@@ -7,9 +7,9 @@ from pathlib import Path
 
 import numpy as np
 
-from .io import md_table
-from .plotting import plt
-from .plotting import save as _save
+from studies.io import md_table
+from studies.plotting import plt
+from studies.plotting import save as _save
 
 
 def _by_method(rows):
@@ -82,8 +82,8 @@ def tangent_magnitudes(rows, out: Path):
             best[m] = (ma[k % len(ma)], mb[k // len(ma)], float(np.nanmin(z)))
             ax.plot([best[m][0]], [best[m][1]], "r+", ms=12)
     figs.append(_save(fig, out / "tangent-magnitudes_T.png"))
-    from .problems import EX3
-    from .sweeps import tangent_magnitudes as fn
+    from studies.exam.data import EX3
+    from studies.sweeps.studies import tangent_magnitudes as fn
     exam_rows = {r["method"]: r["T"] for r in fn({"mag_A": 5.0, "mag_B": 1.0}, {})}
     body = []
     for m, (a, b, T) in best.items():

@@ -23,11 +23,12 @@ import time
 
 import numpy as np
 
-from .bounds import JointBounds
-from .errors import InvalidInputError, SolverFailedError
-from .paths import PolynomialPath
-from .results import MinTimeResult, Status
-from .trajectory import ProfileTrajectory
+from ..bounds import JointBounds
+from ..errors import InvalidInputError, SolverFailedError
+from ..grids import gridpoints
+from ..paths import PolynomialPath
+from ..results import MinTimeResult, Status
+from ..trajectory import ProfileTrajectory
 
 
 def _toppra():
@@ -39,21 +40,6 @@ def _toppra():
         raise SolverFailedError("toppra is not installed: pip install toppra") from exc
     logging.getLogger("toppra").setLevel(logging.ERROR)
     return toppra
-
-
-def gridpoints(n: int, kind: str = "chebyshev") -> np.ndarray:
-    r"""``n + 1`` gridpoints on [0, 1]: ``"uniform"`` or ``"chebyshev"`` (clustered at the ends)."""
-    n = int(n)
-    if n < 2:
-        raise InvalidInputError(f"n: need at least 2 intervals, got {n}")
-    u = np.linspace(0.0, 1.0, n + 1)
-    if kind == "uniform":
-        return u
-    if kind == "chebyshev":
-        g = 0.5 * (1.0 - np.cos(np.pi * u))
-        g[0], g[-1] = 0.0, 1.0
-        return g
-    raise InvalidInputError(f"kind: 'uniform' or 'chebyshev', got {kind!r}")
 
 
 def toppra_path(path: PolynomialPath):

@@ -15,20 +15,23 @@ import numpy as np
 
 from kinematics.robots import planar_2r
 from planning.bounds import JointBounds
-from planning.fixed_path import min_time_velocity, phase_plane
-from planning.nlp import Cone, bang_bang_bound, fixed_path_min_time, free_path_min_time
+from planning.references.bang_bang import bang_bang_bound
+from planning.references.phase_plane import phase_plane
+from planning.references.uniform_scaling import min_uniform_time
+from planning.references.velocity import min_time_velocity
 from planning.results import MinTimeResult
-from planning.ruckig_profiles import ruckig_joint_space, ruckig_path_timing
-from planning.scaling import exam_uniform_scaling_time, min_uniform_time
+from planning.solvers.casadi_fixed_path import fixed_path_min_time
+from planning.solvers.casadi_free_path import Cone, free_path_min_time
+from planning.solvers.ruckig_adapter import ruckig_joint_space, ruckig_path_timing
+from planning.solvers.toppra_adapter import toppra_min_time
 from planning.timing import cubic_law
-from planning.topp import toppra_min_time
 from planning.trajectory import PathTrajectory
 from planning.verify import verify
-
-from .ex3 import tangent_problem
-from .io import timed
-from .problems import EX3
-from .sweep import ParameterSpace
+from studies.exam.data import EX3
+from studies.exam.scaling import exam_uniform_scaling_time
+from studies.exam.tangent import tangent_problem
+from studies.io import timed
+from studies.sweeps.engine import ParameterSpace
 
 EXTRA = ["reference", "ratio", "worst_violation", "tangents_honoured"]
 

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from .sweep import SweepSummary, load_csv, run_sweep
-from .sweeps import STUDIES
+from studies.sweeps.engine import SweepSummary, load_csv, run_sweep
+from studies.sweeps.studies import STUDIES
 
 
 def run_named(name: str, out: Path, *, points: int | None = None, workers: int | None = None,
@@ -22,7 +22,7 @@ def run_named(name: str, out: Path, *, points: int | None = None, workers: int |
 
 def write_summary(name: str, out: Path) -> tuple[list[Path], str]:
     r"""Figures beside the CSV and ``NAME.md`` with the summary table."""
-    from .figures_sweeps import FIGURES
+    from studies.sweeps.figures import FIGURES
 
     rows = load_csv(Path(out) / f"{name}.csv")
     figs, table = FIGURES[name](rows, Path(out) / "figures")

@@ -19,19 +19,23 @@ import numpy as np
 
 from kinematics.robots import planar_2r
 from planning.bounds import JointBounds
-from planning.fixed_path import min_time_velocity, phase_plane
-from planning.nlp import Cone, bang_bang_bound, fixed_path_min_time, free_path_min_time
+from planning.grids import gridpoints
+from planning.references.bang_bang import bang_bang_bound
+from planning.references.phase_plane import phase_plane
+from planning.references.uniform_scaling import min_uniform_time, scale_to_bounds
+from planning.references.velocity import min_time_velocity
 from planning.results import MinTimeResult
-from planning.ruckig_profiles import ruckig_joint_space, ruckig_path_timing
-from planning.scaling import exam_uniform_scaling_time, min_uniform_time, scale_to_bounds
+from planning.solvers.casadi_fixed_path import fixed_path_min_time
+from planning.solvers.casadi_free_path import Cone, free_path_min_time
+from planning.solvers.ruckig_adapter import ruckig_joint_space, ruckig_path_timing
+from planning.solvers.toppra_adapter import toppra_min_time
 from planning.timing import LAWS, cubic_law
-from planning.topp import gridpoints, toppra_min_time
 from planning.trajectory import PathTrajectory
 from planning.verify import verify
-
-from .ex3 import tangent_problem
-from .io import timed
-from .problems import EX3
+from studies.exam.data import EX3
+from studies.exam.scaling import exam_uniform_scaling_time
+from studies.exam.tangent import tangent_problem
+from studies.io import timed
 
 DEFAULT_ACCEL = (10.0, 10.0)
 DEFAULT_JERK = (100.0, 100.0)
@@ -221,7 +225,7 @@ def write_outputs(data: dict, out: Path, figures: bool = True) -> list[Path]:
     r"""``compare.json``, ``compare.csv``, ``compare.md`` and the figures."""
     import csv
 
-    from .io import md_table, write_json
+    from studies.io import md_table, write_json
 
     out.mkdir(parents=True, exist_ok=True)
     plain = {k: v for k, v in data.items() if not k.startswith("_")}
@@ -234,7 +238,7 @@ def write_outputs(data: dict, out: Path, figures: bool = True) -> list[Path]:
     files.append(out / "compare.csv")
     figs = []
     if figures:
-        from .figures_compare import compare_figures
+        from studies.compare.figures import compare_figures
         figs = compare_figures(data, out / "figures")
     lines = ["# Minimum-time methods on exercise 3", "",
              f"Bounds: V = {data['velocity']} rad/s, A = {data['accel']} rad/s^2, "

@@ -81,7 +81,7 @@ def evaluate_points(study_name: str, points: list[dict], settings: dict) -> list
 
 def evaluate_point(study_name: str, point: dict, settings: dict) -> list[dict]:
     r"""Run one point of a registered study (on a worker); never raises."""
-    from .sweeps import STUDIES
+    from studies.sweeps.studies import STUDIES
 
     t0 = time.perf_counter()
     try:

@@ -6,8 +6,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .io import fmt, md_table
-from .problems import PRINTED
+from studies.exam.data import PRINTED
+from studies.io import fmt, md_table
 
 
 def _agree(ours, printed, digits: int) -> str:

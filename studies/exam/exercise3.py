@@ -6,15 +6,17 @@ import numpy as np
 
 from kinematics.robots import planar_2r_det
 from planning.bounds import JointBounds
+from planning.cartesian import CartesianImage, angle_between, singular_points
 from planning.feasibility import peak_report
-from planning.fixed_path import min_time_velocity, phase_plane
-from planning.paths import CartesianImage, angle_between, singular_points, straight_path
-from planning.scaling import exam_uniform_scaling_time, exam_velocity_check, min_uniform_time
+from planning.paths import straight_path
+from planning.references.phase_plane import phase_plane
+from planning.references.uniform_scaling import min_uniform_time
+from planning.references.velocity import min_time_velocity
 from planning.timing import LAWS, cubic_law
 from planning.trajectory import PathTrajectory
-
-from .ex3 import tangent_problem
-from .problems import EX3
+from studies.exam.data import EX3
+from studies.exam.scaling import exam_uniform_scaling_time, exam_velocity_check
+from studies.exam.tangent import tangent_problem
 
 
 def exercise3() -> dict:

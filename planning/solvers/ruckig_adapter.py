@@ -27,11 +27,11 @@ from scipy.optimize import minimize_scalar
 
 from kinematics.validation import as_array
 
-from .bounds import JointBounds
-from .errors import SolverFailedError
-from .paths import PolynomialPath
-from .results import MinTimeResult, Status
-from .trajectory import FunctionTrajectory, ppoly_trajectory
+from ..bounds import JointBounds
+from ..errors import SolverFailedError
+from ..paths import PolynomialPath
+from ..results import MinTimeResult, Status
+from ..trajectory import FunctionTrajectory, ppoly_trajectory
 
 
 def _ruckig():

@@ -3,12 +3,10 @@ r"""The exam report: every answer of the exam computed by the library.
 ``python -m studies exam [--out DIR]`` writes ``DIR/exam.json``, ``DIR/exam.md``
 and ``DIR/figures/*.png``.  Each ``exerciseN()`` function returns the JSON
 section of that exercise; nothing here is typed in except the problem data of
-:mod:`studies.problems`.
+:mod:`studies.exam.data`.
 """
 
 from __future__ import annotations
-
-from pathlib import Path
 
 import numpy as np
 
@@ -30,9 +28,7 @@ from kinematics.robots import (
     spatial_3r_singular_distance,
 )
 from kinematics.workspace import sample_workspace, spatial_3r_workspace
-from planning.curves import Helix
-
-from .problems import EX1, EX2, EX4
+from studies.exam.data import EX1, EX2, EX4, exam_helix
 
 
 def exercise1() -> dict:
@@ -72,11 +68,6 @@ def exercise2() -> dict:
                                    "max": max(counts)}}
 
 
-def exam_helix() -> Helix:
-    d = EX4
-    return Helix(d["r"], d["h0"], d["h"], s_end=d["v"] * d["t_end"])
-
-
 def exercise4() -> dict:
     r"""3R arm on a helix, items a-b: workspace, singularities, initial error."""
     d = EX4
@@ -105,27 +96,3 @@ def exercise4() -> dict:
                            "(outer sphere |p-C| = a2+a3, inner sphere |p-C| = |a2-a3|, "
                            "joint-1 axis px = py = 0)"},
             "J0": spatial_3r_jacobian(q0, d["a2"], d["a3"])}
-
-
-def compute() -> dict:
-    r"""All sections of ``exam.json``."""
-    from .exam_planning import exercise3
-    from .exam_tracking import exercise4_tracking
-
-    return {"exercise1": exercise1(), "exercise2": exercise2(), "exercise3": exercise3(),
-            "exercise4": {**exercise4(), **exercise4_tracking()}}
-
-
-def run(out_dir: Path, *, figures: bool = True) -> dict:
-    r"""Compute the report, write ``exam.json``, ``exam.md`` and the figures."""
-    from .io import write_json
-    from .report_exam import write_markdown
-
-    data = compute()
-    write_json(out_dir / "exam.json", data)
-    figs = []
-    if figures:
-        from .figures_exam import make_figures
-        figs = make_figures(data, out_dir / "figures")
-    write_markdown(data, out_dir / "exam.md", figs)
-    return data

@@ -1,0 +1,1 @@
+r"""Exact or closed-form minimum times: the references every solver is judged by."""

@@ -1,0 +1,1 @@
+r"""Method comparison on a fixed problem: method table, run, figures."""

@@ -1,0 +1,2 @@
+r"""The Robotics 1 exam: problem data, one module per exercise, printed-value checks,
+figures and Markdown."""

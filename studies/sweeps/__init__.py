@@ -1,0 +1,1 @@
+r"""Parameter sweeps on Dask: engine, study registry, figures."""
