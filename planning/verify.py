@@ -1,9 +1,18 @@
 r"""The one verifier that judges every trajectory, whatever method produced it.
 
-It never trusts a method's own claims: the bounds are checked with the exact
-peak search of :mod:`planning.feasibility` *and* dense sampling, and the
-boundary conditions (positions, rest, Cartesian departure and arrival
-directions) are measured on the trajectory itself.
+It never trusts a method's own claims and trusts nothing but the positions:
+
+* **consistency**: the trajectory's velocity, acceleration and jerk functions
+  must agree with its positions.  Over every sample interval (split at the
+  trajectory's breakpoints) the change of :math:`q^{(k-1)}` must equal the
+  integral of :math:`q^{(k)}` (Gauss-Legendre, exact for polynomial pieces up
+  to degree 9).  The mismatch is expressed as a mean derivative error relative
+  to the bound (or to the peak where there is no bound); above
+  ``consistency_tol`` the trajectory is inconsistent and not feasible.
+* **bounds**: checked with the exact peak search of :mod:`planning.feasibility`
+  *and* dense sampling;
+* **boundary conditions** (positions, rest, Cartesian departure and arrival
+  directions) measured on the trajectory itself.
 """
 
 from __future__ import annotations
@@ -14,10 +23,18 @@ import numpy as np
 
 from kinematics.errors import InvalidInputError
 from kinematics.validation import as_array
-from planning.cartesian import angle_between
 
 from .bounds import JointBounds
+from .cartesian import angle_between
 from .feasibility import ORDER_NAMES, peak_report
+
+#: Gauss-Legendre nodes per interval of the consistency check: exact for
+#: polynomial pieces of degree <= 2 * GL_NODES - 1.
+GL_NODES = 5
+#: Largest admissible derivative/position mismatch, relative to the bound: far
+#: above rounding (1e-12 for exact trajectories, 1e-9 for interpolated s(t)),
+#: far below a wrong derivative (the phase-plane defect showed 1e4).
+CONSISTENCY_TOL = 1e-6
 
 
 @dataclass(frozen=True)
@@ -62,7 +79,10 @@ class FeasibilityReport:
 
     ``ratios[kind][i]`` is the peak of joint i divided by its bound;
     ``worst_violation[kind]`` is ``max(ratio) - 1`` clipped at 0 (relative);
-    ``boundary[name] = (measured, ok)``.
+    ``boundary[name] = (measured, ok)``; ``consistency[kind]`` the largest
+    mismatch between that derivative and the integral-free change of the one
+    below it (relative, see the module notes).  ``feasible`` needs the bounds
+    *and* the consistency to hold; ``reasons`` says in words what failed.
     """
 
     feasible: bool
@@ -72,6 +92,19 @@ class FeasibilityReport:
     worst_violation: dict
     boundary: dict
     tolerance: float
+    consistency: dict = field(default_factory=dict)
+    consistency_tol: float = 1e-6
+    reasons: tuple = ()
+
+    @property
+    def consistent(self) -> bool:
+        """The derivatives agree with the positions."""
+        return all(v <= self.consistency_tol for v in self.consistency.values())
+
+    @property
+    def bounds_ok(self) -> bool:
+        """Every bound holds within the tolerance (consistency not considered)."""
+        return all(w <= self.tolerance for w in self.worst_violation.values())
 
     @property
     def ok(self) -> bool:
@@ -95,20 +128,87 @@ class FeasibilityReport:
     def summary(self) -> str:
         parts = [f"{k}: peak/bound {np.round(v, 4).tolist()}" for k, v in self.ratios.items()]
         bad = [k for k, (_, ok) in self.boundary.items() if not ok]
-        return ("feasible" if self.feasible else f"INFEASIBLE (worst violation "
-                f"{100 * self.max_violation:.3g} %)") + "; " + "; ".join(parts) + \
+        head = "feasible" if self.feasible else "INFEASIBLE (" + "; ".join(self.reasons) + ")"
+        return head + "; " + "; ".join(parts) + \
             ("" if not bad else "; boundary conditions failed: " + ", ".join(bad))
 
 
-def verify(traj, bounds: JointBounds, bc: BoundaryConditions | None = None, *,
-           tol: float = 1e-6, samples: int = 4001) -> FeasibilityReport:
-    r"""Check a trajectory against bounds and boundary conditions.
+def consistency_errors(traj, bounds: JointBounds, samples: int = 2001,
+                       nodes: int = GL_NODES) -> dict:
+    r"""Mismatch between each derivative of ``traj`` and the positions.
 
-    A bound holds if peak/bound :math:`\le 1 + tol`.  Peaks are the larger of the
-    exact peak search and the dense-sampling maximum on ``samples`` times.
+    For each bounded order ``k`` (velocity always) up to ``max_order``, over every interval :math:`[t_a, t_b]` of
+    ``samples`` uniform times merged with the trajectory's breakpoints,
+    :math:`e = |q^{(k-1)}(t_b) - q^{(k-1)}(t_a) - \int_{t_a}^{t_b} q^{(k)} dt|` and
+    the returned value is :math:`\max e / (S_k (t_b - t_a))` with :math:`S_k` the
+    bound of order ``k`` (where it is infinite: the sampled peak of
+    :math:`|q^{(k)}|` or the mean rate of change of :math:`q^{(k-1)}`): a derivative that lies by a fraction ``x`` of its bound over an
+    interval shows up as ``x``.
+
+    Returns
+    -------
+    dict
+        ``{"velocity": e1, "acceleration": e2, "jerk": e3}`` for the orders the
+        trajectory has.
+    """
+    T = traj.duration
+    t = np.unique(np.concatenate([np.linspace(0.0, T, samples),
+                                  [b for b in traj.breakpoints if 0 <= b <= T]]))
+    a, b = t[:-1], t[1:]
+    keep = b - a > 1e-14 * max(T, 1.0)
+    a, b = a[keep], b[keep]
+    g, w = np.polynomial.legendre.leggauss(nodes)
+    tq = (0.5 * (a + b))[:, None] + (0.5 * (b - a))[:, None] * g[None]
+    tq = np.clip(tq, 0.0, T)
+    out = {}
+    prev = traj(np.concatenate([a, b]), 0)
+    top = max([1] + [k for k in (2, 3) if np.any(np.isfinite(bounds.by_order(k)))])
+    for order in range(1, min(top, traj.max_order) + 1):
+        d = traj(tq.ravel(), order).reshape(tq.shape + (traj.dof,))
+        integral = np.einsum("k,ikj->ij", w, d) * (0.5 * (b - a))[:, None]
+        change = prev[a.size:] - prev[:a.size]
+        lim = bounds.by_order(order) if order <= 3 else np.full(traj.dof, np.inf)
+        # unbounded order: the sampled peak, or the mean rate of change of the order
+        # below where the derivative vanishes (bang-bang jerk is zero between jumps)
+        typical = np.maximum(np.max(np.abs(d), axis=(0, 1)), np.ptp(prev, axis=0) / T)
+        scale = np.where(np.isfinite(lim), lim, np.maximum(typical, 1e-300))
+        err = np.abs(change - integral) / ((b - a)[:, None] * scale[None])
+        out[ORDER_NAMES[order]] = float(np.max(err)) if err.size else 0.0
+        prev = traj(np.concatenate([a, b]), order)
+    return out
+
+
+def verify(traj, bounds: JointBounds, bc: BoundaryConditions | None = None, *,
+           tol: float = 1e-6, samples: int = 4001,
+           consistency_tol: float = CONSISTENCY_TOL) -> FeasibilityReport:
+    r"""Check a trajectory against bounds and boundary conditions, trusting only positions.
+
+    Parameters
+    ----------
+    traj : Trajectory
+        ``traj(t, order)``, ``duration``, ``dof``, ``max_order``, ``breakpoints``.
+    bounds : JointBounds
+        One bound per joint of ``traj``.
+    bc : BoundaryConditions, optional
+    tol : float
+        A bound holds if peak/bound :math:`\le 1 + tol`.  Peaks are the larger of
+        the exact peak search and the dense-sampling maximum on ``samples`` times.
+    consistency_tol : float
+        Largest admissible mismatch of :func:`consistency_errors`.
+
+    Returns
+    -------
+    FeasibilityReport
+
+    Raises
+    ------
+    InvalidInputError
+        ``bounds`` not a :class:`JointBounds` or of another joint count.
     """
     if not isinstance(bounds, JointBounds):
         raise InvalidInputError("bounds: expected JointBounds")
+    if bounds.n != traj.dof:
+        raise InvalidInputError(f"bounds: {bounds.n} joints for a {traj.dof}-joint trajectory")
     rep = peak_report(traj, bounds, tol=tol)
     t = np.linspace(0, traj.duration, samples)
     ratios, peaks, worst = {}, {}, {}
@@ -121,7 +221,11 @@ def verify(traj, bounds: JointBounds, bc: BoundaryConditions | None = None, *,
         ratios[name] = r.tolist()
         peaks[name] = [(float(v), p.t) for v, p in zip(vals, pk)]
         worst[name] = float(max(np.max(r) - 1.0, 0.0))
-    feasible = all(w <= tol for w in worst.values())
+    consistency = consistency_errors(traj, bounds)
+    reasons = [f"{k} over its bound by {100 * w:.3g} %" for k, w in worst.items() if w > tol]
+    reasons += [f"{k} disagrees with the positions (mismatch {e:.2g} of the bound)"
+                for k, e in consistency.items() if e > consistency_tol]
+    feasible = not reasons
     boundary = {}
     if bc is not None:
         T = traj.duration
@@ -146,4 +250,5 @@ def verify(traj, bounds: JointBounds, bc: BoundaryConditions | None = None, *,
             ang = angle_between(d, bc.arrival) if np.linalg.norm(d) > 0 else np.pi
             boundary["arrival_direction_deg"] = (float(np.degrees(ang)), ang <= tol_rad)
     boundary_ok = all(ok for _, ok in boundary.values())
-    return FeasibilityReport(feasible, boundary_ok, ratios, peaks, worst, boundary, tol)
+    return FeasibilityReport(feasible, boundary_ok, ratios, peaks, worst, boundary, tol,
+                             consistency, consistency_tol, tuple(reasons))
