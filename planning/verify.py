@@ -137,13 +137,14 @@ def consistency_errors(traj, bounds: JointBounds, samples: int = 2001,
                        nodes: int = GL_NODES) -> dict:
     r"""Mismatch between each derivative of ``traj`` and the positions.
 
-    For each bounded order ``k`` (velocity always) up to ``max_order``, over every interval :math:`[t_a, t_b]` of
-    ``samples`` uniform times merged with the trajectory's breakpoints,
-    :math:`e = |q^{(k-1)}(t_b) - q^{(k-1)}(t_a) - \int_{t_a}^{t_b} q^{(k)} dt|` and
-    the returned value is :math:`\max e / (S_k (t_b - t_a))` with :math:`S_k` the
-    bound of order ``k`` (where it is infinite: the sampled peak of
-    :math:`|q^{(k)}|` or the mean rate of change of :math:`q^{(k-1)}`): a derivative that lies by a fraction ``x`` of its bound over an
-    interval shows up as ``x``.
+    For each bounded order ``k`` (velocity always) up to ``max_order``, over every
+    interval :math:`[t_a, t_b]` of ``samples`` uniform times merged with the
+    trajectory's breakpoints,
+    :math:`e = |q^{(k-1)}(t_b) - q^{(k-1)}(t_a) - \int_{t_a}^{t_b} q^{(k)} dt|`, and the
+    returned value is :math:`\max e / (S_k (t_b - t_a))` with :math:`S_k` the bound of
+    order ``k`` (where it is infinite: the sampled peak of :math:`|q^{(k)}|` or the
+    mean rate of change of :math:`q^{(k-1)}`).  A derivative that lies by a fraction
+    ``x`` of its bound over an interval shows up as ``x``.
 
     Returns
     -------
