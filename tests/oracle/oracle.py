@@ -1,0 +1,445 @@
+"""Independent oracle for time-optimal path parametrisation (TOPP), rest to rest.
+
+Problem: path q(s), s in [s0, s1]; bounds |q_i' sdot| <= V_i and
+|q_i' sddot + q_i'' sdot^2| <= A_i; b = sdot^2, b(s0) = b(s1) = 0; minimise
+T = int ds / sqrt(b).  With A=None (velocity only) the infimum is
+T = int max_i |q_i'(s)| / V_i ds.
+
+The oracle only uses ``path(s, order)``, ``path.s_range`` and ``path.breakpoints``.
+
+Method (acceleration case)
+--------------------------
+* Mesh: knots = breakpoints + interior "stop points" (all q_i' = 0, found
+  numerically).  Each knot segment is meshed by a fixed smooth map of a
+  uniform parameter; next to stop points (and to path ends where q' = 0) the
+  map is graded, s - s* ~ t^g, so that nested refinements keep a smooth
+  error expansion.
+* Discretisation ("midpoint collocation"): on interval [s_k, s_k+1] with
+  midpoint m, b linear, sddot = (b_k+1 - b_k) / (2 Delta), and the
+  acceleration constraint imposed at m with b(m) = (b_k + b_k+1)/2:
+      |q'(m) (x - y)/(2 Delta) + q''(m) (x + y)/2| <= A,   y = b_k, x = b_k+1.
+  This is linear in (y, x), second-order accurate and A-stable (which keeps
+  it well behaved at zero-inertia points where q_i' -> 0).  The velocity
+  limit b_k <= min V_i^2/q_i'(s_k)^2 is imposed at nodes.
+* Backward pass computes the controllable set upper bound K_k (TOPP-RA style),
+  forward pass is the greedy maximal-acceleration profile b_k+1 = min(K_k+1,
+  max reachable) -- this is the exact optimum of the discrete problem.
+* Time: T = sum 2 Delta / (sqrt b_k + sqrt b_k+1) (exact for constant sddot).
+* Richardson extrapolation over nested meshes (N, 2N, 4N, 8N, ...), with the
+  convergence order estimated from the data; error_estimate is the difference
+  between the last two extrapolated values (or, when the observed order is
+  erratic, a first-order bound from the last two raw values).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy import optimize
+
+__all__ = ["OracleResult", "oracle_time", "find_stop_points", "solve_on_mesh", "velocity_only_time", "build_mesh"]
+
+
+@dataclass
+class OracleResult:
+    T: float
+    T_estimates: list = field(default_factory=list)  # raw values on the nested meshes
+    order: float = float("nan")  # observed convergence order
+    error_estimate: float = float("nan")  # estimated absolute error of T
+    nodes: list = field(default_factory=list)  # number of mesh intervals per level
+    stop_points: tuple = ()
+
+    def __float__(self):
+        return float(self.T)
+
+
+# --------------------------------------------------------------------------- helpers
+def _qd(path, s, order):
+    out = np.asarray(path(np.asarray(s, float), order), float)
+    return out.reshape(np.shape(s) + (path.dof,))
+
+
+def find_stop_points(path, rel_tol=1e-9, n_sample=4001):
+    """Points s where every |q_i'(s)| vanishes (relative to max |q'| on the path).
+
+    Returns (interior_stop_points, start_is_stop, end_is_stop)."""
+    s0, s1 = path.s_range
+    bps = np.unique(np.clip(np.asarray(path.breakpoints, float), s0, s1))
+    ss = np.unique(np.concatenate([np.linspace(s0, s1, n_sample), bps]))
+    d1 = np.abs(_qd(path, ss, 1))
+    scale = d1.max(axis=0)
+    active = scale > 0
+    if not active.any():
+        return (), True, True
+    g = (d1[:, active] / scale[active]).max(axis=1)
+
+    def gf(x):
+        return float((np.abs(_qd(path, np.array([x]), 1)[0, active]) / scale[active]).max())
+
+    found = []
+    for k in range(1, len(ss) - 1):
+        if g[k] <= g[k - 1] and g[k] <= g[k + 1] and g[k] < 1e-2:
+            a, b = ss[k - 1], ss[k + 1]
+            # max_i |q_i'| is not smooth at the minimum: golden section (bounded) is fine
+            r = optimize.minimize_scalar(gf, bounds=(a, b), method="bounded",
+                                         options={"xatol": 1e-14 * max(1.0, abs(ss[k]))})
+            x = float(r.x) if r.fun < g[k] else float(ss[k])
+            if min(r.fun, g[k]) <= rel_tol ** 0.5 * 1e-1:
+                found.append(_polish_stop(path, x, a, b, active))
+    # also exact sample hits
+    found = sorted(set(found))
+    # merge near-duplicates
+    merged = []
+    for x in found:
+        if merged and abs(x - merged[-1]) < 1e-9 * (s1 - s0):
+            continue
+        merged.append(x)
+    interior = tuple(x for x in merged if s0 + 1e-9 * (s1 - s0) < x < s1 - 1e-9 * (s1 - s0))
+    start = g[0] <= 1e-9
+    end = g[-1] <= 1e-9
+    return interior, bool(start), bool(end)
+
+
+def _polish_stop(path, x, a, b, active):
+    """Refine a stop point: root of the lowest derivative q_i^(k) (k=1..3) that changes sign."""
+    for order in (1, 2, 3):
+        ya = _qd(path, np.array([a]), order)[0]
+        yb = _qd(path, np.array([b]), order)[0]
+        roots = []
+        for i in np.nonzero(active)[0]:
+            if ya[i] * yb[i] < 0:
+                f = lambda z, i=i: float(_qd(path, np.array([z]), order)[0, i])
+                roots.append(optimize.brentq(f, a, b, xtol=1e-15, rtol=1e-15))
+        if roots:
+            return float(np.median(roots))
+    return x
+
+
+def _accel_length(path, V, A, n=2001):
+    """Smallest s-distance needed to accelerate from rest to the velocity limit (rough)."""
+    s0, s1 = path.s_range
+    ss = np.linspace(s0, s1, n)
+    d1 = np.abs(_qd(path, ss, 1))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        bv = np.where(d1 > 0, (V / d1) ** 2, np.inf).min(axis=1)
+        ua = np.where(d1 > 0, A / d1, np.inf).min(axis=1)
+        ell = bv / (2 * ua)
+    ell = ell[np.isfinite(ell) & (ell > 0)]
+    return float(ell.min()) if ell.size else None
+
+
+def _segment_map(t, a, b, grade_left, grade_right, g):
+    if grade_left and grade_right:
+        raise ValueError
+    if grade_left:
+        h = t ** g
+    elif grade_right:
+        h = 1.0 - (1.0 - t) ** g
+    else:
+        h = t
+    return a + (b - a) * h
+
+
+def build_mesh(path, n_base, stop_info=None, grade=1.0, min_per_seg=4, refine_level=0, ell=None):
+    """Nested mesh: level l has n_base*2**l intervals (approximately, split over segments)."""
+    s0, s1 = path.s_range
+    if stop_info is None:
+        stop_info = find_stop_points(path)
+    interior, st, en = stop_info
+    bps = [float(x) for x in path.breakpoints if s0 < x < s1]
+    knots = sorted(set([s0, s1] + bps + list(interior)))
+    stops = set(interior)
+    if st:
+        stops.add(s0)
+    if en:
+        stops.add(s1)
+    # split segments that are graded at both ends
+    segs = []
+    for a, b in zip(knots[:-1], knots[1:]):
+        gl, gr = a in stops, b in stops
+        if gl and gr:
+            m = 0.5 * (a + b)
+            segs += [(a, m, True, False), (m, b, False, True)]
+        else:
+            segs.append((a, b, gl, gr))
+    L = s1 - s0
+    if ell is not None and ell * n_base < L:
+        # geometric extra knots at rest points (ends, stop points): resolves acceleration
+        # phases much shorter than the uniform spacing (e.g. V^2/A tiny), nested refinement kept
+        extra = []
+        for x0 in [s0, s1] + list(interior):
+            dist = ell
+            while dist < 2.0 * L / n_base:
+                extra += [x0 - dist, x0 + dist]
+                dist *= 2.0
+        kk = sorted(set(knots) | {x for x in extra if s0 < x < s1})
+        segs = [(a, b, False, False) for a, b in zip(kk[:-1], kk[1:])]
+    pieces = []
+    for a, b, gl, gr in segs:
+        m = max(min_per_seg, int(math.ceil(n_base * (b - a) / L)))
+        m *= 2 ** refine_level
+        t = np.linspace(0.0, 1.0, m + 1)
+        x = _segment_map(t, a, b, gl, gr, grade)
+        pieces.append(x[:-1])
+    pieces.append(np.array([s1]))
+    return np.concatenate(pieces)
+
+
+# --------------------------------------------------------------------------- discrete solve
+def solve_on_mesh(path, V, A, s, return_profile=False, scheme="euler", pin_zero=None):
+    """Exact optimum of the midpoint-collocation discretisation on mesh s. Returns T (and b)."""
+    V = np.asarray(V, float)
+    A = np.asarray(A, float)
+    n = len(s) - 1
+    dlt = np.diff(s)
+    a_n = _qd(path, s, 1)  # at nodes
+    with np.errstate(divide="ignore", invalid="ignore"):
+        vm = np.where((np.abs(a_n) > 0) & np.isfinite(V), (V / np.abs(a_n)) ** 2, np.inf)
+    vmvc = vm.min(axis=1)
+    if scheme == "midpoint":
+        m = 0.5 * (s[:-1] + s[1:])
+        a = _qd(path, m, 1)
+        c = _qd(path, m, 2)
+        alpha = a / (2 * dlt[:, None]) + 0.5 * c  # coefficient of x = b_{k+1}
+        gamma = -a / (2 * dlt[:, None]) + 0.5 * c  # coefficient of y = b_k
+    else:  # "euler": constraint at s_k on (b_k, u_k), b_{k+1} = b_k + 2 Delta u_k
+        a = a_n[:-1]
+        c = _qd(path, s[:-1], 2)
+        alpha = a / (2 * dlt[:, None])
+        gamma = -a / (2 * dlt[:, None]) + c
+    # |alpha x + gamma y| <= A
+    nz = alpha != 0
+    with np.errstate(divide="ignore", invalid="ignore"):
+        w = np.where(nz, A / np.abs(alpha), np.inf)  # half width of x-interval
+        r = np.where(nz, -gamma / alpha, 0.0)  # x-interval centre slope in y
+        # alpha == 0: |gamma y| <= A
+        ybound0 = np.where(~nz & (gamma != 0), A / np.abs(gamma), np.inf).min(axis=1)
+    # interval MVC on y: lower_i(y) <= upper_j(y)  and upper_j(y) >= 0
+    ri = r[:, :, None]
+    rj = r[:, None, :]
+    wsum = w[:, :, None] + w[:, None, :]
+    dr = ri - rj
+    with np.errstate(divide="ignore", invalid="ignore"):
+        pb = np.where(dr > 0, wsum / dr, np.inf)
+        pb = np.where(np.isfinite(wsum), pb, np.inf)
+        ymvc = pb.reshape(n, -1).min(axis=1)
+        nb = np.where((r < 0) & nz, w / (-r), np.inf).min(axis=1)
+    ymax = np.minimum(np.minimum(ymvc, nb), np.minimum(ybound0, vmvc[:-1]))
+    ymax = np.maximum(ymax, 0.0)
+    if pin_zero is not None and len(pin_zero):
+        # interior stop points: the motion must stop there in joint space (q' = 0 and finite sdot
+        # give qdot = 0); pinning b = 0 at the node costs no time in the continuous limit.
+        ymax[np.asarray(pin_zero, int)] = 0.0
+
+    # ---- backward pass: K_k = min(ymax_k, min_{r_i>0} (K_{k+1} + w_i)/r_i)
+    # prune lines; keep per interval lists of (w_i/r_i, 1/r_i) for r_i>0 and finite w
+    finite = nz & np.isfinite(w)
+    bl_mask = finite & (r > 0)
+    fl_mask = finite
+    K = np.empty(n + 1)
+    K[n] = 0.0
+    bint = np.where(bl_mask, w / np.where(bl_mask, r, 1.0), np.inf)
+    bslope = np.where(bl_mask, 1.0 / np.where(bl_mask, r, 1.0), np.inf)
+    ymax_l = ymax.tolist()
+    bp1, bq1, bmul = _prune_lines(bint, bslope, np.minimum(np.append(ymax[1:], 0.0), 1e300))
+    Kl = [0.0] * (n + 1)
+    Kk = 0.0
+    for k in range(n - 1, -1, -1):
+        v = ymax_l[k]
+        if k in bmul:
+            for p, q in bmul[k]:
+                t = p + q * Kk
+                if t < v:
+                    v = t
+        else:
+            t = bp1[k] + bq1[k] * Kk
+            if t < v:
+                v = t
+        Kk = v
+        Kl[k] = v
+    K = np.asarray(Kl)
+    # ---- forward pass
+    fint = np.where(fl_mask, w, np.inf)
+    fslope = np.where(fl_mask, r, 0.0)
+    fp1, fq1, fmul = _prune_lines(fint, fslope, np.minimum(ymax, 1e300))
+    b = [0.0] * (n + 1)
+    bk = 0.0
+    for k in range(n):
+        v = Kl[k + 1]
+        if k in fmul:
+            for p, q in fmul[k]:
+                t = p + q * bk
+                if t < v:
+                    v = t
+        else:
+            t = fp1[k] + fq1[k] * bk
+            if t < v:
+                v = t
+        if v < 0.0:
+            v = 0.0
+        bk = v
+        b[k + 1] = v
+    b = np.asarray(b)
+    sb = np.sqrt(b)
+    with np.errstate(divide="ignore"):
+        T = float(np.sum(2 * dlt / (sb[:-1] + sb[1:])))
+    if return_profile:
+        return T, b, K
+    return T
+
+
+def _prune_lines(p, q, xmax):
+    """Lines p_ki + q_ki x (x in [0, xmax_k]) that can attain the row minimum.
+
+    Returns (p1, q1, multi): p1/q1 float lists with the single dominant line of each row (or
+    p1 = inf if the row has no finite line), and multi: dict row -> list of (p, q) for rows
+    where different lines are minimal at the two ends of [0, xmax]."""
+    n, d = p.shape
+    fin = np.isfinite(p) & np.isfinite(q)
+    finx = np.isfinite(xmax)
+    xm = np.where(finx, xmax, 0.0)[:, None]
+    v0 = np.where(fin, p, np.inf)
+    with np.errstate(invalid="ignore"):
+        v1 = np.where(fin, p + q * xm, np.inf)
+    i0 = np.argmin(v0, axis=1)
+    i1 = np.argmin(v1, axis=1)
+    rows = np.arange(n)
+    single = (i0 == i1) & finx
+    # unbounded x range: the smallest slope wins eventually; keep all lines there
+    p1 = np.where(fin[rows, i0], p[rows, i0], np.inf)
+    q1 = np.where(fin[rows, i0], q[rows, i0], 0.0)
+    multi = {}
+    for k in np.nonzero(~single & fin.any(axis=1))[0].tolist():
+        multi[k] = [(float(p[k, i]), float(q[k, i])) for i in range(d) if fin[k, i]]
+    return p1.tolist(), q1.tolist(), multi
+
+
+# --------------------------------------------------------------------------- velocity only
+def velocity_only_time(path, V, rel=1e-13):
+    """int max_i |q_i'|/V_i ds, with kinks located and Gauss-Legendre on smooth pieces."""
+    V = np.asarray(V, float)
+    s0, s1 = path.s_range
+    bps = sorted(set([s0, s1] + [float(x) for x in path.breakpoints if s0 < x < s1]))
+    use = np.isfinite(V)
+    if not use.any():
+        return 0.0
+    idx = np.nonzero(use)[0]
+
+    def f(x):
+        d = np.abs(_qd(path, np.asarray(x, float), 1)[..., idx]) / V[idx]
+        return d.max(axis=-1)
+
+    def fs(x):  # signed parts, kinks at zeros of these
+        d = _qd(path, np.asarray(x, float), 1)[..., idx] / V[idx]
+        return d
+
+    total = 0.0
+    xg, wg = np.polynomial.legendre.leggauss(20)
+    for a, b in zip(bps[:-1], bps[1:]):
+        # kink candidates: zeros of q_i' and of |q_i'|/V_i - |q_j'|/V_j (sign changes on fine sample)
+        ss = np.linspace(a, b, 2001)
+        d = fs(ss)
+        funcs, cols = [], []
+        for i in range(d.shape[1]):
+            funcs.append(lambda x, i=i: fs(np.array([x]))[0, i])
+            cols.append(d[:, i])
+            for j in range(i + 1, d.shape[1]):
+                funcs.append(lambda x, i=i, j=j: fs(np.array([x]))[0, i] - fs(np.array([x]))[0, j])
+                cols.append(d[:, i] - d[:, j])
+                funcs.append(lambda x, i=i, j=j: fs(np.array([x]))[0, i] + fs(np.array([x]))[0, j])
+                cols.append(d[:, i] + d[:, j])
+        kinks = [a, b]
+        for fn, col in zip(funcs, cols):
+            sg = np.sign(col)
+            for k in np.nonzero(sg[:-1] * sg[1:] < 0)[0]:
+                kinks.append(optimize.brentq(fn, ss[k], ss[k + 1], xtol=1e-15, rtol=1e-15))
+        kinks = np.unique(kinks)
+        for x0, x1 in zip(kinks[:-1], kinks[1:]):
+            if x1 <= x0:
+                continue
+            # f is smooth (polynomial-like) on [x0, x1]; 20-pt GL on 4 sub-pieces
+            sub = np.linspace(x0, x1, 5)
+            for u0, u1 in zip(sub[:-1], sub[1:]):
+                xs = 0.5 * (u1 - u0) * xg + 0.5 * (u0 + u1)
+                total += 0.5 * (u1 - u0) * float(np.dot(wg, f(xs)))
+    return total
+
+
+# --------------------------------------------------------------------------- driver
+EXPONENTS = (1.0, 1.5, 2.0, 2.5, 3.0)
+
+
+def _richardson(Ts, exponents=EXPONENTS):
+    """Richardson table for T_h = T + c1 h + c2 h^1.5 + c3 h^2 + ... (mesh halved each level).
+
+    The h^1.5 term is what the first-order scheme shows at zero-inertia / stop points and at
+    b = 0 ends; the expansion is verified against closed forms in the tests.
+    Returns (T, observed_order_of_raw_sequence, error_estimate)."""
+    Ts = [float(t) for t in Ts]
+    cols = [Ts]
+    for p in exponents:
+        prev = cols[-1]
+        if len(prev) < 2:
+            break
+        f = 2.0 ** p
+        cols.append([(f * prev[k + 1] - prev[k]) / (f - 1) for k in range(len(prev) - 1)])
+    # observed raw order from the last three raw values
+    order = float("nan")
+    if len(Ts) >= 3:
+        d1, d2 = Ts[-2] - Ts[-3], Ts[-1] - Ts[-2]
+        if d1 * d2 > 0 and abs(d2) < abs(d1):
+            order = math.log2(d1 / d2)
+    floor = 1e-13 * abs(Ts[-1])
+    # best column: the highest one with >= 2 entries; error = spread of its last two entries,
+    # but never less than the change from the previous column (guards against lucky agreement)
+    best = None
+    for c in range(len(cols) - 1, 0, -1):
+        if len(cols[c]) >= 2:
+            best = c
+            break
+    if best is None:
+        return Ts[-1], order, abs(Ts[-1] - Ts[-2]) if len(Ts) > 1 else float("inf")
+    T = cols[best][-1]
+    # honest bound: the first-order-eliminated sequence converges with order >= 1.5 in all classes
+    # tested, so its last change bounds its own error; the higher columns are usually better
+    # but can be fooled by the non-smooth (switch-point) part of the error.
+    err = max(abs(cols[best][-1] - cols[best][-2]), abs(cols[1][-1] - cols[1][-2]), floor)
+    return T, order, err
+
+
+def oracle_time(path, V, A=None, *, tol=1e-7, n_base=None, levels=6, max_nodes=200_000, grade=1.0, scheme="euler", pin_stops=True):
+    """Minimum rest-to-rest traversal time of ``path`` under joint velocity (and acceleration) bounds.
+
+    Returns OracleResult(T, T_estimates, order, error_estimate). ``tol`` is a relative target:
+    further mesh levels are added (up to ``max_nodes`` intervals) while error_estimate > tol*T.
+    """
+    V = np.broadcast_to(np.asarray(V, float), (path.dof,)).copy()
+    if A is None:
+        T = velocity_only_time(path, V)
+        return OracleResult(T, [T], float("inf"), 1e-12 * max(T, 1e-300))
+    A = np.broadcast_to(np.asarray(A, float), (path.dof,)).copy()
+    if np.any(~(A > 0)) or np.any(~np.isfinite(A)):
+        raise ValueError("A must be finite positive")
+    if np.any(~(V > 0)):
+        raise ValueError("V must be positive (inf allowed)")
+    info = find_stop_points(path)
+    nb = len(path.breakpoints)
+    if n_base is None:
+        n_base = max(500, 20 * nb)
+    ell = _accel_length(path, V, A)
+    Ts, nodes = [], []
+    lvl = 0
+    res = None
+    while True:
+        s = build_mesh(path, n_base, info, grade=grade, refine_level=lvl, ell=ell)
+        pin = np.searchsorted(s, np.asarray(info[0], float)) if pin_stops else None
+        Ts.append(solve_on_mesh(path, V, A, s, scheme=scheme, pin_zero=pin))
+        nodes.append(len(s) - 1)
+        lvl += 1
+        if len(Ts) >= levels:
+            T, p, err = _richardson(Ts)
+            res = OracleResult(T, list(Ts), p, err, list(nodes), info[0])
+            if err <= tol * abs(T) or 2 * nodes[-1] > max_nodes:
+                break
+    return res

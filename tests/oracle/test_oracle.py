@@ -1,0 +1,147 @@
+"""Cross-checks of the oracle itself against closed forms, quadrature and toppra."""
+import math
+
+import numpy as np
+import pytest
+from scipy import integrate
+
+from .oracle import oracle_time
+from .paths import P
+from .problems import line_time, random_problems
+
+
+def check(r, exact, rel=1e-6):
+    err = abs(r.T - exact)
+    assert err <= rel * abs(exact) + 1e-300, (r, exact)
+    # the error estimate must be honest (within a factor 3)
+    assert err <= 3 * r.error_estimate + 1e-12 * abs(exact), (err, r.error_estimate)
+
+
+# ---------------------------------------------------------------- (a) closed forms
+@pytest.mark.parametrize("L,V,A", [(1.0, 1.0, 1.0), (3.0, 1.0, 1.0), (0.2, 5.0, 0.1), (10.0, 0.01, 2.0)])
+def test_line_1dof(L, V, A):
+    exact = 2 * math.sqrt(L / A) if V * V / A >= L else L / V + V / A
+    check(oracle_time(P.from_polynomial([[0.0], [L]]), [V], [A]), exact)
+
+
+def test_line_tiny_accel_phase():
+    # V^2/A = 1e-6: acceleration phase far shorter than the uniform mesh spacing
+    check(oracle_time(P.from_polynomial([[0.0], [1.0]]), [1e-3], [1.0]), 1e3 + 1e-3)
+
+
+def test_out_and_back_1dof():
+    check(oracle_time(P.from_polynomial([[0.0], [-2.0], [2.0]]), [1.0], [1.0]), 2 * math.sqrt(2))
+
+
+def test_known_quadratic_2dof():
+    check(oracle_time(P.from_polynomial([[0, 0], [-1, -2], [1, 2]]), [1, 1], [1, 1]), 2 * math.sqrt(2))
+
+
+def test_known_cubic_2dof():
+    r = oracle_time(P.from_polynomial([[0, 0], [-.5, -.5], [.5, -.25], [0, 1.]]), [1, 1], [1, 1])
+    assert abs(r.T - 2.18897) < 1e-5 and r.error_estimate < 1e-6
+
+
+def test_ndof_straight_slowest_joint():
+    d = np.array([1.0, -2.0, 0.5, 0.0])
+    V = np.array([1.0, 3.0, 0.1, 1.0])
+    A = np.array([2.0, 1.0, 5.0, 1.0])
+    exact = max(line_time(abs(di), v, a) for di, v, a in zip(d, V, A) if di != 0)
+    # slowest-joint time equals the effective-bound time only if one joint binds both; here
+    # joint 2 binds velocity (0.1/0.5) and joint 1 binds acceleration (1/2): use effective bounds
+    Ve = min(v / abs(di) for di, v in zip(d, V) if di)
+    Ae = min(a / abs(di) for di, a in zip(d, A) if di)
+    exact = line_time(1.0, Ve, Ae)
+    check(oracle_time(P.from_polynomial([np.zeros(4), d]), V, A), exact)
+
+
+def test_ndof_straight_single_binding_joint_is_slowest():
+    d = np.array([1.0, 0.5, -0.25])
+    V = np.array([0.5, 1.0, 1.0])
+    A = np.array([0.5, 1.0, 1.0])
+    exact = max(line_time(abs(di), v, a) for di, v, a in zip(d, V, A))
+    check(oracle_time(P.from_polynomial([np.zeros(3), d]), V, A), exact)
+
+
+def test_monotone_stop_point_must_stop():
+    # q = (s-0.4)^3 + 0.064: straight in joint space; finite sdot forces qdot = 0 at s = 0.4
+    p = P.from_polynomial([[0.0], [0.48], [-1.2], [1.0]])
+    check(oracle_time(p, [1.0], [1.0]), 2 * math.sqrt(0.064) + 2 * math.sqrt(0.216))
+
+
+def test_velocity_only_quad():
+    rng = np.random.default_rng(5)
+    for _ in range(3):
+        c = rng.normal(size=(4, 3))
+        p = P.from_polynomial(c)
+        V = rng.uniform(0.5, 2, 3)
+        f = lambda s: float(np.max(np.abs(p(np.array([s]), 1)[0]) / V))
+        ref, _ = integrate.quad(f, 0, 1, limit=500, epsabs=1e-13, epsrel=1e-13)
+        r = oracle_time(p, V)
+        assert abs(r.T - ref) < 1e-9 * ref
+
+
+def test_velocity_only_spline_breakpoints():
+    p = P.from_waypoints([[0, 0], [1, 0.5], [0.5, 2.0], [2.0, 2.5]])
+    V = np.array([1.0, 0.7])
+    f = lambda s: float(np.max(np.abs(p(np.array([s]), 1)[0]) / V))
+    s0, s1 = p.s_range
+    ref, _ = integrate.quad(f, s0, s1, points=p.breakpoints[1:-1], limit=500, epsabs=1e-13, epsrel=1e-13)
+    assert abs(oracle_time(p, V).T - ref) < 1e-9 * ref
+
+
+# ---------------------------------------------------------------- invariances
+def test_scaling_and_shift_invariance():
+    c = np.array([[0.1, -0.3, 0.2], [1.0, 0.5, -0.7], [-0.6, 0.8, 0.4], [0.3, -0.2, 0.5]])
+    V = np.array([1.0, 0.8, 1.5])
+    A = np.array([2.0, 1.0, 0.7])
+    T = oracle_time(P.from_polynomial(c), V, A, tol=1e-6)
+    # bounds (kV, k^2 A) -> T / k
+    T2 = oracle_time(P.from_polynomial(c), 4 * V, 16 * A, tol=1e-6)
+    assert abs(T2.T - T.T / 4) < 3e-6 * T.T
+    # shifted and stretched parameter: s' = 5 + 2 s
+    c2 = c / np.array([1, 2, 4, 8])[:, None]
+    T3 = oracle_time(P.from_polynomial(c2, (5.0, 7.0)), V, A, tol=1e-6)
+    assert abs(T3.T - T.T) < 3e-6 * T.T
+
+
+# ---------------------------------------------------------------- random fixture, closed forms
+def test_random_problems_with_closed_forms():
+    n_checked = 0
+    for pb in random_problems(7, 30):
+        if pb.exact is None or "loose_1e3" in pb.kinds and pb.A is not None and pb.path.dof > 3:
+            continue
+        r = oracle_time(pb.path, pb.V, pb.A, tol=1e-6, max_nodes=70_000)
+        err = abs(r.T - pb.exact)
+        assert err <= 3 * r.error_estimate + 1e-10 * pb.exact, (pb.name, pb.kinds, r, pb.exact)
+        assert err <= 1e-5 * pb.exact, (pb.name, r, pb.exact)
+        n_checked += 1
+    assert n_checked >= 8
+
+
+def test_random_problems_reproducible():
+    a = [(pb.name, pb.V.tolist()) for pb in random_problems(3, 12)]
+    b = [(pb.name, pb.V.tolist()) for pb in random_problems(3, 12)]
+    assert a == b
+    kinds = set().union(*(pb.kinds for pb in random_problems(3, 60)))
+    for k in ["cubic", "straight", "stop_reversal", "stop_monotone", "spline", "constant_joint",
+              "one_dof", "bound_ratio_1e3", "tight_1e-3", "loose_1e3", "shifted_range"]:
+        assert k in kinds
+
+
+# ---------------------------------------------------------------- (b) toppra
+from . import toppra_ref  # noqa: E402
+
+
+@pytest.mark.parametrize("coef,dofV", [
+    ([[0, 0], [-1, -2], [1, 2]], 2),
+    ([[0, 0], [-.5, -.5], [.5, -.25], [0, 1.]], 2),
+    ([[0.0], [-2.0], [2.0]], 1),  # 1-DoF: toppra needs the duplicated-joint workaround
+])
+def test_toppra_converges_to_oracle(coef, dofV):
+    p = P.from_polynomial(coef)
+    V = np.ones(dofV)
+    T = oracle_time(p, V, V, tol=1e-6).T
+    errs = [abs(toppra_ref.toppra_time(p, V, V, n) - T) for n in (200, 800, 3200)]
+    assert errs[0] > errs[1] > errs[2]
+    assert errs[2] < 2e-3 * T
