@@ -12,9 +12,15 @@ from kinematics.validation import as_array
 
 def _vector(name: str, value, n: int | None, allow_inf: bool) -> tuple[float, ...]:
     try:
-        arr = np.asarray(value, dtype=float).reshape(-1)
+        arr = np.asarray(value, dtype=float)
     except (TypeError, ValueError) as exc:
         raise InvalidInputError(f"{name}: expected numbers, got {value!r}") from exc
+    if arr.ndim > 1:
+        raise InvalidInputError(f"{name}: expected one bound per joint (a vector), got shape "
+                                f"{arr.shape}")
+    arr = arr.reshape(-1)
+    if arr.size == 0:
+        raise InvalidInputError(f"{name}: no bounds given (need one per joint)")
     if n is not None and arr.size != n:
         raise InvalidInputError(f"{name}: expected {n} values (one per joint), got {arr.size}")
     if np.any(np.isnan(arr)) or np.any(arr <= 0):
@@ -44,6 +50,16 @@ class JointBounds:
             val = getattr(self, name)
             if val is not None:
                 object.__setattr__(self, name, _vector(name, val, len(v), allow_inf=True))
+        if not (np.any(np.isfinite(self.v)) or np.any(np.isfinite(self.a))):
+            raise InvalidInputError("velocity: every velocity and acceleration bound is "
+                                    "infinite, so nothing limits the motion (its minimum time "
+                                    "would be 0)")
+
+    def check_dof(self, dof: int, what: str = "path") -> JointBounds:
+        r"""Return ``self`` if it has ``dof`` joints, else raise naming ``bounds``."""
+        if self.n != dof:
+            raise InvalidInputError(f"bounds: {self.n} joints for a {dof}-joint {what}")
+        return self
 
     @property
     def n(self) -> int:

@@ -60,10 +60,12 @@ class _FixedDuration(Trajectory):
 
 @dataclass(frozen=True)
 class PathTrajectory(_FixedDuration):
-    r"""Path :math:`q(s)` composed with a timing law :math:`s(\tau)`, :math:`\tau = t/T`.
+    r"""Path :math:`q(s)` composed with a timing law :math:`\sigma(\tau)`, :math:`\tau = t/T`.
 
+    The law runs on [0, 1] and is mapped onto the path's ``s_range``:
+    :math:`s = s_0 + L\sigma`, :math:`L = s_1 - s_0`.  Then
     :math:`\dot q = q' \dot s`, :math:`\ddot q = q'' \dot s^2 + q' \ddot s`,
-    :math:`\dddot q = q''' \dot s^3 + 3 q'' \dot s \ddot s + q' \dddot s`.
+    :math:`\dddot q = q^{(3)} \dot s^3 + 3 q'' \dot s \ddot s + q' \dddot s`.
     """
 
     path: object
@@ -73,41 +75,60 @@ class PathTrajectory(_FixedDuration):
 
     @property
     def dof(self) -> int:
-        return int(np.asarray(self.path(0.0)).shape[-1])
+        return int(self.path.dof)
+
+    @property
+    def _range(self) -> tuple[float, float]:
+        return tuple(getattr(self.path, "s_range", (0.0, 1.0)))
+
+    def _path_times(self) -> list[float]:
+        r"""Normalised times where :math:`s(\tau)` crosses an interior path breakpoint."""
+        s0, s1 = self._range
+        return [self.timing.invert((b - s0) / (s1 - s0))
+                for b in getattr(self.path, "breakpoints", ())[1:-1]]
 
     @property
     def breakpoints(self) -> tuple[float, ...]:
-        return tuple(b * self.T for b in self.timing.breakpoints)
+        taus = sorted({*self.timing.breakpoints, *self._path_times()})
+        return tuple(b * self.T for b in taus)
 
     def joint_polynomials(self, joint: int):
         r"""Exact pieces ``[(t_a, t_b, q_joint(t) as Polynomial in t)]`` when the path
-        is polynomial (composition of polynomials), else ``None``."""
-        from .paths import PolynomialPath
-
-        if not isinstance(self.path, PolynomialPath):
+        has polynomial pieces (composition of polynomials), else ``None``."""
+        pieces = getattr(self.path, "pieces", None)
+        if pieces is None:
             return None
-        q = self.path.joint_polynomial(joint)
+        s0, s1 = self._range
+        L = s1 - s0
         scale = np.polynomial.Polynomial([0.0, 1.0 / self.T])      # tau = t / T
-        out = []
+        ends = [p.s_b for p in pieces]
         bps = self.breakpoints
-        for (a, b), piece in zip(zip(bps[:-1], bps[1:]), self.timing.pieces):
-            out.append((a, b, q(piece(scale))))
+        out = []
+        for a, b in zip(bps[:-1], bps[1:]):
+            m = 0.5 * (a + b) / self.T
+            law = self.timing.pieces[int(self.timing._piece_index(np.array(m)))]
+            s_mid = s0 + L * float(law(m))
+            p = pieces[min(int(np.searchsorted(ends, s_mid)), len(pieces) - 1)]
+            u = (law * L + (s0 - p.s_a))(scale)                      # the piece's local variable
+            out.append((a, b, p.joint(joint, 0)(u)))
         return out
 
     def __call__(self, t, order: int = 0) -> np.ndarray:
         t = self._check_t(t)
         tau = t / self.T
-        s = np.clip(self.timing(tau), 0.0, 1.0)
+        s0, s1 = self._range
+        L = s1 - s0
+        s = np.clip(s0 + L * np.asarray(self.timing(tau)), s0, s1)
         if order == 0:
             return self.path(s, 0)
-        sd = (np.asarray(self.timing(tau, 1)) / self.T)[..., None]
+        sd = (L * np.asarray(self.timing(tau, 1)) / self.T)[..., None]
         if order == 1:
             return self.path(s, 1) * sd
-        sdd = (np.asarray(self.timing(tau, 2)) / self.T**2)[..., None]
+        sdd = (L * np.asarray(self.timing(tau, 2)) / self.T**2)[..., None]
         if order == 2:
             return self.path(s, 2) * sd**2 + self.path(s, 1) * sdd
         if order == 3:
-            sddd = (np.asarray(self.timing(tau, 3)) / self.T**3)[..., None]
+            sddd = (L * np.asarray(self.timing(tau, 3)) / self.T**3)[..., None]
             return (self.path(s, 3) * sd**3 + 3 * self.path(s, 2) * sd * sdd
                     + self.path(s, 1) * sddd)
         raise InvalidInputError(f"order: must be 0..3, got {order!r}")
