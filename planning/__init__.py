@@ -13,14 +13,24 @@ import importlib
 from .bounds import JointBounds
 from .errors import InfeasibleBoundsError, InvalidInputError, PlanningError, SolverFailedError
 from .feasibility import Peak, PeakReport
-from .paths import PolynomialPath, cubic_hermite_path, straight_path
+from .paths import (
+    CallablePath,
+    Path,
+    PiecewisePolynomialPath,
+    PolynomialPath,
+    as_path,
+    cubic_hermite_path,
+    straight_path,
+)
 from .references.phase_plane import PhasePlaneResult, phase_plane
 from .references.uniform_scaling import UniformScalingResult, min_uniform_time
 from .references.velocity import VelocityMinTime, min_time_velocity
 from .results import MinTimeResult, Status
+from .retime import METHODS, retime
 from .timing import TimingLaw, cubic_law, quintic_law, trapezoidal_law
 from .trajectory import FunctionTrajectory, PathTrajectory, ProfileTrajectory, Trajectory
 from .verify import BoundaryConditions, FeasibilityReport, verify
+from .waypoints import hermite_path, waypoint_path
 
 _LAZY = {
     "toppra_min_time": "planning.solvers.toppra_adapter",
@@ -33,7 +43,9 @@ _LAZY = {
 
 __all__ = [
     "JointBounds", "InfeasibleBoundsError", "InvalidInputError", "PlanningError",
-    "SolverFailedError", "Peak", "PeakReport", "PolynomialPath", "cubic_hermite_path",
+    "SolverFailedError", "Peak", "PeakReport", "Path", "PolynomialPath",
+    "PiecewisePolynomialPath", "CallablePath", "as_path", "waypoint_path", "hermite_path",
+    "retime", "METHODS", "cubic_hermite_path",
     "straight_path", "PhasePlaneResult", "phase_plane", "UniformScalingResult",
     "min_uniform_time", "VelocityMinTime", "min_time_velocity", "MinTimeResult", "Status",
     "TimingLaw", "cubic_law", "quintic_law", "trapezoidal_law", "FunctionTrajectory",

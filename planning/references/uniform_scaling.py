@@ -12,7 +12,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..bounds import JointBounds
+from ..errors import InvalidInputError
 from ..feasibility import ORDER_NAMES, peak
+from ..results import Status
 from ..timing import TimingLaw
 from ..trajectory import PathTrajectory
 
@@ -26,6 +28,8 @@ class UniformScalingResult:
     binding_kind: str
     t_binding: float
     per_order: dict
+    status: Status = Status.OPTIMAL
+    message: str = ""
 
 
 def min_uniform_time(path, timing: TimingLaw, bounds: JointBounds) -> UniformScalingResult:
@@ -33,7 +37,15 @@ def min_uniform_time(path, timing: TimingLaw, bounds: JointBounds) -> UniformSca
 
     :math:`T = \max_i \max(P^v_i/V_i, \sqrt{P^a_i/A_i}, \sqrt[3]{P^j_i/J_i})` with
     :math:`P^{(k)}_i` the exact peaks of the trajectory with :math:`T = 1`.
+
+    Raises
+    ------
+    InvalidInputError
+        Bounds of another joint count, or a path that does not move.
     """
+    if not isinstance(bounds, JointBounds):
+        raise InvalidInputError("bounds: expected JointBounds")
+    bounds.check_dof(path.dof)
     unit = PathTrajectory(path, timing, 1.0)
     best = (0.0, 0, "velocity", 0.0)
     per_order = {}
@@ -52,7 +64,10 @@ def min_uniform_time(path, timing: TimingLaw, bounds: JointBounds) -> UniformSca
                 best = (T, j, ORDER_NAMES[order], p.t)
         per_order[ORDER_NAMES[order]] = max(times)
     T = best[0]
-    return UniformScalingResult(T, best[1], best[2], best[3] * T, per_order)
+    if not T > 0:
+        raise InvalidInputError("path: the path does not move (every joint derivative is 0)")
+    return UniformScalingResult(float(T), best[1], best[2], float(best[3] * T), per_order,
+                                Status.OPTIMAL, f"binding: joint {best[1]} {best[2]}")
 
 
 def scale_to_bounds(traj, report):
