@@ -97,8 +97,13 @@ class CartesianImage:
 
 def angle_between(u, v) -> float:
     r"""Angle [rad] between two non-zero vectors."""
-    u, v = np.asarray(u, float), np.asarray(v, float)
-    c = float(u @ v / (np.linalg.norm(u) * np.linalg.norm(v)))
+    u = as_array("u", u, shape=(None,))
+    v = as_array("v", v, shape=(u.size,))
+    nu, nv = float(np.linalg.norm(u)), float(np.linalg.norm(v))
+    if nu == 0.0 or nv == 0.0:
+        raise InvalidInputError(f"{'u' if nu == 0.0 else 'v'}: the angle to a zero vector is "
+                                "undefined")
+    c = float(u @ v / (nu * nv))
     return float(np.arccos(np.clip(c, -1.0, 1.0)))
 
 

@@ -119,8 +119,9 @@ def law_from_speed_samples(tau, speed, name: str = "sampled speed") -> TimingLaw
         raise InvalidInputError("tau: need increasing samples from 0 to 1")
     if np.any(speed < 0) or not np.any(speed > 0):
         raise InvalidInputError("speed: must be non-negative and not all zero")
-    total = float(np.sum((speed[1:] + speed[:-1]) * np.diff(tau)) / 2)
-    v = speed / total
+    v = speed / np.max(speed)              # normalise first: no overflow for huge samples
+    total = float(np.sum((v[1:] + v[:-1]) * np.diff(tau)) / 2)
+    v = v / total
     pieces, s0 = [], 0.0
     for k in range(tau.size - 1):
         t0, t1, v0, v1 = tau[k], tau[k + 1], v[k], v[k + 1]

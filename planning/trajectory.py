@@ -162,12 +162,17 @@ class FunctionTrajectory(_FixedDuration):
 
 
 def ppoly_trajectory(ppoly, max_order: int = 3) -> FunctionTrajectory:
-    r"""Wrap a ``scipy.interpolate.PPoly`` of shape ``(dof,)`` starting at t = 0."""
-    T = float(ppoly.x[-1] - ppoly.x[0])
+    r"""Wrap a ``scipy.interpolate.PPoly`` of shape ``(dof,)`` as a trajectory on [0, T].
+
+    The PPoly's own interval :math:`[x_0, x_m]` is shifted to :math:`[0, x_m - x_0]`,
+    so a PPoly on [1, 3] becomes a 2-second trajectory evaluated inside its range.
+    """
+    t0 = float(ppoly.x[0])
+    T = float(ppoly.x[-1] - t0)
     dof = int(np.prod(ppoly.c.shape[2:])) if ppoly.c.ndim > 2 else 1
     derivs = [ppoly] + [ppoly.derivative(k) for k in range(1, max_order + 1)]
-    return FunctionTrajectory(lambda t, order: derivs[order](t), T, dof, max_order,
-                              tuple(ppoly.x[1:-1]))
+    return FunctionTrajectory(lambda t, order: derivs[order](np.asarray(t) + t0), T, dof,
+                              max_order, tuple(float(x) - t0 for x in ppoly.x[1:-1]))
 
 
 @dataclass(frozen=True)

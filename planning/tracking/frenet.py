@@ -34,6 +34,16 @@ class ConstantSpeed:
     v: float
     s0: float = 0.0
 
+    def __post_init__(self):
+        for name in ("v", "s0"):
+            val = getattr(self, name)
+            try:
+                ok = np.isfinite(float(val))
+            except (TypeError, ValueError):
+                ok = False
+            if not ok:
+                raise InvalidInputError(f"{name}: must be a finite number, got {val!r}")
+
     def __call__(self, t):
         return self.s0 + self.v * t, self.v
 
@@ -196,7 +206,16 @@ class FrenetTracker:
         return fn
 
     def __call__(self, t: float, q) -> np.ndarray:
-        r"""Commanded :math:`\dot q` (compiled casadi law when available)."""
+        r"""Commanded :math:`\dot q` (compiled casadi law when available).
+
+        Raises
+        ------
+        InvalidInputError
+            Non-finite ``t`` or ``q``, or ``q`` of the wrong size.
+        """
+        q = np.asarray(q, dtype=float).reshape(-1)
+        if not (np.isfinite(t) and np.all(np.isfinite(q))):
+            raise InvalidInputError(f"t, q: need finite numbers, got t={t!r}, q={q.tolist()}")
         fn = self._compiled()
         if fn is None:
             return self.command(t, q).qdot
