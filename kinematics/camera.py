@@ -28,7 +28,22 @@ MAX_CONDITION = 1e10
 
 @dataclass(frozen=True)
 class PlanarCamera:
-    r"""A planar pinhole camera: position [m], angle of :math:`x_c` [rad], focal [m]."""
+    r"""A planar pinhole camera in the base plane.
+
+    Parameters
+    ----------
+    position : sequence of 2 float
+        Origin of the camera frame [m].
+    alpha : float
+        Angle of :math:`x_c` [rad].
+    focal : float
+        Focal length [m], positive.
+
+    Raises
+    ------
+    InvalidInputError
+        If a value is not finite or ``focal`` is not positive.
+    """
 
     position: tuple[float, float]
     alpha: float
@@ -53,20 +68,70 @@ class PlanarCamera:
         return (self.transform @ np.array([0, 0, self.focal, 1.0]))[:2]
 
     def to_camera(self, p_b) -> np.ndarray:
-        r"""Base-plane point(s) ``(..., 2)`` -> camera coordinates ``(X, Z)``."""
+        r"""Base-plane point(s) to camera coordinates ``(X, Z)``.
+
+        Parameters
+        ----------
+        p_b : array_like, shape (..., 2)
+            Points in the base plane [m].
+
+        Returns
+        -------
+        numpy.ndarray
+            ``(X, Z)``, shape ``(..., 2)``.
+
+        Raises
+        ------
+        InvalidInputError
+            If ``p_b`` has the wrong shape or a non-finite entry.
+        """
         p = as_array("p_b", p_b, trailing=(2,))
         R = self.transform[:2, [0, 2]]              # columns x_c, z_c in the plane
         return np.einsum("ji,...j->...i", R, p - np.array(self.position))
 
     def to_base(self, p_c) -> np.ndarray:
-        r"""Camera coordinates ``(X, Z)`` -> base-plane point(s) ``(..., 2)``."""
+        r"""Camera coordinates ``(X, Z)`` to base-plane point(s).
+
+        Parameters
+        ----------
+        p_c : array_like, shape (..., 2)
+            Camera coordinates [m].
+
+        Returns
+        -------
+        numpy.ndarray
+            Base-plane points, shape ``(..., 2)``.
+
+        Raises
+        ------
+        InvalidInputError
+            If ``p_c`` has the wrong shape or a non-finite entry.
+        """
         p = as_array("p_c", p_c, trailing=(2,))
         R = self.transform[:2, [0, 2]]
         return np.einsum("ij,...j->...i", R, p) + np.array(self.position)
 
     def project(self, p_b) -> float:
-        r"""Signed image coordinate :math:`d = f X / (f - Z)` of a base point [m]."""
-        X, Z = self.to_camera(p_b)
+        r"""Signed image coordinate :math:`d = f X / (f - Z)` of a base point [m].
+
+        Parameters
+        ----------
+        p_b : array_like, shape (2,)
+            A point in the base plane [m].
+
+        Returns
+        -------
+        float
+            The image coordinate [m].
+
+        Raises
+        ------
+        InvalidInputError
+            If ``p_b`` is not a finite 2-vector.
+        DegenerateGeometryError
+            If the point is behind the camera.
+        """
+        X, Z = self.to_camera(as_array("p_b", p_b, shape=(2,)))
         if Z <= self.focal:
             raise DegenerateGeometryError(
                 f"p_b {tuple(np.round(p_b, 6))}: behind the camera (Z = {Z:.6g} m <= "
@@ -76,8 +141,17 @@ class PlanarCamera:
 
 @dataclass(frozen=True)
 class Triangulation:
-    r"""Result of :func:`triangulate`: the point in base and both camera frames,
-    and the exam's linear system :math:`A (X_2, Z_2)^T = b` (eq. (5))."""
+    r"""Result of :func:`triangulate`.
+
+    Parameters
+    ----------
+    b_p, c1_p, c2_p : numpy.ndarray
+        The point in the base frame and in the frames of cameras 1 and 2.
+    A, b : numpy.ndarray
+        The exam's linear system :math:`A (X_2, Z_2)^T = b` (eq. (5)).
+    condition : float
+        Condition number of ``A``.
+    """
 
     b_p: np.ndarray
     c1_p: np.ndarray
@@ -103,7 +177,28 @@ def triangulation_system(cam1: PlanarCamera, d1: float, cam2: PlanarCamera, d2: 
     Row 1 is camera 1's perspective relation (3) with :math:`(X_1, Z_1)` written
     through :math:`{}^{c1}T_{c2} = {}^bT_{c1}^{-1}\,{}^bT_{c2}` (eq. (4)); row 2 is
     camera 2's own relation :math:`f_2 X_2 + d_2 Z_2 = d_2 f_2`.
+
+    Parameters
+    ----------
+    cam1, cam2 : PlanarCamera
+        The cameras.
+    d1, d2 : float
+        Signed image coordinates [m].
+
+    Returns
+    -------
+    A : numpy.ndarray
+        The 2x2 matrix.
+    b : numpy.ndarray
+        The right-hand side, ``(2,)``.
+
+    Raises
+    ------
+    InvalidInputError
+        If a camera is not a PlanarCamera or ``d1``/``d2`` is not finite.
     """
+    if not isinstance(cam1, PlanarCamera) or not isinstance(cam2, PlanarCamera):
+        raise InvalidInputError("cam1, cam2: expected PlanarCamera instances")
     d1, d2 = _scalar("d1", d1), _scalar("d2", d2)
     T1, T2 = cam1.transform, cam2.transform
     R1t = T1[:3, :3].T
@@ -120,7 +215,22 @@ def triangulation_system(cam1: PlanarCamera, d1: float, cam2: PlanarCamera, d2: 
 def triangulate(cam1: PlanarCamera, d1: float, cam2: PlanarCamera, d2: float) -> Triangulation:
     r"""Locate a point seen at signed image coordinates ``d1``, ``d2`` [m].
 
+    Parameters
+    ----------
+    cam1, cam2 : PlanarCamera
+        The cameras.
+    d1, d2 : float
+        Signed image coordinates [m].
+
+    Returns
+    -------
+    Triangulation
+        The point in the base and both camera frames, with the system solved.
+
     Raises
+    ------
+    InvalidInputError
+        If a camera is not a PlanarCamera or ``d1``/``d2`` is not finite.
     ------
     DegenerateGeometryError
         If the two rays are (nearly) parallel (condition number of eq. (5)
@@ -150,7 +260,25 @@ def triangulate(cam1: PlanarCamera, d1: float, cam2: PlanarCamera, d2: float) ->
 
 
 def pointing_angle(from_point, to_point) -> float:
-    r"""Angle [rad] of the direction from ``from_point`` to ``to_point`` in the plane."""
+    r"""Angle [rad] of the direction from ``from_point`` to ``to_point`` in the plane.
+
+    Parameters
+    ----------
+    from_point, to_point : array_like, shape (2,)
+        Points [m].
+
+    Returns
+    -------
+    float
+        The angle in :math:`(-\pi, \pi]`.
+
+    Raises
+    ------
+    InvalidInputError
+        If a point is not a finite 2-vector.
+    DegenerateGeometryError
+        If the points coincide.
+    """
     a = as_array("from_point", from_point, shape=(2,))
     b = as_array("to_point", to_point, shape=(2,))
     d = b - a

@@ -9,12 +9,28 @@ from __future__ import annotations
 
 import numpy as np
 
-from .validation import as_array
+from .validation import as_array, nonnegative
 
 
 def rot_x(angle) -> np.ndarray:
-    r"""Elementary rotation about x, shape ``(..., 3, 3)``."""
-    a = np.asarray(angle, dtype=float)
+    r"""Elementary rotation about x, shape ``(..., 3, 3)``.
+
+    Parameters
+    ----------
+    angle : float or array_like
+        Rotation angle(s) [rad], any shape ``(...)``, finite.
+
+    Returns
+    -------
+    numpy.ndarray
+        Rotation matrices, shape ``(..., 3, 3)``.
+
+    Raises
+    ------
+    InvalidInputError
+        If an angle is not a finite number.
+    """
+    a = as_array("angle", angle)
     c, s = np.cos(a), np.sin(a)
     o, z = np.ones_like(a), np.zeros_like(a)
     return np.stack([np.stack([o, z, z], -1),
@@ -23,8 +39,24 @@ def rot_x(angle) -> np.ndarray:
 
 
 def rot_y(angle) -> np.ndarray:
-    r"""Elementary rotation about y, shape ``(..., 3, 3)``."""
-    a = np.asarray(angle, dtype=float)
+    r"""Elementary rotation about y, shape ``(..., 3, 3)``.
+
+    Parameters
+    ----------
+    angle : float or array_like
+        Rotation angle(s) [rad], any shape ``(...)``, finite.
+
+    Returns
+    -------
+    numpy.ndarray
+        Rotation matrices, shape ``(..., 3, 3)``.
+
+    Raises
+    ------
+    InvalidInputError
+        If an angle is not a finite number.
+    """
+    a = as_array("angle", angle)
     c, s = np.cos(a), np.sin(a)
     o, z = np.ones_like(a), np.zeros_like(a)
     return np.stack([np.stack([c, z, s], -1),
@@ -33,8 +65,24 @@ def rot_y(angle) -> np.ndarray:
 
 
 def rot_z(angle) -> np.ndarray:
-    r"""Elementary rotation about z, shape ``(..., 3, 3)``."""
-    a = np.asarray(angle, dtype=float)
+    r"""Elementary rotation about z, shape ``(..., 3, 3)``.
+
+    Parameters
+    ----------
+    angle : float or array_like
+        Rotation angle(s) [rad], any shape ``(...)``, finite.
+
+    Returns
+    -------
+    numpy.ndarray
+        Rotation matrices, shape ``(..., 3, 3)``.
+
+    Raises
+    ------
+    InvalidInputError
+        If an angle is not a finite number.
+    """
+    a = as_array("angle", angle)
     c, s = np.cos(a), np.sin(a)
     o, z = np.ones_like(a), np.zeros_like(a)
     return np.stack([np.stack([c, -s, z], -1),
@@ -43,7 +91,25 @@ def rot_z(angle) -> np.ndarray:
 
 
 def homogeneous(R, p) -> np.ndarray:
-    r"""Build ``T = [[R, p], [0, 1]]`` from ``R (..., 3, 3)`` and ``p (..., 3)``."""
+    r"""Build ``T = [[R, p], [0, 1]]`` from ``R (..., 3, 3)`` and ``p (..., 3)``.
+
+    Parameters
+    ----------
+    R : array_like, shape (..., 3, 3)
+        Rotation part.
+    p : array_like, shape (..., 3)
+        Translation part [m]; leading axes broadcast against ``R``'s.
+
+    Returns
+    -------
+    numpy.ndarray
+        Homogeneous transforms, shape ``(..., 4, 4)``.
+
+    Raises
+    ------
+    InvalidInputError
+        If a shape is wrong or an entry is not finite.
+    """
     R = as_array("R", R, trailing=(3, 3))
     p = as_array("p", p, trailing=(3,))
     lead = np.broadcast_shapes(R.shape[:-2], p.shape[:-1])
@@ -55,7 +121,23 @@ def homogeneous(R, p) -> np.ndarray:
 
 
 def invert_transform(T) -> np.ndarray:
-    r"""Inverse of a homogeneous transform: ``[[R^T, -R^T p], [0, 1]]``."""
+    r"""Inverse of a homogeneous transform: ``[[R^T, -R^T p], [0, 1]]``.
+
+    Parameters
+    ----------
+    T : array_like, shape (..., 4, 4)
+        Rigid transforms (the rotation part is assumed orthonormal).
+
+    Returns
+    -------
+    numpy.ndarray
+        The inverses, shape ``(..., 4, 4)``.
+
+    Raises
+    ------
+    InvalidInputError
+        If the shape is wrong or an entry is not finite.
+    """
     T = as_array("T", T, trailing=(4, 4))
     Rt = np.swapaxes(T[..., :3, :3], -1, -2)
     p = T[..., :3, 3]
@@ -63,7 +145,23 @@ def invert_transform(T) -> np.ndarray:
 
 
 def skew(w) -> np.ndarray:
-    r"""Skew-symmetric matrix :math:`S(w)` with :math:`S(w) v = w \times v`."""
+    r"""Skew-symmetric matrix :math:`S(w)` with :math:`S(w) v = w \times v`.
+
+    Parameters
+    ----------
+    w : array_like, shape (..., 3)
+        Vector(s).
+
+    Returns
+    -------
+    numpy.ndarray
+        Matrices, shape ``(..., 3, 3)``.
+
+    Raises
+    ------
+    InvalidInputError
+        If the shape is wrong or an entry is not finite.
+    """
     w = as_array("w", w, trailing=(3,))
     z = np.zeros_like(w[..., 0])
     return np.stack([np.stack([z, -w[..., 2], w[..., 1]], -1),
@@ -72,8 +170,27 @@ def skew(w) -> np.ndarray:
 
 
 def is_rotation(R, tol: float = 1e-9) -> bool:
-    r"""True if every ``R`` is orthonormal with determinant +1 within ``tol``."""
-    R = np.asarray(R, dtype=float)
+    r"""True if every ``R`` is orthonormal with determinant +1 within ``tol``.
+
+    Parameters
+    ----------
+    R : array_like, shape (..., 3, 3)
+        Candidate rotation matrices.
+    tol : float, optional
+        Absolute tolerance on :math:`R^T R - I` and :math:`\det R - 1`.
+
+    Returns
+    -------
+    bool
+        Whether all matrices are rotations.
+
+    Raises
+    ------
+    InvalidInputError
+        If the shape is wrong, an entry is not finite or ``tol`` is negative.
+    """
+    R = as_array("R", R, trailing=(3, 3))
+    tol = nonnegative("tol", tol)
     eye = np.eye(3)
     orth = np.abs(np.einsum("...ki,...kj->...ij", R, R) - eye).max() <= tol
     return bool(orth and np.all(np.abs(np.linalg.det(R) - 1.0) <= tol))

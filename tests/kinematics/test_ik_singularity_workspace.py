@@ -55,7 +55,7 @@ def test_cylindrical_singular_axis_and_limits():
     lim = JointLimits((-5 * np.pi / 6, 0, 0.1), (5 * np.pi / 6, 1, 1))
     sols = ik_cylindrical([0.3, -0.4, 0.5], lim)
     assert [s.within_limits for s in sols] == [True, False]
-    assert np.allclose(sols.within_limits()[0].q, [np.arctan2(-0.4, 0.3), 0.5, 0.5])
+    assert np.allclose(sols.within_limits[0].q, [np.arctan2(-0.4, 0.3), 0.5, 0.5])
 
 
 @settings(max_examples=80, deadline=None)
@@ -137,6 +137,6 @@ def test_workspace_shell_and_sampler():
     assert pts.shape == (500, 3) and r.min() >= 0.2 - 1e-12 and r.max() <= 0.8 + 1e-12
     # each workspace point has exactly one IK solution within these limits
     for p in pts[:50]:
-        assert len(ik_cylindrical(p, lim).within_limits()) == 1
+        assert len(ik_cylindrical(p, lim).within_limits) == 1
     d = spatial_3r_singular_distance(ROBOT3R.position(q[:10]), 0.7, 0.5, 0.5)
     assert np.all(d >= 0)
