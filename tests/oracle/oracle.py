@@ -7,6 +7,29 @@ T = int max_i |q_i'(s)| / V_i ds.
 
 The oracle only uses ``path(s, order)``, ``path.s_range`` and ``path.breakpoints``.
 
+Interior stop points (all q_i'(s*) = 0) -- convention
+------------------------------------------------------
+Only joint-space quantities are physical; sdot may be unbounded.  ``classify_stop`` sorts
+each stop point (found numerically) into:
+
+* "reversal": some leading joint's q_i' changes sign (the path retraces, or has a corner):
+  qdot(t*) = 0, the motion stops; b(s*) stays finite (|q_i''| b <= A_i).  Handled on the plain
+  grid, with b pinned to 0 at the stop node (no cost in the continuous limit).
+* "monotone": every leading q_i' keeps its sign (the path keeps its direction) and the
+  joint-space curve has finite curvature at q(s*).  The motion passes through with non-zero
+  joint velocity: sdot -> inf, b = (qdot/q')^2 -> inf, T = int |q_i'|/|qdot_i| ds finite.
+  Implementation: ``StopReparametrisedPath`` re-parametrises s in a window |s-s*| <= l by
+  sigma - sigma* = sign(u) l |u/l|^p / p (u = s - s*, p = m + 1, m the order of the zero of q',
+  observed), C^1 with G' = 1 outside the windows.  dq/dsigma is then finite and non-zero at
+  sigma*, b_sigma finite, and the grid method runs unchanged on sigma (values at sigma* are
+  limits: symmetric Richardson of dq/dsigma at |u| = 0.01 l, 0.02 l).  Exact for q = q0 + d u^p
+  (straight line: checked against the bang-bang/trapezoid time over the total distance).
+* "curved": direction kept but the curvature at q(s*) is infinite (q - q* = d u^p + e u^(p+k),
+  e not parallel to d, k < p; e.g. q1 = u^3, q2 = u^3 + u^4).  |qdot|^2 kappa <= |qddot| forces
+  qdot -> 0: a true stop, treated like a reversal (cross-checked against splitting the path at
+  s* into two rest-to-rest problems).
+``monotone="stop"`` restores the old (wrong) "always stop" convention, for comparison only.
+
 Method (acceleration case)
 --------------------------
 * Mesh: knots = breakpoints + interior "stop points" (all q_i' = 0, found
@@ -38,7 +61,8 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy import optimize
 
-__all__ = ["OracleResult", "oracle_time", "find_stop_points", "solve_on_mesh", "velocity_only_time", "build_mesh"]
+__all__ = ["OracleResult", "oracle_time", "find_stop_points", "classify_stop", "solve_on_mesh",
+           "velocity_only_time", "build_mesh", "StopReparametrisedPath"]
 
 
 @dataclass
@@ -109,7 +133,8 @@ def _polish_stop(path, x, a, b, active):
         roots = []
         for i in np.nonzero(active)[0]:
             if ya[i] * yb[i] < 0:
-                f = lambda z, i=i: float(_qd(path, np.array([z]), order)[0, i])
+                def f(z, i=i, order=order):
+                    return float(_qd(path, np.array([z]), order)[0, i])
                 roots.append(optimize.brentq(f, a, b, xtol=1e-15, rtol=1e-15))
         if roots:
             return float(np.median(roots))
@@ -337,7 +362,7 @@ def velocity_only_time(path, V, rel=1e-13):
     total = 0.0
     xg, wg = np.polynomial.legendre.leggauss(20)
     for a, b in zip(bps[:-1], bps[1:]):
-        # kink candidates: zeros of q_i' and of |q_i'|/V_i - |q_j'|/V_j (sign changes on fine sample)
+        # kink candidates: zeros of q_i' and of |q_i'|/V_i - |q_j'|/V_j (sign changes on a sample)
         ss = np.linspace(a, b, 2001)
         d = fs(ss)
         funcs, cols = [], []
@@ -364,6 +389,159 @@ def velocity_only_time(path, V, rel=1e-13):
                 xs = 0.5 * (u1 - u0) * xg + 0.5 * (u0 + u1)
                 total += 0.5 * (u1 - u0) * float(np.dot(wg, f(xs)))
     return total
+
+
+# --------------------------------------------------------------------------- monotone stop points
+def classify_stop(path, x, neighbours):
+    """(kind, p) of an interior stop point x: "monotone", "curved" or "reversal".
+
+    The leading joints (those whose |q_i'| is within 1e-2 of the largest at s* +- eta) decide:
+    if every one keeps the sign of q_i' across x, the joint-space path keeps its direction
+    ("monotone", passes through); otherwise it retraces or has a corner ("reversal", must
+    stop). p = m + 1 with m the order of the zero of q' (observed from |q'| at eta, 2 eta)."""
+    s0, s1 = path.s_range
+    gap = min([x - s0, s1 - x] + [abs(x - y) for y in list(neighbours) + list(path.breakpoints)
+                                  if abs(x - y) > 1e-12 * (s1 - s0)])
+    eta = 1e-3 * gap
+    d = _qd(path, np.array([x - 2 * eta, x - eta, x + eta, x + 2 * eta]), 1)
+    mag = np.abs(d)
+    lead = (mag[1] >= 1e-2 * mag[1].max()) | (mag[2] >= 1e-2 * mag[2].max())
+    keeps = bool(np.all(np.sign(d[1, lead]) == np.sign(d[2, lead])))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ml = math.log2(mag[0].max() / mag[1].max())
+        mr = math.log2(mag[3].max() / mag[2].max())
+    if not (np.isfinite(ml) and np.isfinite(mr)):
+        return "reversal", None
+    m_l, m_r = round(ml), round(mr)
+    if not keeps or m_l != m_r or m_l < 1 or abs(ml - m_l) > 0.2 or abs(mr - m_r) > 0.2:
+        return "reversal", None
+    p = m_l + 1
+    # curvature of the joint-space curve at q(s*): with q - q* = d u^p + (transverse) u^(p+k),
+    # the angle between the chords q*->q(s*+u) and q*->q(s*+2u) is ~ u^k and the curvature is
+    # finite iff k >= p.  Infinite curvature forces |qdot| -> 0 (|qdot|^2 kappa <= |qddot|):
+    # a true stop ("curved", treated like a reversal).
+    k_obs = []
+    for sgn in (-1.0, 1.0):
+        uu = x + sgn * gap * np.array([0.0, 0.1, 0.2, 0.4])
+        qq = _qd(path, uu, 0)
+        ch = qq[1:] - qq[0]
+        ch = ch / np.linalg.norm(ch, axis=1)[:, None]
+        ang = [np.linalg.norm(ch[j + 1] - ch[j] * (ch[j] @ ch[j + 1])) for j in (0, 1)]
+        if max(ang) < 1e-8:  # straight to rounding
+            k_obs.append(np.inf)
+        else:
+            k_obs.append(math.log2(ang[1] / max(ang[0], 1e-300)))
+    if min(k_obs) < p - 0.5:
+        return "curved", p
+    return "monotone", p
+
+
+class StopReparametrisedPath:
+    """path(s(sigma)) with sigma = G(s) graded at monotone stop points.
+
+    In the window |u| <= l around each monotone stop s* (u = s - s*, q' ~ u^m, p = m + 1):
+    G(s) = sigma* + sign(u) l |u/l|^p / p, so G' = |u/l|^(p-1) and dq/dsigma = q'/G' is finite
+    and non-zero at s*; outside the windows G' = 1 (G is C^1, G'' jumps at the window ends,
+    which are breakpoints). b_sigma = sigmadot^2 is then finite at the stop, and the usual
+    grid method applies."""
+
+    def __init__(self, path, stops):
+        self.p = path
+        self.dof = path.dof
+        self.stops = []  # (s*, l, p, sigma*)
+        s0, s1 = path.s_range
+        knots = [s0, s1] + [float(b) for b in path.breakpoints if s0 < b < s1]
+        for x, p, others in stops:
+            near = [abs(x - y) for y in knots + list(others) if abs(x - y) > 0]
+            ell = 0.5 * min(near)
+            self.stops.append([x, ell, p, 0.0])
+        self.stops.sort()
+        for st in self.stops:
+            st[3] = self._G_lin(st[0])
+        self.s_range = (self._G_lin(s0), self._G_lin(s1))
+        bps = set(self._G_lin(b) for b in knots)
+        for x, ell, _p, sg in self.stops:
+            bps |= {sg, self._G_lin(x - ell), self._G_lin(x + ell)}
+        self.breakpoints = tuple(sorted(bps))
+
+    def _G_lin(self, s):
+        """G at points outside or on the border of every window (and at the stop points)."""
+        out = s
+        for x, ell, p, _ in self.stops:
+            if s != x:
+                out += (ell / p - ell) * (1.0 if s > x else -1.0) if abs(s - x) >= ell else math.nan
+        return out
+
+    def G(self, s):
+        s = float(s)
+        for x, ell, p, sg in self.stops:
+            u = s - x
+            if abs(u) <= ell:
+                return sg + math.copysign(ell * abs(u / ell) ** p / p, u)
+        return self._G_lin(s)
+
+    def _inverse(self, sig):
+        """s(sigma), s'(sigma), s''(sigma) (arrays)."""
+        sig = np.asarray(sig, float)
+        s = sig.copy()
+        for _x, ell, p, sg in self.stops:
+            s = s - np.sign(sig - sg) * (ell / p - ell)
+        ds = np.ones_like(sig)
+        dds = np.zeros_like(sig)
+        for x, ell, p, sg in self.stops:
+            dv = sig - sg
+            w = np.abs(dv) <= ell / p
+            if not w.any():
+                continue
+            t = np.maximum(p * np.abs(dv[w]) / ell, 1e-300)  # |u/l|^p
+            sgn = np.where(dv[w] >= 0, 1.0, -1.0)
+            r = t ** (1.0 / p)  # |u|/l
+            s[w] = x + sgn * ell * r
+            g1 = r ** (p - 1)  # G'
+            g2 = sgn * (p - 1) * r ** (p - 2) / ell  # G''
+            ds[w] = 1.0 / g1
+            dds[w] = -g2 / g1 ** 3
+        return s, ds, dds
+
+    R_NODE = 1e-2  # |u|/l below which values are replaced by their limits (rounding)
+
+    def _raw(self, sig, order):
+        s, ds, dds = self._inverse(sig)
+        s = np.clip(s, *self.p.s_range)
+        if order == 0:
+            return _qd(self.p, s, 0)
+        q1 = _qd(self.p, s, 1)
+        if order == 1:
+            return q1 * ds[..., None]
+        if order == 2:
+            q2 = _qd(self.p, s, 2)
+            return q2 * (ds ** 2)[..., None] + q1 * dds[..., None]
+        raise ValueError("order must be 0, 1 or 2")
+
+    def __call__(self, sig, order=0):
+        sig = np.asarray(sig, float)
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            out = self._raw(sig, order)
+        if order == 0:
+            return out
+        flat_s = sig.reshape(-1)
+        flat = out.reshape(-1, self.dof)
+        for _x, ell, p, sg in self.stops:
+            ds_node = ell * self.R_NODE ** p / p  # sigma offset of |u| = R_NODE l
+            near = np.nonzero(np.abs(flat_s - sg) < ds_node)[0]
+            if not near.size:
+                continue
+            if order == 1:
+                # dq/dsigma is smooth in u: symmetric Richardson of the values at |u| = r, 2r
+                f1 = self._raw(np.array([sg - ds_node, sg + ds_node]), 1).mean(axis=0)
+                f2 = self._raw(np.array([sg - ds_node * 2 ** p, sg + ds_node * 2 ** p]),
+                               1).mean(axis=0)
+                flat[near] = (4 * f1 - f2) / 3
+            else:
+                # one-sided (the interval to the right); infinite at a curved stop, where the
+                # large value correctly forces sigmadot -> 0
+                flat[near] = self._raw(np.array([sg + ds_node]), 2)[0]
+        return flat.reshape(out.shape)
 
 
 # --------------------------------------------------------------------------- driver
@@ -408,8 +586,10 @@ def _richardson(Ts, exponents=EXPONENTS):
     return T, order, err
 
 
-def oracle_time(path, V, A=None, *, tol=1e-7, n_base=None, levels=6, max_nodes=200_000, grade=1.0, scheme="euler", pin_stops=True):
-    """Minimum rest-to-rest traversal time of ``path`` under joint velocity (and acceleration) bounds.
+def oracle_time(path, V, A=None, *, tol=1e-7, n_base=None, levels=6, max_nodes=200_000,
+                grade=1.0, scheme="euler", pin_stops=True, monotone="pass"):
+    """Minimum rest-to-rest traversal time of ``path`` under joint velocity (and acceleration)
+    bounds.
 
     Returns OracleResult(T, T_estimates, order, error_estimate). ``tol`` is a relative target:
     further mesh levels are added (up to ``max_nodes`` intervals) while error_estimate > tol*T.
@@ -424,6 +604,13 @@ def oracle_time(path, V, A=None, *, tol=1e-7, n_base=None, levels=6, max_nodes=2
     if np.any(~(V > 0)):
         raise ValueError("V must be positive (inf allowed)")
     info = find_stop_points(path)
+    interior = info[0]
+    kinds = [classify_stop(path, x, interior) for x in interior]
+    mono = [(x, p, interior) for x, (k, p) in zip(interior, kinds) if k == "monotone"]
+    if mono and monotone != "stop":
+        path = StopReparametrisedPath(path, mono)
+        rev = tuple(path.G(x) for x, (k, _) in zip(interior, kinds) if k != "monotone")
+        info = (rev, info[1], info[2])
     nb = len(path.breakpoints)
     if n_base is None:
         n_base = max(500, 20 * nb)
@@ -439,7 +626,7 @@ def oracle_time(path, V, A=None, *, tol=1e-7, n_base=None, levels=6, max_nodes=2
         lvl += 1
         if len(Ts) >= levels:
             T, p, err = _richardson(Ts)
-            res = OracleResult(T, list(Ts), p, err, list(nodes), info[0])
+            res = OracleResult(T, list(Ts), p, err, list(nodes), interior)
             if err <= tol * abs(T) or 2 * nodes[-1] > max_nodes:
                 break
     return res

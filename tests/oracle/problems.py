@@ -1,14 +1,18 @@
 """Seeded random TOPP problems (shared test fixture). Nothing here is tuned to make a solver pass.
 
-    for pb in random_problems(seed, n): pb.name, pb.path, pb.V, pb.A (None = velocity only), pb.kinds
+    for pb in random_problems(seed, n): pb.name, pb.path, pb.V, pb.A (None = velocity only),
+                                        pb.kinds, pb.exact (closed form or None), pb.seed
+    reference_time(pb)   # cached oracle value (keyed by name + seed + tol)
 
-Kinds (tags, a problem may carry several):
-  cubic, straight, stop_reversal, stop_monotone, stop_cusp, spline  -- path shape
-  constant_joint, one_dof, bound_ratio_1e3, tight_1e-3, loose_1e3, inf_velocity, velocity_only,
-  shifted_range                                                      -- modifiers
-Problems of kinds straight / stop_reversal / stop_monotone (without other shape kinds) are
-straight segments in joint space and carry a closed-form time in ``pb.exact`` (see
-``line_time``); ``pb.exact`` is None otherwise.
+The first ``len(SHAPES)`` problems of every seed cycle through the shapes, then shapes and
+all modifiers are drawn at random.  ``KINDS`` documents every tag (a problem carries
+exactly one shape tag and any number of modifiers).
+
+Closed forms (``pb.exact``): the straight-in-joint-space shapes ``straight``,
+``stop_reversal`` and ``stop_monotone``, with ``line_time`` on effective bounds.  At a
+monotone stop point the motion passes through (the joint-space path keeps its direction),
+so the exact time is that of the straight line over the total distance; at a reversal it
+stops (two rest-to-rest legs).  ``pb.exact`` is None for every other shape.
 """
 from __future__ import annotations
 
@@ -17,10 +21,36 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from planning.waypoints import hermite_path
+
+from .oracle import oracle_time
 from .paths import P as PiecewisePolynomialPath
 
 DOFS = (1, 2, 3, 6, 7)
-SHAPES = ("cubic", "straight", "stop_reversal", "stop_monotone", "stop_cusp", "spline")
+SHAPES = ("cubic", "straight", "stop_reversal", "stop_monotone", "stop_cusp", "spline",
+          "hermite")
+SPLINE_BCS = ("not-a-knot", "natural", "clamped")
+KINDS = {
+    # shapes (one per problem)
+    "cubic": "one random cubic polynomial per joint (normal coefficients)",
+    "straight": "straight segment q0 + d (s - s0)/L (closed form)",
+    "stop_reversal": "q0 + d((u-u*)^2 - u*^2): straight, retraces at u* -> must stop (closed form)",
+    "stop_monotone": "q0 + d((u-u*)^3 + u*^3): straight, all q' = 0 at u* but keeps its direction "
+                     "-> passes through with finite joint velocity (closed form)",
+    "stop_cusp": "q0 + d(u-u*)^2 + e(u-u*)^3: curved, all q' = 0 and reverses at u* (stop)",
+    "spline": "C^2 cubic spline through 3-6 random waypoints, random knots "
+              "(planning.waypoints.waypoint_path, bc in SPLINE_BCS)",
+    "hermite": "C^1 cubic Hermite through 3-6 waypoints with random tangents "
+               "(planning.waypoints.hermite_path)",
+    # modifiers
+    "spline_not-a-knot": "spline end condition", "spline_natural": "spline end condition",
+    "spline_clamped": "spline end condition (q' = 0 at both ends)",
+    "one_dof": "dof == 1", "constant_joint": "one joint constant (q_i' = 0 everywhere)",
+    "bound_ratio_1e3": "one joint's V and one joint's A scaled by 1e3 or 1e-3",
+    "tight_1e-3": "all bounds scaled by 1e-3", "loose_1e3": "all bounds scaled by 1e3",
+    "inf_velocity": "one joint with V = inf", "velocity_only": "A is None",
+    "shifted_range": "s_range not [0, 1]",
+}
 
 
 @dataclass
@@ -31,6 +61,7 @@ class Problem:
     A: np.ndarray | None
     kinds: frozenset = field(default_factory=frozenset)
     exact: float | None = None
+    seed: int | None = None
 
 
 def line_time(L, V, A):
@@ -97,13 +128,21 @@ def random_problems(seed, n):
                               dd - 3 * e * us, e])
             path = PiecewisePolynomialPath.from_polynomial(c, (s0, s1))
             r_of = (shape, us, Ls)
-        else:  # spline through 3-6 random waypoints, arbitrary knot positions
+        else:  # spline / Hermite through 3-6 random waypoints, arbitrary knot positions
             m = int(rng.integers(3, 7))
             w = q0 + np.cumsum(rng.uniform(-1, 1, (m, dof)), axis=0)
             w[:, const] = q0[const]
             knots = s0 + np.concatenate([[0], np.cumsum(rng.uniform(0.3, 1.5, m - 1))])
             knots = s0 + (knots - s0) * (Ls / (knots[-1] - s0))
-            path = PiecewisePolynomialPath.from_waypoints(w, s=knots)
+            knots[-1] = s1
+            if shape == "spline":
+                bc = SPLINE_BCS[int(rng.integers(len(SPLINE_BCS)))]
+                kinds.add(f"spline_{bc}")
+                path = PiecewisePolynomialPath.from_waypoints(w, s=knots, bc=bc)
+            else:
+                tg = rng.uniform(-2, 2, (m, dof)) / Ls
+                tg[:, const] = 0.0
+                path = hermite_path(w, tg, s=knots)
         if dof == 1:
             kinds.add("one_dof")
         # bounds
@@ -141,12 +180,27 @@ def random_problems(seed, n):
                 _, us, L = r_of
                 if A is None:
                     exact = (us ** 3 + (L - us) ** 3) / Ve
-                else:  # must stop at the stop point (finite sdot => qdot = 0 there)
-                    exact = line_time(us ** 3, Ve, Ae) + line_time((L - us) ** 3, Ve, Ae)
+                else:  # passes through the stop point: one straight line over the total
+                    exact = line_time(us ** 3 + (L - us) ** 3, Ve, Ae)
             if A is None and r_of[0] == "stop_reversal":
                 exact = (r_of[1] ** 2 + (r_of[2] - r_of[1]) ** 2) / Ve
             if not np.isfinite(Ve) and A is None:
                 exact = 0.0
         name = f"s{seed}_{idx}_{shape}_dof{dof}"
         yield Problem(name, path, np.asarray(V, float), None if A is None else np.asarray(A, float),
-                      frozenset(kinds), exact)
+                      frozenset(kinds), exact, seed)
+
+
+_CACHE: dict = {}
+
+
+def reference_time(problem, tol=1e-7, max_nodes=200_000):
+    """Oracle result for ``problem``, cached by (name, seed, tol, max_nodes) for the session.
+
+    Problem names encode seed and index, so two test files asking for the same problem share
+    one computation."""
+    key = (problem.name, problem.seed, tol, max_nodes)
+    if key not in _CACHE:
+        _CACHE[key] = oracle_time(problem.path, problem.V, problem.A, tol=tol,
+                                  max_nodes=max_nodes)
+    return _CACHE[key]

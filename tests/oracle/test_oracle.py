@@ -7,7 +7,7 @@ from scipy import integrate
 
 from .oracle import oracle_time
 from .paths import P
-from .problems import line_time, random_problems
+from .problems import KINDS, line_time, random_problems, reference_time
 
 
 def check(r, exact, rel=1e-6):
@@ -18,7 +18,8 @@ def check(r, exact, rel=1e-6):
 
 
 # ---------------------------------------------------------------- (a) closed forms
-@pytest.mark.parametrize("L,V,A", [(1.0, 1.0, 1.0), (3.0, 1.0, 1.0), (0.2, 5.0, 0.1), (10.0, 0.01, 2.0)])
+@pytest.mark.parametrize("L,V,A", [(1.0, 1.0, 1.0), (3.0, 1.0, 1.0), (0.2, 5.0, 0.1),
+                                   (10.0, 0.01, 2.0)])
 def test_line_1dof(L, V, A):
     exact = 2 * math.sqrt(L / A) if V * V / A >= L else L / V + V / A
     check(oracle_time(P.from_polynomial([[0.0], [L]]), [V], [A]), exact)
@@ -34,7 +35,8 @@ def test_out_and_back_1dof():
 
 
 def test_known_quadratic_2dof():
-    check(oracle_time(P.from_polynomial([[0, 0], [-1, -2], [1, 2]]), [1, 1], [1, 1]), 2 * math.sqrt(2))
+    p = P.from_polynomial([[0, 0], [-1, -2], [1, 2]])
+    check(oracle_time(p, [1, 1], [1, 1]), 2 * math.sqrt(2))
 
 
 def test_known_cubic_2dof():
@@ -63,10 +65,50 @@ def test_ndof_straight_single_binding_joint_is_slowest():
     check(oracle_time(P.from_polynomial([np.zeros(3), d]), V, A), exact)
 
 
-def test_monotone_stop_point_must_stop():
-    # q = (s-0.4)^3 + 0.064: straight in joint space; finite sdot forces qdot = 0 at s = 0.4
+def test_monotone_stop_point_passes_through():
+    # q = (s-0.4)^3 + 0.064: straight and monotone in joint space; all q' = 0 at s = 0.4 but
+    # the motion passes through (sdot -> inf there): bang-bang over the total distance 0.28
     p = P.from_polynomial([[0.0], [0.48], [-1.2], [1.0]])
-    check(oracle_time(p, [1.0], [1.0]), 2 * math.sqrt(0.064) + 2 * math.sqrt(0.216))
+    check(oracle_time(p, [1.0], [1.0]), 2 * math.sqrt(0.28))
+    check(oracle_time(p, [0.3], [1.0]), line_time(0.28, 0.3, 1.0))  # trapezoid
+    # the old (wrong) "must stop" convention is still available, for comparison only
+    r = oracle_time(p, [1.0], [1.0], monotone="stop")
+    assert abs(r.T - (2 * math.sqrt(0.064) + 2 * math.sqrt(0.216))) < 1e-6
+
+
+def _cubic_stop_coefficients(d, q0, us):
+    """q0 + d ((s - us)^3 + us^3), ascending coefficients."""
+    d = np.asarray(d, float)
+    return np.array([q0, 3 * us ** 2 * d, -3 * us * d, d])
+
+
+def test_monotone_stop_ndof_slowest_joint():
+    d = np.array([1.0, -2.0, 0.5])
+    V = np.array([1.0, 3.0, 0.1])
+    A = np.array([2.0, 1.0, 5.0])
+    p = P.from_polynomial(_cubic_stop_coefficients(d, np.zeros(3), 0.4))
+    Ve, Ae = min(V / abs(d)), min(A / abs(d))
+    check(oracle_time(p, V, A), line_time(0.28, Ve, Ae))
+
+
+def test_monotone_stop_curved_is_a_true_stop():
+    # q1 = u^3, q2 = u^3 + u^4 (u = s - 0.5): all q' = 0 at u = 0, direction kept, but the
+    # joint-space curve q2 = q1 + q1^(4/3) has infinite curvature there, so |qdot| -> 0.
+    # Two discretisations: pinned stop node on [0, 1] vs two separate rest-to-rest halves.
+    c3 = np.polynomial.polynomial.polypow([-0.5, 1], 3)
+    c4 = np.polynomial.polynomial.polypow([-0.5, 1], 4)
+    c = np.stack([np.r_[c3, 0.0], np.r_[c3, 0.0] + c4], 1)
+    r = oracle_time(P.from_polynomial(c), [1, 1], [1, 1], tol=1e-6)
+    tot, est = 0.0, 0.0
+    for a, b in ((0.0, 0.5), (0.5, 1.0)):
+        cols = [np.polynomial.Polynomial(c[:, j])(np.polynomial.Polynomial([a, 1.0])).coef
+                for j in range(2)]
+        n = max(len(x) for x in cols)
+        cs = np.stack([np.r_[x, np.zeros(n - len(x))] for x in cols], 1)
+        h = oracle_time(P.from_polynomial(cs, (a, b)), [1, 1], [1, 1], tol=1e-6)
+        tot, est = tot + h.T, est + h.error_estimate
+    assert abs(r.T - tot) <= 3 * (r.error_estimate + est) and abs(r.T - tot) < 1e-6 * tot
+    assert r.T > oracle_time(P.from_polynomial(c[:, :1]), [1], [1], tol=1e-6).T  # > 1-DoF q1
 
 
 def test_velocity_only_quad():
@@ -75,7 +117,8 @@ def test_velocity_only_quad():
         c = rng.normal(size=(4, 3))
         p = P.from_polynomial(c)
         V = rng.uniform(0.5, 2, 3)
-        f = lambda s: float(np.max(np.abs(p(np.array([s]), 1)[0]) / V))
+        def f(s, p=p, V=V):
+            return float(np.max(np.abs(p(np.array([s]), 1)[0]) / V))
         ref, _ = integrate.quad(f, 0, 1, limit=500, epsabs=1e-13, epsrel=1e-13)
         r = oracle_time(p, V)
         assert abs(r.T - ref) < 1e-9 * ref
@@ -84,13 +127,16 @@ def test_velocity_only_quad():
 def test_velocity_only_spline_breakpoints():
     p = P.from_waypoints([[0, 0], [1, 0.5], [0.5, 2.0], [2.0, 2.5]])
     V = np.array([1.0, 0.7])
-    f = lambda s: float(np.max(np.abs(p(np.array([s]), 1)[0]) / V))
+    def f(s):
+        return float(np.max(np.abs(p(np.array([s]), 1)[0]) / V))
     s0, s1 = p.s_range
-    ref, _ = integrate.quad(f, s0, s1, points=p.breakpoints[1:-1], limit=500, epsabs=1e-13, epsrel=1e-13)
+    ref, _ = integrate.quad(f, s0, s1, points=p.breakpoints[1:-1], limit=500, epsabs=1e-13,
+                            epsrel=1e-13)
     assert abs(oracle_time(p, V).T - ref) < 1e-9 * ref
 
 
 # ---------------------------------------------------------------- invariances
+@pytest.mark.slow
 def test_scaling_and_shift_invariance():
     c = np.array([[0.1, -0.3, 0.2], [1.0, 0.5, -0.7], [-0.6, 0.8, 0.4], [0.3, -0.2, 0.5]])
     V = np.array([1.0, 0.8, 1.5])
@@ -111,7 +157,7 @@ def test_random_problems_with_closed_forms():
     for pb in random_problems(7, 30):
         if pb.exact is None or "loose_1e3" in pb.kinds and pb.A is not None and pb.path.dof > 3:
             continue
-        r = oracle_time(pb.path, pb.V, pb.A, tol=1e-6, max_nodes=70_000)
+        r = reference_time(pb, tol=1e-6, max_nodes=70_000)
         err = abs(r.T - pb.exact)
         assert err <= 3 * r.error_estimate + 1e-10 * pb.exact, (pb.name, pb.kinds, r, pb.exact)
         assert err <= 1e-5 * pb.exact, (pb.name, r, pb.exact)
@@ -124,9 +170,35 @@ def test_random_problems_reproducible():
     b = [(pb.name, pb.V.tolist()) for pb in random_problems(3, 12)]
     assert a == b
     kinds = set().union(*(pb.kinds for pb in random_problems(3, 60)))
-    for k in ["cubic", "straight", "stop_reversal", "stop_monotone", "spline", "constant_joint",
+    assert kinds <= set(KINDS)
+    for k in ["cubic", "straight", "stop_reversal", "stop_monotone", "spline", "hermite",
+              "spline_natural", "spline_clamped", "spline_not-a-knot", "constant_joint",
               "one_dof", "bound_ratio_1e3", "tight_1e-3", "loose_1e3", "shifted_range"]:
         assert k in kinds
+    assert {pb.path.dof for pb in random_problems(3, 60)} == {1, 2, 3, 6, 7}
+
+
+def test_reference_time_cached():
+    pb = next(iter(random_problems(11, 2)))
+    r1 = reference_time(pb, tol=1e-6)
+    assert reference_time(pb, tol=1e-6) is r1
+    pb2 = next(iter(random_problems(11, 2)))  # same name and seed, new object: still cached
+    assert reference_time(pb2, tol=1e-6) is r1
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("seed", [8, 9])
+def test_random_problems_with_closed_forms_slow(seed):
+    n_checked = 0
+    for pb in random_problems(seed, 40):
+        if pb.exact is None:
+            continue
+        r = reference_time(pb, tol=1e-6, max_nodes=140_000)
+        err = abs(r.T - pb.exact)
+        assert err <= 3 * r.error_estimate + 1e-10 * pb.exact, (pb.name, pb.kinds, r, pb.exact)
+        assert err <= 1e-5 * pb.exact, (pb.name, r, pb.exact)
+        n_checked += 1
+    assert n_checked >= 10
 
 
 # ---------------------------------------------------------------- (b) toppra
