@@ -63,8 +63,7 @@ def main(argv=None) -> int:
     if args.command == "exam":
         from studies.exam.run import run
         from studies.summary import print_exam_summary
-        data = run(args.out, figures=not args.no_figures)
-        print_exam_summary(data, args.out)
+        print_exam_summary(run(args.out, figures=not args.no_figures).json, args.out)
     elif args.command == "compare":
         from studies.compare.run import run_comparison, write_outputs
         from studies.summary import print_compare_summary

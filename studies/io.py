@@ -1,4 +1,4 @@
-r"""Writing results: JSON with plain floats and lists, Markdown tables."""
+r"""Writing results (JSON with plain floats and lists) and timing calls."""
 
 from __future__ import annotations
 
@@ -33,24 +33,6 @@ def write_json(path: Path, data) -> Path:
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(json.dumps(plain(data), indent=2) + "\n")
     return path
-
-
-def fmt(x, digits: int = 4) -> str:
-    r"""Format a number, vector or matrix compactly for Markdown."""
-    if isinstance(x, (list, tuple, np.ndarray)):
-        return "[" + ", ".join(fmt(v, digits) for v in x) + "]"
-    if isinstance(x, (bool, np.bool_)):
-        return "yes" if x else "no"
-    if isinstance(x, (int, float, np.floating, np.integer)):
-        s = f"{float(x):.{digits}f}"
-        return s[1:] if s.startswith("-") and float(s) == 0 else s
-    return str(x)
-
-
-def md_table(header, rows) -> str:
-    out = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
-    out += ["| " + " | ".join(str(c) for c in r) + " |" for r in rows]
-    return "\n".join(out)
 
 
 def timed(fn, repeats: int = 1):

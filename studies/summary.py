@@ -2,7 +2,7 @@ r"""Readable console summaries (studies only print)."""
 
 from __future__ import annotations
 
-from studies.io import fmt
+from studies.markdown import fmt
 
 
 def print_exam_summary(data: dict, out_dir) -> None:

@@ -2,6 +2,8 @@ r"""Exercise 3 of the exam: joint path, timing law, feasibility, minimum times."
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from kinematics.robots import planar_2r_det
@@ -16,11 +18,26 @@ from planning.timing import LAWS, cubic_law
 from planning.trajectory import PathTrajectory
 from studies.exam.data import EX3
 from studies.exam.scaling import exam_uniform_scaling_time, exam_velocity_check
-from studies.exam.tangent import tangent_problem
+from studies.exam.tangent import TangentProblem, tangent_problem
 
 
-def exercise3() -> dict:
-    r"""Every answer of exercise 3 (keys of ``exam.json``'s ``exercise3``)."""
+@dataclass(frozen=True)
+class Exercise3:
+    r"""``json``: the ``exercise3`` section of ``exam.json``; the rest: what the
+    figures draw (computed once, here)."""
+
+    json: dict
+    problem: TangentProblem
+    V: np.ndarray
+    straight: PathTrajectory          # Fig. 7: straight joint path, T = 2 s
+    straight_image: CartesianImage    # Fig. 8
+    trajectories: dict                # {"T = 2 s": ..., "T* (eq. 23)": ...}: the cubic law
+    velocity_reference: object        # min_time_velocity result (velocity limit curve)
+    phase_plane: dict                 # accel case key -> phase_plane result
+
+
+def exercise3() -> Exercise3:
+    r"""Every answer of exercise 3 and the objects behind its figures."""
     prob = tangent_problem()
     path, law = prob.path, cubic_law()
     V = JointBounds(EX3["V"])
@@ -32,16 +49,17 @@ def exercise3() -> dict:
     rep_star = peak_report(PathTrajectory(path, law, T_star), V)
     uniform = {name: min_uniform_time(path, LAWS[name](), V).T for name in LAWS}
     vel = min_time_velocity(path, V.v)
-    acc = {}
+    acc, pps = {}, {}
     for key, A in EX3["accel_cases"].items():
-        r = phase_plane(path, JointBounds(V.v, A))
+        r = pps[key] = phase_plane(path, JointBounds(V.v, A))
         acc[key] = {"T": r.T, "status": r.status, "switching_points": list(r.switching_points)}
     img = prob.image
     vmin, smin = img.min_speed()
     sing = singular_points(path, lambda q: planar_2r_det(q, prob.l1, prob.l2))
     # the trap of Fig. 8: a straight joint path leaves A in the opposite direction
-    straight = CartesianImage(straight_path(prob.q_A, prob.q_B), prob.fk, prob.jacobian)
-    return {
+    straight_q = straight_path(prob.q_A, prob.q_B)
+    straight = CartesianImage(straight_q, prob.fk, prob.jacobian)
+    js = {
         "q_A": prob.q_A, "q_B": prob.q_B, "dq_A": prob.dq_A, "dq_B": prob.dq_B,
         "coefficients": path.coefficients,
         "max_abs_dq_ds": m, "s_at_max": where, "s_star": check.s_star,
@@ -64,3 +82,7 @@ def exercise3() -> dict:
         "straight_path_departure_angle_deg": np.degrees(
             angle_between(straight.direction("start"), prob.dp_A)),
     }
+    trajs = {"T = 2 s": PathTrajectory(path, law, EX3["T"]),
+             "T* (eq. 23)": PathTrajectory(path, law, T_star)}
+    return Exercise3(js, prob, V.v, PathTrajectory(straight_q, law, EX3["T"]), straight,
+                     trajs, vel, pps)

@@ -1,4 +1,7 @@
-r"""Figures of the exam report (matplotlib, Agg backend; studies only)."""
+r"""Figures of the exam report (matplotlib, Agg backend; studies only).
+
+They draw the results the exercise modules return; nothing is recomputed here.
+"""
 
 from __future__ import annotations
 
@@ -6,21 +9,8 @@ from pathlib import Path
 
 import numpy as np
 
-from kinematics import JointLimits
-from kinematics.robots import cylindrical
-from kinematics.workspace import sample_workspace
-from planning.bounds import JointBounds
-from planning.cartesian import CartesianImage
-from planning.paths import straight_path
-from planning.references.phase_plane import phase_plane
-from planning.references.velocity import min_time_velocity
-from planning.timing import cubic_law
-from planning.trajectory import PathTrajectory
-from studies.exam.data import EX2, EX3
-from studies.exam.tangent import tangent_problem
 from studies.plotting import COLORS, plt
 from studies.plotting import save as _save
-
 
 def _joint_plot(traj, V, title, path: Path) -> Path:
     t = np.linspace(0, traj.duration, 801)
@@ -57,28 +47,25 @@ def _cartesian_plot(prob, img, title, path: Path) -> Path:
     return _save(fig, path)
 
 
-def make_figures(data: dict, out: Path) -> list[Path]:
-    r"""Figures 5, 7-14 of the exam (recomputed) and the phase plane; returns the files."""
-    figs = []
-    # exercise 2c: primary workspace under the joint limits (with D_min, D_max of the report)
-    lim = JointLimits(*zip(*EX2["limits"]))
-    pts = sample_workspace(cylindrical().position, lim, 4000, seed=1)
+def exercise2_figures(e2, out: Path) -> list[Path]:
+    r"""Item c: the primary workspace under the joint limits."""
+    pts = e2.workspace
     fig, ax = plt.subplots(1, 2, figsize=(9, 4))
     ax[0].scatter(pts[:, 0], pts[:, 1], s=1)
     ax[0].set(aspect="equal", xlabel="x [m]", ylabel="y [m]", title="WS1, top view")
     ax[1].scatter(np.hypot(pts[:, 0], pts[:, 1]), pts[:, 2], s=1)
     ax[1].set(xlabel="radius [m]", ylabel="z [m]", title="WS1, radial section")
-    figs.append(_save(fig, out / "ex2_workspace.png"))
+    return [_save(fig, out / "ex2_workspace.png")]
 
-    prob = tangent_problem()
-    V = np.array(EX3["V"])
-    law = cubic_law()
-    straight = straight_path(prob.q_A, prob.q_B)
-    figs.append(_joint_plot(PathTrajectory(straight, law, EX3["T"]), V,
-                            "Fig. 7: straight joint path, T = 2 s", out / "fig07_straight.png"))
-    figs.append(_cartesian_plot(prob, CartesianImage(straight, prob.fk, prob.jacobian),
-                                "Fig. 8: its Cartesian path (leaves A the wrong way)",
-                                out / "fig08_straight_cartesian.png"))
+
+def exercise3_figures(e3, out: Path) -> list[Path]:
+    r"""Figures 7-14 of the exam (recomputed by :func:`exercise3`) and the phase plane."""
+    prob, V = e3.problem, e3.V
+    figs = [_joint_plot(e3.straight, V, "Fig. 7: straight joint path, T = 2 s",
+                        out / "fig07_straight.png"),
+            _cartesian_plot(prob, e3.straight_image,
+                            "Fig. 8: its Cartesian path (leaves A the wrong way)",
+                            out / "fig08_straight_cartesian.png")]
     s = np.linspace(0, 1, 801)
     fig, ax = plt.subplots(1, 2, figsize=(10, 3.6))
     for i in range(2):
@@ -92,8 +79,8 @@ def make_figures(data: dict, out: Path) -> list[Path]:
     figs.append(_save(fig, out / "fig09_joint_path.png"))
     figs.append(_cartesian_plot(prob, prob.image, "Fig. 10: Cartesian path of the cubic",
                                 out / "fig10_cartesian.png"))
-    e3 = data["exercise3"]
-    for T, tag, num in ((EX3["T"], "T = 2 s", "11"), (e3["T_star_exam"], "T* (eq. 23)", "13")):
+    for (tag, traj), num in zip(e3.trajectories.items(), ("11", "13")):
+        T, law = traj.duration, traj.timing
         tau = np.linspace(0, 1, 401)
         fig, ax = plt.subplots(1, 2, figsize=(9, 3.4))
         ax[0].plot(tau * T, law(tau))
@@ -101,36 +88,31 @@ def make_figures(data: dict, out: Path) -> list[Path]:
         ax[0].set(xlabel="t [s]", ylabel="s", title=f"Fig. {num}: timing law, {tag}")
         ax[1].set(xlabel="t [s]", ylabel="ds/dt [1/s]")
         figs.append(_save(fig, out / f"fig{num}_timing.png"))
-        figs.append(_joint_plot(PathTrajectory(prob.path, law, T), V,
-                                f"Fig. {int(num) + 1}: trajectory, {tag}",
+        figs.append(_joint_plot(traj, V, f"Fig. {int(num) + 1}: trajectory, {tag}",
                                 out / f"fig{int(num) + 1}_trajectory.png"))
     # phase plane with the velocity limit curve and the reference profiles
-    vel = min_time_velocity(prob.path, V)
     fig, ax = plt.subplots(figsize=(7, 4))
-    ax.plot(s, vel.sdot(s), color="k", label="velocity limit curve (velocity-only optimum)")
-    for key, A in EX3["accel_cases"].items():
-        r = phase_plane(prob.path, JointBounds(V, A))
+    ax.plot(s, e3.velocity_reference.sdot(s), color="k",
+            label="velocity limit curve (velocity-only optimum)")
+    for key, r in e3.phase_plane.items():
         ax.plot(s, r.profile(s), label=f"optimal ds/dt, A = {key} rad/s^2 (T = {r.T:.4f} s)")
+    star = e3.trajectories["T* (eq. 23)"]
     tau = np.linspace(0, 1, 801)
-    ax.plot(law(tau), law(tau, 1) / e3["T_star_exam"], ls="--",
+    ax.plot(star.timing(tau), star.timing(tau, 1) / star.duration, ls="--",
             label="exam's cubic timing at T*")
     ax.set(xlabel="s", ylabel="ds/dt [1/s]", title="Phase plane", ylim=(0, None))
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7)
     figs.append(_save(fig, out / "phase_plane.png"))
-    figs += tracking_figures(out)
     return figs
 
 
-def tracking_figures(out: Path) -> list[Path]:
-    r"""Exercise 4: Frenet errors (log scale) with the commanded rates, 3D paths, q-dot."""
-    from studies.exam.data import EX4
-    from studies.exam.exercise4_tracking import exam_simulation
-
-    sim = exam_simulation()
+def exercise4_figures(e4, out: Path) -> list[Path]:
+    r"""Frenet errors (log scale) with the commanded rates, 3D paths, joint velocities."""
+    sim = e4.simulation
     figs = []
     fig, ax = plt.subplots(figsize=(7, 4))
-    for i, (name, k) in enumerate(zip("tnb", EX4["K"])):
+    for i, (name, k) in enumerate(zip("tnb", e4.gains)):
         ax.semilogy(sim.t, np.abs(sim.e_F[:, i]), color=COLORS[i], label=f"|e_{name}|")
         ax.semilogy(sim.t, abs(sim.e_F[0, i]) * np.exp(-k * sim.t), color=COLORS[i], ls=":",
                     label=f"|e_{name}(0)| exp(-{k:g} t)")
@@ -153,3 +135,10 @@ def tracking_figures(out: Path) -> list[Path]:
     ax.legend(fontsize=7)
     figs.append(_save(fig, out / "ex4_joint_velocities.png"))
     return figs
+
+
+def make_figures(results, out: Path) -> list[Path]:
+    r"""Every figure of ``exam.md`` from :func:`studies.exam.run.compute`'s results."""
+    return (exercise2_figures(results.exercise2, out)
+            + exercise3_figures(results.exercise3, out)
+            + exercise4_figures(results.exercise4, out))

@@ -4,50 +4,26 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import numpy as np
-
+from studies.exam.checks import agree, rows
 from studies.exam.data import PRINTED
-from studies.io import fmt, md_table
-
-
-def _agree(ours, printed, digits: int) -> str:
-    try:
-        a, b = np.asarray(ours, float), np.asarray(printed, float)
-        if a.shape != b.shape:
-            return "-"
-        return "yes" if np.all(np.abs(a - b) <= 0.5 * 10.0**-digits + 1e-12) else \
-            "**no** (see errata)"
-    except (TypeError, ValueError):
-        return "-"
-
-
-def _rows(section: str, data: dict, keys: dict[str, int]):
-    printed = PRINTED.get(section, {})
-    rows = []
-    for key, digits in keys.items():
-        if key not in data:
-            continue
-        p = printed.get(key)
-        rows.append([f"`{key}`", fmt(data[key], digits),
-                     "-" if p is None else fmt(p, digits),
-                     "-" if p is None else _agree(data[key], p, digits)])
-    return rows
+from studies.markdown import figure_links, fmt, md_table
 
 
 HEADER = ["quantity", "computed", "printed in the exam", "agrees to printed digits"]
 
 
-def write_markdown(data: dict, path: Path, figures: list[Path]) -> Path:
+def exam_markdown(data: dict, figures: list[Path]) -> str:
+    r"""The text of ``exam.md`` (links: ``errata.md`` and ``figures/`` beside it)."""
     lines = ["# Robotics 1, February 16, 2024: the exam recomputed", "",
              "Every number below is computed by the toolkit from the exam's data "
-             "(`studies/problems.py`). Where a computed value disagrees with the printed "
-             "one, the computed value is verified by an independent route and the "
-             "discrepancy is explained in [the errata](../docs/errata.md) "
-             "(`docs/errata.md` in the repository).", ""]
+             "(`studies/exam/exam_data.json`). Where a computed value disagrees with the "
+             "printed one, the computed value is verified by an independent route and the "
+             "discrepancy is explained in [the errata](errata.md) (a copy of "
+             "`docs/errata.md`, written beside this file).", ""]
     if "exercise1" in data:
         e = data["exercise1"]
         lines += ["## Exercise 1: stereo triangulation and PPR inverse kinematics", "",
-                  md_table(HEADER, _rows("exercise1", e,
+                  md_table(HEADER, rows("exercise1", e,
                                          {"A": 6, "b": 6, "c2_p": 4, "c1_p": 4, "b_p": 4,
                                           "alpha_d": 4, "q": 4})), "",
                   f"Both camera chains give the base point {fmt(e['b_p'])} and "
@@ -79,7 +55,7 @@ def write_markdown(data: dict, path: Path, figures: list[Path]) -> Path:
     if "exercise4" in data:
         e = data["exercise4"]
         lines += ["## Exercise 4: 3R arm tracking a helix", "",
-                  md_table(HEADER, _rows("exercise4", e,
+                  md_table(HEADER, rows("exercise4", e,
                                          {"p0": 4, "pd0": 4, "e0": 4, "dist_lowest": 4,
                                           "dist_highest": 4, "J0": 4, "RF0": 4, "omega": 4,
                                           "gain_base_frame": 4, "qdot0": 4})), "",
@@ -106,10 +82,8 @@ def write_markdown(data: dict, path: Path, figures: list[Path]) -> Path:
                       f"gives {fmt(e['qdot0'])} (erratum E4).", ""]
     if figures:
         lines += ["## Figures", ""]
-        lines += [f"![{f.stem}](figures/{f.name})" for f in figures]
-    path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text("\n".join(lines) + "\n")
-    return path
+        lines += figure_links(figures)
+    return "\n".join(lines) + "\n"
 
 
 def exercise3_markdown(e: dict) -> str:
@@ -117,14 +91,14 @@ def exercise3_markdown(e: dict) -> str:
     keys = {"q_A": 4, "q_B": 4, "dq_A": 4, "dq_B": 4, "coefficients": 4, "max_abs_dq_ds": 4,
             "s_at_max": 4, "tau_star": 4, "exam_check_qdot2": 4, "T_star_exam": 4,
             "sdot_max_T_star": 4, "s_at_min_abs_dp_ds": 1}
-    rows = _rows("exercise3", e, keys)
+    body = rows("exercise3", e, keys)
     p = PRINTED["exercise3"]
-    rows.append(["peak dq2/dt at T* (`peak_qdot_T_star[1]`)", fmt(e["peak_qdot_T_star"][1]),
+    body.append(["peak dq2/dt at T* (`peak_qdot_T_star[1]`)", fmt(e["peak_qdot_T_star"][1]),
                  fmt(p["peak_qdot2_T_star"]),
-                 _agree(e["peak_qdot_T_star"][1], p["peak_qdot2_T_star"], 4)])
+                 agree(e["peak_qdot_T_star"][1], p["peak_qdot2_T_star"], 4)])
     acc = e["T_min_fixed_path_vel_acc"]
     lines = ["## Exercise 3: 2R rest-to-rest planning under velocity bounds", "",
-             md_table(HEADER, rows), "",
+             md_table(HEADER, body), "",
              f"True peaks for T = 2 s (exact root finding): |dq/dt| = "
              f"{fmt(e['peak_qdot_T2'])} rad/s at t = {fmt(e['t_peak_qdot_T2'])} s; violated: "
              f"{fmt(e['violated_T2'])}. The exam's check (product at t*) gives "
