@@ -73,7 +73,7 @@ def main(argv=None) -> int:
             print(f"error: {exc}", file=sys.stderr)
             return 2
         write_outputs(data, args.out, figures=not args.no_figures)
-        print_compare_summary(data, args.out)
+        print_compare_summary(data.json, args.out)
     elif args.command == "sweep":
         from studies.sweeps.run import run_named
         summary = run_named(args.name, args.out, points=args.points, workers=args.workers,

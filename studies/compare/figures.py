@@ -10,8 +10,9 @@ from studies.plotting import plt
 from studies.plotting import save as _save
 
 
-def compare_figures(data: dict, out: Path) -> list[Path]:
-    trajs = data["_trajectories"]
+def compare_figures(comparison, out: Path) -> list[Path]:
+    r"""Joint velocities of every method, the phase plane, the time bars."""
+    data, trajs = comparison.json, comparison.trajectories
     V = np.array(data["velocity"])
     figs = []
     names = list(trajs)
