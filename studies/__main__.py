@@ -15,7 +15,7 @@ class _Parser(argparse.ArgumentParser):
 
 
 def _parser() -> argparse.ArgumentParser:
-    from studies.sweeps.studies import STUDIES
+    from studies.sweeps.registry import STUDIES
 
     p = _Parser(prog="python -m studies", description="Exam report, comparisons and sweeps.")
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
@@ -78,7 +78,7 @@ def main(argv=None) -> int:
         from studies.sweeps.run import run_named
         summary = run_named(args.name, args.out, points=args.points, workers=args.workers,
                             scheduler=args.scheduler, progress=not args.no_progress,
-                            figures=not args.no_figures)
+                            figures=not args.no_figures).summary
         print(f"{summary.name}: {summary.written} points written, {summary.skipped} already "
               f"done, {summary.failed} failed, {summary.seconds:.1f} s -> {summary.csv}")
         if summary.interrupted:

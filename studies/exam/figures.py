@@ -12,6 +12,7 @@ import numpy as np
 from studies.plotting import COLORS, plt
 from studies.plotting import save as _save
 
+
 def _joint_plot(traj, V, title, path: Path) -> Path:
     t = np.linspace(0, traj.duration, 801)
     q, qd = traj(t, 0), traj(t, 1)

@@ -8,7 +8,6 @@ from studies.exam.checks import agree, rows
 from studies.exam.data import PRINTED
 from studies.markdown import figure_links, fmt, md_table
 
-
 HEADER = ["quantity", "computed", "printed in the exam", "agrees to printed digits"]
 
 

@@ -2,7 +2,7 @@ r"""The sweep engine: declarative parameter spaces evaluated on Dask, streamed t
 
 * :class:`ParameterSpace`: a grid product (``grid={"V1": [...], "V2": [...]}``) or
   seeded random samples (``random={"x": (lo, hi, "log")}``, ``samples``, ``seed``).
-* :func:`run_sweep`: evaluates a study function per point on a
+* :func:`run_sweep`: evaluates a point function (given by the caller) per point on a
   ``dask.distributed`` cluster: an embedded :class:`~dask.distributed.LocalCluster`
   of worker processes by default (``workers``), or an existing scheduler
   (``scheduler="tcp://host:8786"``): the same code either way.
@@ -74,18 +74,16 @@ class ParameterSpace:
         return out
 
 
-def evaluate_points(study_name: str, points: list[dict], settings: dict) -> list[list[dict]]:
+def evaluate_points(fn, points: list[dict], settings: dict) -> list[list[dict]]:
     r"""A chunk of points on one worker (fewer round trips to the scheduler)."""
-    return [evaluate_point(study_name, p, settings) for p in points]
+    return [evaluate_point(fn, p, settings) for p in points]
 
 
-def evaluate_point(study_name: str, point: dict, settings: dict) -> list[dict]:
-    r"""Run one point of a registered study (on a worker); never raises."""
-    from studies.sweeps.studies import STUDIES
-
+def evaluate_point(fn, point: dict, settings: dict) -> list[dict]:
+    r"""Run ``fn(point, settings)`` (on a worker); never raises."""
     t0 = time.perf_counter()
     try:
-        rows = STUDIES[study_name].fn(point, settings)
+        rows = fn(point, settings)
     except Exception as exc:  # noqa: BLE001 - a failing point is data, not a crash
         msg = f"{type(exc).__name__}: {exc}".replace("\n", " ")
         rows = [{"method": "*", "T": None, "verified": False, "status": "error",
@@ -149,11 +147,12 @@ def _client(workers: int | None, scheduler: str | None):
     return Client(cluster), cluster
 
 
-def run_sweep(name: str, space: ParameterSpace, out_dir: Path, *, columns: list[str],
+def run_sweep(name: str, space: ParameterSpace, out_dir: Path, *, fn, columns: list[str],
               settings: dict | None = None, workers: int | None = None,
               scheduler: str | None = None, progress: bool = True,
               max_in_flight: int | None = None, chunk: int | None = None) -> SweepSummary:
-    r"""Evaluate every point not yet in ``out_dir/name.csv`` and append its rows.
+    r"""Evaluate ``fn(point, settings)`` (a module-level function: it is pickled by
+    reference) for every point not yet in ``out_dir/name.csv`` and append its rows.
 
     ``columns``: the extra result columns after the common ones
     (``method, T, verified, status, solve_time_s, error``).  Points go to the
@@ -192,7 +191,7 @@ def run_sweep(name: str, space: ParameterSpace, out_dir: Path, *, columns: list[
             queue = iter(chunks)
             futures = as_completed()
             for c in itertools.islice(queue, limit):
-                futures.add(client.submit(evaluate_points, name, c, settings or {},
+                futures.add(client.submit(evaluate_points, fn, c, settings or {},
                                           pure=False))
             for fut in futures:
                 try:
@@ -211,7 +210,7 @@ def run_sweep(name: str, space: ParameterSpace, out_dir: Path, *, columns: list[
                 bar.set_postfix(failures=failed)
                 nxt = next(queue, None)
                 if nxt is not None:
-                    futures.add(client.submit(evaluate_points, name, nxt, settings or {},
+                    futures.add(client.submit(evaluate_points, fn, nxt, settings or {},
                                               pure=False))
     except KeyboardInterrupt:
         interrupted = True

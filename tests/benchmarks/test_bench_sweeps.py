@@ -13,7 +13,7 @@ import os
 import pytest
 
 from studies.sweeps.engine import run_sweep
-from studies.sweeps.studies import STUDIES
+from studies.sweeps.registry import STUDIES
 
 N = int(os.environ.get("SWEEP_BENCH_POINTS", "10"))
 
@@ -24,7 +24,7 @@ def test_bench_velocity_bounds_sweep(benchmark, tmp_path_factory, workers):
 
     def run():
         out = tmp_path_factory.mktemp(f"sweep{workers}")
-        return run_sweep("velocity-bounds", st.space(N), out, columns=st.columns,
+        return run_sweep("velocity-bounds", st.space(N), out, fn=st.fn, columns=st.columns,
                          workers=workers, progress=False)
 
     s = benchmark.pedantic(run, rounds=1, iterations=1)

@@ -4,7 +4,9 @@ import json
 
 import pytest
 
-from studies.compare.run import run_comparison, write_outputs
+from studies.compare.methods import METHODS
+from studies.compare.run import Comparison, run_comparison, write_outputs
+from studies.exam.data import EX3
 
 REQUIRED = ["exam-uniform-scaling", "uniform-scaling-cubic", "uniform-scaling-quintic",
             "uniform-scaling-trapezoidal", "fixed-path-velocity-closed-form",
@@ -19,20 +21,31 @@ def data():
 
 
 def test_rows_and_keys(data, tmp_path):
-    rows = {r["method"]: r for r in data["rows"]}
+    assert isinstance(data, Comparison)
+    rows = {r["method"]: r for r in data.json["rows"]}
     assert set(REQUIRED) <= set(rows)
-    write_outputs(data, tmp_path, figures=False)
+    assert set(REQUIRED) <= {n for m in METHODS for n in m.names}
+    out = write_outputs(data, tmp_path, figures=False)
     js = json.loads((tmp_path / "compare.json").read_text())
-    assert set(js) >= {"rows", "velocity", "accel", "jerk"}
-    assert js["velocity"] == [2.0, 3.0] and js["accel"] == [10.0, 10.0]
+    assert list(js) == ["rows", "velocity", "accel", "jerk", "references", "cone_default"]
+    assert js["velocity"] == list(EX3["V"]) and js["accel"] == list(EX3["accel_cases"]["10"])
     for r in js["rows"]:
         assert {"method", "T", "verified", "solve_time_s"} <= set(r)
     assert (tmp_path / "compare.csv").read_text().startswith("method,")
-    assert "| method |" in (tmp_path / "compare.md").read_text()
+    assert "| method |" in (tmp_path / "compare.md").read_text() == out.markdown
+
+
+def test_trajectories_beside_not_inside_the_json(data):
+    assert not any(k.startswith("_") for k in data.json)
+    rows = {r["method"]: r for r in data.json["rows"]}
+    for name, (traj, _) in data.trajectories.items():
+        assert rows[name]["T"] == traj.duration or name.endswith("-scaled") or \
+            abs(rows[name]["T"] - traj.duration) < 1e-9 * traj.duration, name
+    assert "bang-bang-bound" not in data.trajectories
 
 
 def test_verdicts(data):
-    rows = {r["method"]: r for r in data["rows"]}
+    rows = {r["method"]: r for r in data.json["rows"]}
     assert rows["fixed-path-phase-plane"]["verified"] is True
     assert rows["casadi-free-path"]["verified"] and rows["casadi-free-path"]["tangents_honoured"]
     assert rows["ruckig-joint-space"]["tangents_honoured"] is False

@@ -14,7 +14,7 @@ import pytest
 
 from kinematics import InvalidInputError
 from studies.sweeps.engine import ParameterSpace, load_csv, read_done, run_sweep
-from studies.sweeps.studies import STUDIES
+from studies.sweeps.registry import STUDIES
 
 ROOT = Path(__file__).resolve().parents[2]
 VB = STUDIES["velocity-bounds"]
@@ -49,14 +49,14 @@ def test_space_grid_and_random():
 
 def test_sweep_on_local_cluster_and_resume(cluster, tmp_path):
     space = VB.space(3)
-    s = run_sweep("velocity-bounds", space, tmp_path, columns=VB.columns,
+    s = run_sweep("velocity-bounds", space, tmp_path, fn=VB.fn, columns=VB.columns,
                   scheduler=cluster.scheduler_address, progress=False)
     assert (s.total, s.written, s.failed) == (9, 9, 0)
     counts, rows = _counts(tmp_path / "velocity-bounds.csv")
     assert set(counts) == {str(i) for i in range(9)} and set(counts.values()) == {5}
     assert {"V1", "V2", "method", "T", "verified", "status", "solve_time_s", "error"} <= \
         set(rows[0])
-    again = run_sweep("velocity-bounds", space, tmp_path, columns=VB.columns,
+    again = run_sweep("velocity-bounds", space, tmp_path, fn=VB.fn, columns=VB.columns,
                       scheduler=cluster.scheduler_address, progress=False)
     assert again.written == 0 and again.skipped == 9
     assert _counts(tmp_path / "velocity-bounds.csv")[0] == counts
@@ -64,13 +64,59 @@ def test_sweep_on_local_cluster_and_resume(cluster, tmp_path):
 
 def test_failing_point_is_recorded_and_the_sweep_goes_on(cluster, tmp_path):
     space = ParameterSpace(grid={"V1": [2.0, -1.0], "V2": [3.0]})
-    s = run_sweep("velocity-bounds", space, tmp_path, columns=VB.columns,
+    s = run_sweep("velocity-bounds", space, tmp_path, fn=VB.fn, columns=VB.columns,
                   scheduler=cluster.scheduler_address, progress=False)
     assert s.written == 2 and s.failed == 1
     rows = load_csv(tmp_path / "velocity-bounds.csv")
     bad = [r for r in rows if r["V1"] == -1.0]
     assert len(bad) == 1 and bad[0]["status"] == "error" and "velocity" in bad[0]["error"]
     assert len([r for r in rows if r["V1"] == 2.0]) == 5
+
+
+def test_registry_entries_are_complete_and_picklable():
+    import pickle
+
+    assert set(STUDIES) == {"velocity-bounds", "tangent-magnitudes", "accel-bounds",
+                            "grid-resolution", "random-tasks"}
+    for name, st in STUDIES.items():
+        assert st.name == name and st.space(2).points() and st.description
+        assert callable(st.figures) and st.default_points > 0
+        assert pickle.loads(pickle.dumps(st.fn)) is st.fn        # by reference
+
+
+def test_engine_does_not_know_the_registry():
+    import ast
+
+    import studies.sweeps.engine as engine
+    tree = ast.parse(open(engine.__file__).read())
+    names = {a.name if isinstance(n, ast.Import) else n.module or ""
+             for n in ast.walk(tree) if isinstance(n, (ast.Import, ast.ImportFrom))
+             for a in n.names}
+    assert not any(n.startswith("studies") for n in names)
+
+
+def test_summary_from_rows_without_rerunning_points(tmp_path, monkeypatch):
+    from studies.sweeps import accel_bounds
+    from studies.sweeps.run import write_summary
+    st = STUDIES["accel-bounds"]
+    rows = [accel_bounds.point(p, {}) for p in st.space(2).points()]
+    import csv
+
+    from studies.sweeps.engine import COMMON
+    header = ["point", "A", *COMMON, *st.columns]
+    with open(tmp_path / "accel-bounds.csv", "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(header)
+        for p, rs in zip(st.space(2).points(), rows):
+            for r in rs:
+                w.writerow([{**p, **r}.get(c, "") for c in header])
+
+    def boom(*a, **k):
+        raise AssertionError("a figure reran a sweep point")
+    monkeypatch.setattr(accel_bounds, "point", boom)
+    figs, md = write_summary(st, tmp_path)
+    assert figs and all(f.exists() for f in figs)
+    assert md == (tmp_path / "accel-bounds.md").read_text() and "| method |" in md
 
 
 def test_torn_last_line_is_dropped(tmp_path):
@@ -146,12 +192,12 @@ def test_killed_worker_loses_no_point(tmp_path):
 
         th = threading.Thread(target=killer)
         th.start()
-        s = run_sweep("velocity-bounds", VB.space(6), tmp_path, columns=VB.columns,
+        s = run_sweep("velocity-bounds", VB.space(6), tmp_path, fn=VB.fn, columns=VB.columns,
                       scheduler=cluster.scheduler_address, progress=False)
         th.join()
         # the nanny restarts the worker and dask reruns the tasks it held; anything it
         # could not rerun is simply missing and a rerun fills it in
-        rerun = run_sweep("velocity-bounds", VB.space(6), tmp_path, columns=VB.columns,
+        rerun = run_sweep("velocity-bounds", VB.space(6), tmp_path, fn=VB.fn, columns=VB.columns,
                           scheduler=cluster.scheduler_address, progress=False)
         counts, _ = _counts(csvp)
         assert set(counts) == {str(i) for i in range(36)}

@@ -3,15 +3,21 @@ r"""Exercise 3: the printed numbers to their digits; discrepancies verified."""
 import numpy as np
 import pytest
 
-from studies.exam.data import PRINTED
+from studies.exam.checks import close_to_printed
+from studies.exam.data import EX3, PRINTED, VERIFIED
 from studies.exam.exercise3 import exercise3
 
-from .test_exam_kinematics import close_to_printed
+E = VERIFIED["exercise3"]
 
 
 @pytest.fixture(scope="module")
-def e3():
+def result():
     return exercise3()
+
+
+@pytest.fixture(scope="module")
+def e3(result):
+    return result.json
 
 
 @pytest.mark.parametrize("key", ["q_A", "q_B", "dq_A", "dq_B", "coefficients",
@@ -25,9 +31,9 @@ def test_feasibility_verdicts(e3):
     assert e3["violated_T2"] == [False, True]
     # true peak above the exam's product at t* (which is a lower bound)
     assert e3["peak_qdot_T2"][1] > e3["exam_check_qdot2"]
-    assert round(e3["peak_qdot_T2"][1], 4) == 4.0199
+    assert close_to_printed(e3["peak_qdot_T2"][1], E["peak_qdot2_T2"], 4)
     assert close_to_printed(e3["peak_qdot_T_star"][1], PRINTED["exercise3"]["peak_qdot2_T_star"], 4)
-    assert e3["peak_qdot_T_star"][1] < 3 and e3["peak_qdot_T_star"][0] < 2
+    assert np.all(np.array(e3["peak_qdot_T_star"]) < EX3["V"])
 
 
 def test_minimum_times_ordering(e3):
@@ -38,10 +44,12 @@ def test_minimum_times_ordering(e3):
 
 
 def test_near_cusp_erratum(e3):
-    # errata E2: the minimum of |p'(s)| is 0.0300 m at s = 0.2011, not zero, and the
-    # configuration there is folded with q2 close to pi (not q2 = 0)
-    assert round(e3["s_at_min_abs_dp_ds"], 1) == PRINTED["exercise3"]["s_at_min_abs_dp_ds"]
-    assert 0.02 < e3["min_abs_dp_ds"] < 0.04
+    # errata E2: the minimum of |p'(s)| is not zero, and the configuration there is
+    # folded with q2 close to pi (not q2 = 0)
+    assert close_to_printed(e3["s_at_min_abs_dp_ds"],
+                            PRINTED["exercise3"]["s_at_min_abs_dp_ds"], 1)
+    assert close_to_printed(e3["s_at_min_abs_dp_ds"], E["s_at_min_abs_dp_ds"], 4)
+    assert close_to_printed(e3["min_abs_dp_ds"], E["min_abs_dp_ds"], 4)
     assert abs(e3["q_at_min_abs_dp_ds"][1] - np.pi) < 0.01
 
 
@@ -53,5 +61,13 @@ def test_tangents(e3):
 def test_singular_points_of_the_path(e3):
     s = e3["singular_points_s"]
     assert s[0] == 0.0 and s[-1] == 1.0 and len(s) == 3
-    assert abs(s[1] - 0.1984) < 1e-4                      # folded, q2 = pi (errata E2)
+    assert close_to_printed(s[1], E["s_folded_singularity"], 4)   # q2 = pi (errata E2)
     assert e3["abs_dp_ds_at_singular_points"][1] > 0.05
+
+
+def test_the_figures_get_the_computed_objects(result):
+    assert set(result.phase_plane) == set(EX3["accel_cases"])
+    for key, r in result.phase_plane.items():
+        assert r.T == result.json["T_min_fixed_path_vel_acc"][key]["T"]
+    assert result.trajectories["T* (eq. 23)"].duration == result.json["T_star_exam"]
+    assert result.straight.duration == EX3["T"]

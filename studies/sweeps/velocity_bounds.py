@@ -1,0 +1,83 @@
+r"""Sweep ``velocity-bounds``: the V1 x V2 grid; fixed-path methods against the closed form."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from planning.bounds import JointBounds
+from planning.references.uniform_scaling import min_uniform_time
+from planning.solvers.casadi_fixed_path import fixed_path_min_time
+from planning.solvers.toppra_adapter import toppra_min_time
+from planning.timing import cubic_law
+from planning.trajectory import PathTrajectory
+from studies.io import timed
+from studies.plotting import plt, save
+from studies.sweeps.common import (
+    EXTRA,
+    by_method,
+    guard,
+    problem,
+    result_row,
+    row,
+    stats_table,
+    velocity_reference_rows,
+)
+from studies.sweeps.engine import ParameterSpace
+
+NAME = "velocity-bounds"
+COLUMNS = EXTRA
+DEFAULT_POINTS = 20
+DESCRIPTION = "V1 x V2 grid in [0.5, 5] rad/s (--points values per axis)"
+
+
+
+def space(points) -> ParameterSpace:
+    v = np.round(np.linspace(0.5, 5.0, points), 10)
+    return ParameterSpace(grid={"V1": list(v), "V2": list(v)})
+
+
+def point(point, settings):
+    r"""One point: one row per method."""
+    prob = problem()
+    V = JointBounds((point["V1"], point["V2"]))
+    path = prob.path
+    ref, bc, rows = velocity_reference_rows(prob, V)
+    u, t = timed(lambda: min_uniform_time(path, cubic_law(), V))
+    rows.append(row("uniform-scaling-cubic", u.T, ref,
+                     traj=PathTrajectory(path, cubic_law(), u.T), bounds=V, bc=bc, t=t))
+    for name, call in (("toppra-velocity", lambda: toppra_min_time(path, V, n=200)),
+                       ("casadi-fixed-path-velocity",
+                        lambda: fixed_path_min_time(path, V, n=200))):
+        def one(name=name, call=call):
+            r, t = timed(call)
+            return result_row(name, r, ref, V, bc, t)
+        rows.append(guard(name, ref, one))
+    return rows
+
+
+def figures(rows, out: Path, baseline=None):
+    r"""The figures and the summary table (Markdown) of the rows."""
+    figs = []
+    methods = [m for m in by_method(rows) if m != "fixed-path-velocity-closed-form"]
+    v1 = sorted({r["V1"] for r in rows})
+    v2 = sorted({r["V2"] for r in rows})
+    fig, axes = plt.subplots(1, len(methods) + 1, figsize=(4 * (len(methods) + 1), 3.6))
+    ref = np.full((len(v2), len(v1)), np.nan)
+    for r in rows:
+        if r["method"] == "fixed-path-velocity-closed-form" and r["T"] is not None:
+            ref[v2.index(r["V2"]), v1.index(r["V1"])] = r["T"]
+    im = axes[0].pcolormesh(v1, v2, ref, shading="auto")
+    fig.colorbar(im, ax=axes[0])
+    axes[0].set(title="exact T (closed form) [s]", xlabel="V1", ylabel="V2")
+    for ax, m in zip(axes[1:], methods):
+        z = np.full_like(ref, np.nan)
+        for r in rows:
+            if r["method"] == m and r.get("ratio") is not None:
+                z[v2.index(r["V2"]), v1.index(r["V1"])] = r["ratio"]
+        im = ax.pcolormesh(v1, v2, z, shading="auto")
+        fig.colorbar(im, ax=ax)
+        ax.set(title=f"{m}: T / exact", xlabel="V1")
+    figs.append(save(fig, out / "velocity-bounds_heatmaps.png"))
+    return figs, stats_table(rows)
