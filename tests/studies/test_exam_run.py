@@ -13,4 +13,6 @@ def test_run_writes_json_markdown_and_the_errata_copy(tmp_path):
     assert (tmp_path / "errata.md").read_text() == ERRATA.read_text() == out.errata
     links = re.findall(r"\]\(([^)]+)\)", out.markdown)
     assert links and all(not (ln.startswith("..") or "://" in ln) for ln in links)
-    assert all((tmp_path / ln).exists() for ln in links)
+    # compare.md is written by `python -m studies compare` into the same folder
+    assert all((tmp_path / ln).exists() for ln in links if ln != "compare.md")
+    assert "errata.md" in links
