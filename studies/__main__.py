@@ -15,7 +15,7 @@ class _Parser(argparse.ArgumentParser):
 
 
 def _parser() -> argparse.ArgumentParser:
-    from studies.sweeps.studies import STUDIES
+    from studies.sweeps.registry import STUDIES
 
     p = _Parser(prog="python -m studies", description="Exam report, comparisons and sweeps.")
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
@@ -63,8 +63,7 @@ def main(argv=None) -> int:
     if args.command == "exam":
         from studies.exam.run import run
         from studies.summary import print_exam_summary
-        data = run(args.out, figures=not args.no_figures)
-        print_exam_summary(data, args.out)
+        print_exam_summary(run(args.out, figures=not args.no_figures).json, args.out)
     elif args.command == "compare":
         from studies.compare.run import run_comparison, write_outputs
         from studies.summary import print_compare_summary
@@ -74,12 +73,12 @@ def main(argv=None) -> int:
             print(f"error: {exc}", file=sys.stderr)
             return 2
         write_outputs(data, args.out, figures=not args.no_figures)
-        print_compare_summary(data, args.out)
+        print_compare_summary(data.json, args.out)
     elif args.command == "sweep":
         from studies.sweeps.run import run_named
         summary = run_named(args.name, args.out, points=args.points, workers=args.workers,
                             scheduler=args.scheduler, progress=not args.no_progress,
-                            figures=not args.no_figures)
+                            figures=not args.no_figures).summary
         print(f"{summary.name}: {summary.written} points written, {summary.skipped} already "
               f"done, {summary.failed} failed, {summary.seconds:.1f} s -> {summary.csv}")
         if summary.interrupted:
