@@ -8,7 +8,6 @@ from planning.errors import InvalidInputError, InvalidTangentError
 from planning.paths import PolynomialPath, cubic_hermite_path
 from planning.timing import cubic_law, law_from_speed_samples, quintic_law, trapezoidal_law
 from planning.trajectory import PathTrajectory
-from studies.exam.tangent import tangent_problem
 
 LAWS = [cubic_law(), quintic_law(), trapezoidal_law(0.25), trapezoidal_law(0.5),
         law_from_speed_samples(np.linspace(0, 1, 11), np.sin(np.linspace(0, np.pi, 11)))]
@@ -34,8 +33,8 @@ def test_tangent_outside_range_is_refused():
         joint_tangent(J, [0.0, 1.0])            # leaving A upwards is impossible
 
 
-def test_departure_direction_not_the_opposite_one():
-    prob = tangent_problem()
+def test_departure_direction_not_the_opposite_one(exam_path_problem):
+    prob = exam_path_problem
     img = prob.image
     assert angle_between(img.direction("start"), prob.dp_A) < 1e-3
     assert angle_between(img.direction("end"), prob.dp_B) < 1e-3
@@ -55,8 +54,8 @@ def test_timing_laws_rest_to_rest_and_exact_derivatives(law):
     assert np.all(np.diff(law(np.linspace(0, 1, 201))) >= -1e-15)
 
 
-def test_time_scaling_invariance():
-    prob = tangent_problem()
+def test_time_scaling_invariance(exam_path_problem):
+    prob = exam_path_problem
     a = PathTrajectory(prob.path, cubic_law(), 2.0)
     b = PathTrajectory(prob.path, cubic_law(), 2.0 * 1.7)
     t = np.linspace(0, 2, 17)
@@ -65,8 +64,8 @@ def test_time_scaling_invariance():
     assert np.allclose(b(t * 1.7, 3), a(t, 3) / 1.7**3)
 
 
-def test_trajectory_derivatives_by_finite_differences():
-    prob = tangent_problem()
+def test_trajectory_derivatives_by_finite_differences(exam_path_problem):
+    prob = exam_path_problem
     tr = PathTrajectory(prob.path, quintic_law(), 2.5)
     t = np.linspace(0.1, 2.4, 9)
     h = 1e-6
@@ -98,8 +97,8 @@ def test_bad_inputs():
     assert JointBounds((2.0, 3.0), (np.inf, 5.0)).has_acceleration
 
 
-def test_near_cusps_and_min_speed_agree():
-    img = tangent_problem().image
+def test_near_cusps_and_min_speed_agree(exam_path_problem):
+    img = exam_path_problem.image
     v, s = img.min_speed()
     cusps = img.near_cusps(threshold=0.1)
     assert len(cusps) == 1

@@ -8,12 +8,11 @@ from kinematics import (
     SingularConfigurationError,
     ik_spatial_3r,
 )
-from kinematics.robots import planar_2r, spatial_3r, spatial_3r_jacobian
+from kinematics.robots import planar_2r, spatial_3r
 from planning.timing import quintic_law
 from planning.tracking.curves import Helix, SymbolicCurve, frame_angular_velocity
 from planning.tracking.frenet import ConstantSpeed, FrenetTracker, LawTiming
 from planning.tracking.simulation import decay_rates, simulate
-from studies.exam.exercise4_tracking import exam_printed_law
 
 ROBOT = spatial_3r(0.7, 0.5, 0.5)
 HELIX = Helix(0.5, 0.2, 0.4, 3.0)
@@ -110,16 +109,3 @@ def test_general_timing_law():
     for i, k in enumerate((2, 5, 5)):
         pred = sim.e_F[0, i] * np.exp(-k * sim.t)
         assert np.max(np.abs(sim.e_F[:, i] - pred)) < 1e-6
-
-
-def test_printed_law_is_not_the_verified_one():
-    # erratum E4: eq. (32) as printed reproduces the printed q-dot(0) ...
-    tr = tracker()
-    assert np.allclose(exam_printed_law(tr, 0.0, Q0), [2.7416, 2.4967, 1.0580], atol=5e-5)
-    # ... but does not produce the commanded error dynamics
-    printed = FrenetTracker(HELIX, ConstantSpeed(1.0), ROBOT.position,
-                            lambda q: spatial_3r_jacobian(q, 0.5, 0.5), (2, 5, 5))
-    e0 = printed.command(0.0, Q0).e_F
-    q1 = Q0 + 1e-4 * exam_printed_law(tr, 0.0, Q0)
-    de = (printed.command(1e-4, q1).e_F - e0) / 1e-4
-    assert not np.allclose(de, -np.array([2, 5, 5]) * e0, rtol=0.05)
