@@ -54,8 +54,13 @@ def _load_collector(test_file: Path):
     return mod.LedgerCollector()
 
 
-def run_ledger(out_dir, test_file: Path | None = None) -> LedgerResult:
+def run_ledger(out_dir, test_file: Path | None = None,
+               errata_link: str | None = None) -> LedgerResult:
     r"""Run the ledger tests and write ``out_dir/exam_ledger.md``.
+
+    ``errata_link`` is the relative link of the errata from ``out_dir`` (default: the
+    repository's ``docs/errata.md`` relative to ``out_dir``; ``python -m studies exam``
+    passes ``"errata.md"``, the copy it writes beside the ledger).
 
     ``test_file`` defaults to the repository's ``tests/studies/test_exam_ledger.py``
     (another file is used by the meta-test).  If it does not exist (an installed
@@ -85,7 +90,7 @@ def run_ledger(out_dir, test_file: Path | None = None) -> LedgerResult:
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     path = out_dir / "exam_ledger.md"
-    md = ledger_markdown(rows, counts, errata_link=_relative_link(out_dir),
+    md = ledger_markdown(rows, counts, errata_link=errata_link or _relative_link(out_dir),
                          errors=collector.errors)
     path.write_text(md, encoding="utf-8")
     return LedgerResult(rows, counts, md, path, "", buf.getvalue())

@@ -451,7 +451,7 @@ def test_2_8_unique_in_workspace():
         inside = [q for q in cyl_ik(p) if np.all(q >= lo - 1e-12) and np.all(q <= hi + 1e-12)]
         assert len(inside) == 1 and inside[0][2] >= lo[2] > 0
     for x in rng(281).uniform(lo, hi, (50, 3)):
-        assert len(ik_cylindrical(cyl_fk(x), lim).within_limits()) == 1
+        assert len(ik_cylindrical(cyl_fk(x), lim).within_limits) == 1
 
 
 @ledger(id="2.9", item="2d", kind="formula", printed="(9): J(q) = dp/dq = [[-q3 s1, 0, c1], "

@@ -7,7 +7,7 @@ from studies.exam.run import ERRATA, run
 
 
 def test_run_writes_json_markdown_and_the_errata_copy(tmp_path):
-    out = run(tmp_path, figures=False)
+    out = run(tmp_path, figures=False, ledger=False)   # the ledger has its own meta-test
     assert json.loads((tmp_path / "exam.json").read_text()).keys() == out.json.keys()
     assert (tmp_path / "exam.md").read_text() == out.markdown
     assert (tmp_path / "errata.md").read_text() == ERRATA.read_text() == out.errata
