@@ -1,17 +1,34 @@
 r"""toppra adapter: time-optimal path parametrization (Pham & Pham 2018).
 
-The exam's polynomial path is handed to toppra exactly (a
-:class:`toppra.PolynomialPath` built from its coefficients, never a spline
-through samples); the output uses ``ParametrizeConstAccel`` (toppra's default
-spline parametrizer overshoots velocity bounds by several percent here).
+Any :class:`~planning.paths.Path` is handed to toppra exactly: a subclass of
+toppra's ``AbstractGeometricPath`` evaluates the toolkit's own path (piece by
+piece, never a spline through samples), with every breakpoint in the
+gridpoints.  A :class:`~planning.paths.CallablePath` works too; the accuracy is
+then the grid's (said in ``details["note"]``).  The output is toppra's
+``ParametrizeConstAccel`` convention (:class:`~planning.trajectory.ProfileTrajectory`).
 
-Grid strategy
--------------
-toppra's error on this problem is first order in the grid step and is largest
-where the optimal :math:`\ddot s` changes fast, near the rest-to-rest ends.  The
-default grid clusters points there with Chebyshev spacing
-:math:`s_k = (1 - \cos(\pi k/N))/2`, which for the same N is 4x more accurate
-than a uniform grid on the exam's path.
+What the adapter adds to toppra
+-------------------------------
+* **Monotone stop points** (all :math:`q_i'` vanish to even order, the path keeps
+  its direction) are reparametrised before toppra sees the path, see
+  :mod:`planning.solvers._common`; reversals are left alone (the motion stops).
+* **Scaling**: toppra works on :math:`w = \lambda u`, :math:`u \in [0, 1]`,
+  :math:`\lambda` a rough motion time, and the acceleration rows are divided by
+  their bounds, so that tiny and huge bounds give the same relative accuracy.
+* **Repair** (default): toppra's constraints hold at the gridpoints only; between
+  them the constant-:math:`\ddot s` profile may exceed a bound (by O(h^2), much
+  more where the velocity limit curve has a kink).  The overshoot is measured
+  in every interval (sampled just inside both ends) and toppra is re-run with
+  the bounds of the offending intervals' nodes tightened by the measured ratio,
+  until every interval holds.  Only where it overshoots is the motion slowed;
+  ``details["T_raw"]``, ``details["raw"]`` (the unrepaired result) and
+  ``details["repair_cost"]`` show the price.  ``repair=False`` returns the raw
+  output.
+* Infinite bounds are dropped from toppra's constraints (never a huge number).
+
+Grid strategy: Chebyshev spacing :math:`s_k = (1 - \cos(\pi k/N))/2` clusters
+points near the rest-to-rest ends where the optimal :math:`\ddot s` changes fast;
+for the same N it is 4x more accurate than a uniform grid on the exam's path.
 
 toppra is imported lazily: ``import planning`` never loads it.
 """
@@ -24,11 +41,16 @@ import time
 import numpy as np
 
 from ..bounds import JointBounds
-from ..errors import InvalidInputError, SolverFailedError
+from ..errors import SolverFailedError
 from ..grids import gridpoints
-from ..paths import PolynomialPath
+from ..paths import as_path
 from ..results import MinTimeResult, Status
 from ..trajectory import ProfileTrajectory
+from ._common import (CALLABLE_NOTE, check_inputs, grid_with_breakpoints, interval_ratios,
+                      node_factors, solver_path, tighten, time_scale)
+
+#: Cap of toppra's x = wdot^2 where no velocity bound applies (w scaled: x = O(1)).
+X_CAP = 1e8
 
 
 def _toppra():
@@ -42,68 +64,219 @@ def _toppra():
     return toppra
 
 
-def toppra_path(path: PolynomialPath):
-    r"""The same polynomial as a :class:`toppra.PolynomialPath` (coefficients per joint)."""
+def _classes():
+    r"""toppra subclasses, built on first use (toppra imported lazily)."""
+    if "path" in _CLASSES:
+        return _CLASSES
     ta = _toppra()
-    if not isinstance(path, PolynomialPath):
-        raise InvalidInputError("path: toppra adapter needs a PolynomialPath")
-    return ta.PolynomialPath(path.coefficients.T.copy())
+    from toppra.constraint import DiscretizationType, LinearConstraint
+
+    class ToolkitPath(ta.interpolator.AbstractGeometricPath):
+        r"""A toolkit path as a toppra geometric path on :math:`[0, \lambda]`."""
+
+        def __init__(self, P, lam: float = 1.0):
+            self.P, self.lam = P, float(lam)
+
+        def __call__(self, path_positions, order=0):
+            w = np.asarray(path_positions, float)
+            out = self.P(w / self.lam, order) / self.lam ** order
+            return out
+
+        @property
+        def dof(self):
+            return self.P.dof
+
+        @property
+        def path_interval(self):
+            return np.array([0.0, self.lam])
+
+    class VelocityConstraint(LinearConstraint):
+        r""":math:`x_k \le f_k^2 \min_i V_i^2 / q_i'(s_k)^2` (finite V only)."""
+
+        def __init__(self, v, f):
+            super().__init__()
+            self.v, self.f, self.dof = np.asarray(v, float), np.asarray(f, float), len(v)
+
+        def get_dof(self):
+            return self.dof
+
+        def compute_constraint_params(self, path, gridpoints, *args, **kwargs):
+            d1 = np.abs(path(gridpoints, 1)).reshape(-1, self.dof)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                r = np.where(d1 > 0, (self.v / d1) ** 2, np.inf)
+            xmax = np.minimum(np.min(r, axis=1) * self.f ** 2, X_CAP)
+            xb = np.stack([np.zeros_like(xmax), xmax], axis=1)
+            return None, None, None, None, None, None, xb
+
+    class AccelerationConstraint(LinearConstraint):
+        r""":math:`|q_i' u + q_i'' x| / A_i \le f_k` for the joints with a finite A, at
+        both ends of each interval (toppra's interpolation scheme, but with the
+        path's one-sided derivatives: the right end of an interval that ends at a
+        breakpoint uses the left limit, where :math:`q''` may jump)."""
+
+        def __init__(self, a, f):
+            super().__init__()
+            a = np.asarray(a, float)
+            self.mask = np.isfinite(a)
+            self.a, self.f, self.dof = a, np.asarray(f, float), len(a)
+            self.identical = True
+            self.set_discretization_type(DiscretizationType.Interpolation)
+
+        def get_dof(self):
+            return self.dof
+
+        def compute_constraint_params(self, path, gridpoints, *args, **kwargs):
+            g = np.asarray(gridpoints, float)
+            scale = 1.0 / (self.a[self.mask][None, :] * self.f[:, None])
+
+            def rows(x, order):
+                return path(x, order).reshape(-1, self.dof)[:, self.mask]
+
+            p1, p2 = rows(g, 1) * scale, rows(g, 2) * scale
+            gl = g[1:] - 1e-9 * np.diff(g)                    # left limits at nodes 1..N
+            l1, l2 = rows(gl, 1) * scale[1:], rows(gl, 2) * scale[1:]
+            d = int(np.sum(self.mask))
+            dl = np.diff(g)[:, None]
+            a = np.zeros((g.size, 2 * d))
+            b = np.zeros((g.size, 2 * d))
+            a[:, :d], b[:, :d] = p1, p2
+            a[:-1, d:] = l1 + 2 * dl * l2
+            b[:-1, d:] = l2
+            a[-1, d:], b[-1, d:] = a[-1, :d], b[-1, :d]
+            F = np.vstack([np.eye(2 * d), -np.eye(2 * d)])
+            return a, b, np.zeros_like(a), F, np.ones(4 * d), None, None
+
+    _CLASSES.update(path=ToolkitPath, vel=VelocityConstraint, acc=AccelerationConstraint)
+    return _CLASSES
 
 
-def toppra_min_time(path: PolynomialPath, bounds: JointBounds, *, n: int | None = None,
+_CLASSES: dict = {}
+
+
+def toppra_path(path, lam: float = 1.0):
+    r"""``path`` as a toppra ``AbstractGeometricPath`` on :math:`[0, \lambda]` (exact: it
+    evaluates the toolkit's path; monotone stop points reparametrised)."""
+    P = solver_path(as_path(path))
+    return _classes()["path"](P, lam)
+
+
+def _solve_once(tp, g_w, bounds: JointBounds, fv_nodes, fa_nodes):
+    import toppra.algorithm as algo
+
+    C = _classes()
+    cons = [C["vel"](bounds.v, fv_nodes)]
+    if bounds.has_acceleration:
+        cons.append(C["acc"](bounds.a, fa_nodes))
+    inst = algo.TOPPRA(cons, tp, gridpoints=g_w)
+    _, sd, _ = inst.compute_parameterization(0.0, 0.0)
+    return sd, str(getattr(inst.problem_data, "return_code", ""))
+
+
+def toppra_min_time(path, bounds: JointBounds, *, n: int | None = None,
                     grid: str = "chebyshev", method: str | None = None,
-                    extrapolate: bool = False) -> MinTimeResult:
+                    extrapolate: bool = False, repair: bool = True,
+                    max_repairs: int = 12) -> MinTimeResult:
     r"""Minimum-time rest-to-rest parametrization of ``path`` by TOPP-RA.
 
     Parameters
     ----------
+    path : Path
+        Exact (polynomial pieces) or a :class:`~planning.paths.CallablePath`.
+    bounds : JointBounds
+        One bound per joint (``InvalidInputError`` otherwise); ``inf`` drops a bound.
     n : int, optional
-        Grid intervals; default 400 (velocity only) or 1400 (with acceleration).
+        Grid intervals before the breakpoints are added; default 400 (velocity
+        only) or 1400 (with acceleration).
     grid : {"chebyshev", "uniform"}
     extrapolate : bool
-        Also solve on the nested grid of ``n // 2`` intervals and report the
-        Richardson estimate :math:`2T_n - T_{n/2}` of the optimum in
-        ``details["T_extrapolated"]`` (toppra's error is first order in the grid
-        step).  ``T`` and the trajectory stay those of the ``n``-interval solve.
-    """
-    _toppra()
-    import toppra.algorithm as algo
-    import toppra.constraint as tc
+        Also solve on ``n // 2`` intervals and report the Richardson estimate
+        :math:`2T_n - T_{n/2}` of the raw optimum in ``details["T_extrapolated"]``.
+    repair : bool
+        Re-solve with locally tightened bounds until the profile holds between
+        gridpoints (default).  ``False``: toppra's raw output.
+    max_repairs : int
+        Most re-solves; if the profile still overshoots the status is FAILED.
 
-    if not isinstance(bounds, JointBounds):
-        raise InvalidInputError("bounds: expected JointBounds")
+    Returns
+    -------
+    MinTimeResult
+        ``details``: ``n`` (intervals actually used), ``grid``, ``gridpoints`` (in
+        :math:`u`), ``sdot`` (:math:`du/dt`), ``return_code``, ``T_raw``,
+        ``raw`` (unrepaired MinTimeResult, with ``repair``), ``repair_iterations``,
+        ``repair_cost`` (T / T_raw - 1), ``overshoot_raw`` (largest peak/bound - 1
+        between gridpoints before repair), ``stop_points`` (monotone stops
+        reparametrised, in s), ``s_of_u`` (map back to the path parameter),
+        ``time_scale``, ``note`` (callable paths).
+    """
+    path = check_inputs(path, bounds, "toppra")
+    _classes()
     acc = bounds.has_acceleration
-    n = (1400 if acc else 400) if n is None else n
+    n = (1400 if acc else 400) if n is None else int(n)
     name = method or ("toppra-vel-acc" if acc else "toppra-velocity")
-    cons = [tc.JointVelocityConstraint(np.stack([-bounds.v, bounds.v], axis=1))]
-    if acc:
-        cons.append(tc.JointAccelerationConstraint(np.stack([-bounds.a, bounds.a], axis=1)))
-    g = gridpoints(n, grid)
     t0 = time.perf_counter()
-    try:
-        inst = algo.TOPPRA(cons, toppra_path(path), gridpoints=g)
-        _, sd, _ = inst.compute_parameterization(0.0, 0.0)
-    except Exception as exc:  # noqa: BLE001 - toppra raises assorted errors
-        return MinTimeResult(name, Status.FAILED, None, solve_time_s=time.perf_counter() - t0,
-                             message=f"toppra raised {type(exc).__name__}: {exc}")
-    code = str(getattr(inst.problem_data, "return_code", ""))
-    if sd is None or not np.all(np.isfinite(sd)) or np.any((sd[1:] + sd[:-1]) <= 0):
-        return MinTimeResult(name, Status.INFEASIBLE if "Uncontrollable" in code else
-                             Status.FAILED, None, solve_time_s=time.perf_counter() - t0,
-                             message=f"toppra returned no parametrization ({code})")
-    # toppra's ParametrizeConstAccel output (gridpoints, speeds, constant sddot per
-    # interval), evaluated by the toolkit's vectorised equivalent; the tests check that
-    # toppra's own ParametrizeConstAccel gives the same q(t), q'(t), q''(t)
-    traj = ProfileTrajectory(path, g, np.maximum(np.asarray(sd, float), 0.0))
-    T = traj.duration
-    dt = time.perf_counter() - t0
-    extra = {}
+    P = solver_path(path)
+    g = grid_with_breakpoints(gridpoints(n, grid), P.breakpoints)
+    lam = time_scale(P, bounds, g)
+    tp = _classes()["path"](P, lam)
+    ni = g.size - 1
+    fv, fa = np.ones(ni), np.ones(ni)
+    base = {"n": ni, "grid": grid, "gridpoints": g, "time_scale": lam,
+            "stop_points": tuple(st.s for st in P.stops), "s_of_u": P.s_of_u}
+    if not P.exact:
+        base["note"] = CALLABLE_NOTE
+
+    def fail(status, msg, extra=None):
+        return MinTimeResult(name, status, None, solve_time_s=time.perf_counter() - t0,
+                             message=msg, details={**base, **(extra or {})})
+
+    raw = None
+    code = ""
+    for it in range(max_repairs + 1):
+        try:
+            sd, code = _solve_once(tp, lam * g, bounds, node_factors(fv), node_factors(fa))
+        except Exception as exc:  # noqa: BLE001 - toppra raises assorted errors
+            return fail(Status.FAILED, f"toppra raised {type(exc).__name__}: {exc}")
+        if sd is None or not np.all(np.isfinite(sd)) or np.any((sd[1:] + sd[:-1]) <= 0):
+            return fail(Status.INFEASIBLE if "Uncontrollable" in code else Status.FAILED,
+                        f"toppra returned no parametrization ({code})")
+        sdot = np.maximum(np.asarray(sd, float), 0.0) / lam
+        traj = ProfileTrajectory(P, g, sdot)
+        rv, ra = interval_ratios(P, g, sdot, bounds)
+        over = float(max(np.max(rv), np.max(ra)) - 1.0)
+        if raw is None:
+            raw = MinTimeResult(name + "-raw", Status.SUCCESS, traj.duration, traj,
+                                time.perf_counter() - t0, None,
+                                f"TOPP-RA raw output, {grid} grid of {ni} intervals",
+                                {**base, "sdot": sdot, "return_code": code,
+                                 "overshoot": max(over, 0.0)})
+            if not repair:
+                break
+        if not tighten(fv, fa, rv, ra):
+            break
+    else:
+        return fail(Status.FAILED, f"repair did not converge in {max_repairs} re-solves "
+                    f"(still {100 * over:.3g} % over a bound between gridpoints)",
+                    {"raw": raw, "T_raw": raw.T})
+    if not repair:
+        res = raw
+        out = MinTimeResult(name, Status.SUCCESS, res.T, res.trajectory,
+                            time.perf_counter() - t0, None,
+                            res.message + " (not repaired: bounds hold at gridpoints only)",
+                            {**res.details, "T_raw": res.T})
+    else:
+        T = traj.duration
+        out = MinTimeResult(name, Status.SUCCESS, T, traj, time.perf_counter() - t0, None,
+                            f"TOPP-RA, {grid} grid of {ni} intervals, ParametrizeConstAccel, "
+                            f"repaired between gridpoints in {it} re-solves",
+                            {**base, "sdot": sdot, "return_code": code, "T_raw": raw.T,
+                             "raw": raw, "repair_iterations": it,
+                             "repair_cost": T / raw.T - 1.0,
+                             "overshoot_raw": raw.details["overshoot"]})
     if extrapolate:
-        half = toppra_min_time(path, bounds, n=n // 2, grid=grid)
+        half = toppra_min_time(path, bounds, n=n // 2, grid=grid, repair=False)
         if half.ok:
-            extra = {"T_extrapolated": 2 * T - half.T, "T_half_grid": half.T}
-        dt = time.perf_counter() - t0
-    return MinTimeResult(name, Status.SUCCESS, T, traj, dt, None,
-                         f"TOPP-RA, {grid} grid of {n} intervals, ParametrizeConstAccel",
-                         {"n": n, "grid": grid, "return_code": code, "gridpoints": g,
-                          "sdot": traj.sdot, **extra})
+            T_raw = out.details["T_raw"]
+            out.details.update(T_extrapolated=2 * T_raw - half.T, T_half_grid=half.T)
+        out = MinTimeResult(out.method, out.status, out.T, out.trajectory,
+                            time.perf_counter() - t0, None, out.message, out.details)
+    return out

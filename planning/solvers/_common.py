@@ -1,0 +1,389 @@
+r"""What the grid solvers (toppra, casadi fixed path) share.
+
+* :func:`check_inputs`: any :class:`~planning.paths.Path` (exact or a
+  :class:`~planning.paths.CallablePath`), bounds of the same joint count.
+* :class:`SolverPath`: the path handed to the solvers, on :math:`u \in [0, 1]`,
+  with the path's breakpoints mapped to :math:`u`.  Away from monotone stop
+  points it is the path itself, linearly rescaled.
+
+Monotone stop points
+--------------------
+At an interior :math:`s^*` where every :math:`q_i'` vanishes to even order
+:math:`m` (the leading term :math:`e_{m+1}(s - s^*)^{m+1}` keeps its direction:
+the path does not reverse), the time-optimal motion passes through with
+:math:`\dot s \to \infty`, which no grid on :math:`b = \dot s^2` represents.
+Inside a window :math:`|s - s^*| \le w` the path is reparametrised by
+:math:`\sigma - \sigma^* = \alpha\,\mathrm{sign}(\tau)|\tau|^{m+1}`,
+:math:`\tau = s - s^*`, :math:`\alpha = w^{-m}/(m+1)`, so that :math:`ds/d\sigma = 1`
+at the window edges (the map is :math:`C^1`; the edges become breakpoints where
+:math:`d^2q/d\sigma^2` may jump).  :math:`dq/d\sigma = e_{m+1}/\alpha + \dots` is finite
+and non-zero at :math:`\sigma^*`: the solvers see an ordinary point, and the
+trajectory :math:`q(s(\sigma(t)))` is the same motion.  Inside the window the path
+is evaluated from its exact Taylor expansion about :math:`s^*` (no cancellation).
+For polynomial pieces of degree :math:`\le m + 1` (every cubic) :math:`q(\sigma)` is
+exactly a polynomial of degree 1 near :math:`s^*`; higher terms make
+:math:`d^2q/d\sigma^2` singular like :math:`|\tau|^{-m}` (the joint-space curvature is
+infinite there, so the motion must slow down: the solvers see that from the
+samples).  At a reversal (odd :math:`m`) the motion has to stop and nothing is
+changed.  Stop points at a breakpoint are reparametrised only when both sides
+have the same even order and the same leading coefficient.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..bounds import JointBounds
+from ..errors import InvalidInputError
+from ..paths import as_path
+
+#: Relative size under which a Taylor coefficient of q' counts as zero (stop detection).
+STOP_TOL = 1e-7
+#: Samples per grid interval when measuring the overshoot between gridpoints.
+SAMPLES_PER_INTERVAL = 13
+#: A repaired profile aims at peak/bound <= 1 - REPAIR_MARGIN (sampling error margin).
+REPAIR_MARGIN = 1e-8
+
+
+def check_inputs(path, bounds, method: str):
+    r"""``path`` as a Path and ``bounds`` checked against its joint count."""
+    path = as_path(path)
+    if not isinstance(bounds, JointBounds):
+        raise InvalidInputError(f"bounds: expected JointBounds, got {type(bounds).__name__}")
+    if bounds.n != path.dof:
+        raise InvalidInputError(f"bounds: {bounds.n} joints for a {path.dof}-joint path "
+                                f"({method})")
+    return path
+
+
+# ----------------------------------------------------------------- stop points
+@dataclass(frozen=True)
+class Stop:
+    r"""A monotone stop point: :math:`s^*`, order ``m`` of the zero of q', window
+    half-width ``w`` and the Taylor coefficients about :math:`s^*` on each side."""
+
+    s: float
+    m: int
+    w: float
+    left: np.ndarray
+    right: np.ndarray
+
+    @property
+    def alpha(self) -> float:
+        return self.w ** (-self.m) / (self.m + 1)
+
+
+def _shift(coef: np.ndarray, x: float) -> np.ndarray:
+    r"""Ascending coefficients of the same polynomial in :math:`\tau = u - x`."""
+    deg = coef.shape[0] - 1
+    out = np.zeros_like(coef)
+    from math import comb
+    for j in range(deg + 1):
+        for k in range(j + 1):
+            out[k] += coef[j] * comb(j, k) * x ** (j - k)
+    return out
+
+
+def _zero_order(e: np.ndarray, ell: float) -> int:
+    r"""Order m of the zero of q' at the expansion point (e ascending in tau)."""
+    mags = np.array([np.max(np.abs(e[k])) * ell ** k for k in range(e.shape[0])])
+    ref = max(np.max(mags[1:]) if mags.size > 1 else 0.0, 1e-300)
+    for k in range(1, e.shape[0]):
+        if mags[k] > STOP_TOL * ref:
+            return k - 1
+    return e.shape[0]
+
+
+def _candidates(piece):
+    h = piece.s_b - piece.s_a
+    out = []
+    for i in range(piece.coef.shape[1]):
+        for order in (1, 2):
+            p = piece.joint(i, order)
+            c = np.trim_zeros(p.coef, "b")
+            if c.size < 2:
+                continue
+            for r in np.atleast_1d(np.polynomial.Polynomial(c).roots()):
+                if abs(r.imag) <= 1e-6 * h and -1e-9 * h <= r.real <= h * (1 + 1e-9):
+                    out.append(float(np.clip(r.real, 0.0, h)))
+    return out
+
+
+def _stop_in_piece(piece, x, m1, m_ok):
+    r"""``(x, m, e)`` if all q' vanish at local ``x`` (polished), else None."""
+    h = piece.s_b - piece.s_a
+    e = _shift(piece.coef, x)
+    if e.shape[0] < 2:
+        return None
+    act = m1 > 0
+    if np.any(np.abs(e[1, act]) > 1e-8 * m1[act]):
+        return None
+    m = _zero_order(e[:, act], h)
+    if m < 1 or m >= e.shape[0] - 1 or not m_ok(m):
+        return None
+    # polish: the simple root of q^{(m)} of the joint with the largest leading term
+    i = int(np.argmax(np.abs(e[m + 1]) * act))
+    poly = piece.joint(i, m)
+    dpoly = poly.deriv()
+    for _ in range(3):
+        d = dpoly(x)
+        if d != 0:
+            x = float(np.clip(x - poly(x) / d, 0.0, h))
+    e = _shift(piece.coef, x)
+    e[1:m + 1] = 0.0
+    return x, m, e
+
+
+def monotone_stops(path) -> list[Stop]:
+    r"""Interior monotone stop points of an exact path (empty for other paths)."""
+    pieces = getattr(path, "pieces", None)
+    if pieces is None:
+        return []
+    m1 = path.max_abs_derivative(1)[0]
+    if not np.any(m1 > 0):
+        return []
+    s0, s1 = path.s_range
+    found = []            # (s, m, left coef, right coef, lo, hi): window limits
+    for k, p in enumerate(pieces):
+        h = p.s_b - p.s_a
+        xs = sorted(set(round(x / h, 9) * h for x in _candidates(p)))
+        for x in xs:
+            if x <= 1e-9 * h or x >= h * (1 - 1e-9):
+                continue                   # at a breakpoint: handled below
+            st = _stop_in_piece(p, x, m1, lambda m: m % 2 == 0)
+            if st is not None:
+                x, m, e = st
+                found.append((p.s_a + x, m, e, e, p.s_a, p.s_b))
+    for k in range(len(pieces) - 1):       # interior breakpoints
+        pl, pr = pieces[k], pieces[k + 1]
+        sl = _stop_in_piece(pl, pl.s_b - pl.s_a, m1, lambda m: m % 2 == 0)
+        sr = _stop_in_piece(pr, 0.0, m1, lambda m: m % 2 == 0)
+        if sl is None or sr is None or sl[1] != sr[1]:
+            continue
+        m = sl[1]
+        el, er = sl[2], sr[2]
+        el[:m + 1] = er[:m + 1] = 0.0
+        lead = np.max(np.abs(er[m + 1]))
+        if np.max(np.abs(el[m + 1] - er[m + 1])) > 1e-9 * max(lead, 1e-300):
+            continue
+        el[0] = er[0] = pr.coef[0]
+        found.append((pr.s_a, m, el, er, pl.s_a, pr.s_b))
+    found.sort(key=lambda f: f[0])
+    merged = []
+    for f in found:                        # the same stop from several candidate roots
+        if not merged or f[0] - merged[-1][0] > 1e-7 * (s1 - s0):
+            merged.append(f)
+    found = merged
+    stops = []
+    for j, (s, m, el, er, lo, hi) in enumerate(found):
+        gaps = [s - lo, hi - s]
+        if j:
+            gaps.append(s - found[j - 1][0])
+        if j + 1 < len(found):
+            gaps.append(found[j + 1][0] - s)
+        w = 0.5 * min(gaps)
+        if w > 0:
+            stops.append(Stop(float(s), int(m), float(w), el, er))
+    return stops
+
+
+# ----------------------------------------------------------------- solver path
+class SolverPath:
+    r"""The path as the grid solvers see it: parameter :math:`u \in [0, 1]`.
+
+    ``s_of_u`` maps back to the original parameter; ``breakpoints`` are the
+    original breakpoints, the stop windows' edges and the stop points, in :math:`u`.
+    Derivatives up to order 2.
+    """
+
+    def __init__(self, path, stops=()):
+        self.path = path
+        self.stops = tuple(stops)
+        self.dof = path.dof
+        s0, s1 = path.s_range
+        # segments in s: linear pieces and windows, with their sigma offsets
+        edges, sig = [s0], [0.0]
+        self._win = []                      # (sigma_c, stop)
+        for st in self.stops:
+            a = st.s - st.w
+            sig.append(sig[-1] + (a - edges[-1]))
+            edges.append(a)
+            sc = sig[-1] + st.w / (st.m + 1)
+            self._win.append((sc, st))
+            edges.append(st.s + st.w)
+            sig.append(sc + st.w / (st.m + 1))
+        sig.append(sig[-1] + (s1 - edges[-1]))
+        edges.append(s1)
+        self._edges, self._sig = np.array(edges), np.array(sig)
+        self.length = float(sig[-1])        # sigma range [0, length]
+        bps = [self.u_of_s(b) for b in path.breakpoints]
+        bps += [x / self.length for x in self._sig]
+        bps += [sc / self.length for sc, _ in self._win]
+        self.breakpoints = tuple(sorted({min(max(float(b), 0.0), 1.0) for b in bps}))
+        self.s_range = (0.0, 1.0)
+        self.exact = getattr(path, "pieces", None) is not None
+
+    def u_of_s(self, s: float) -> float:
+        s = float(s)
+        for sc, st in self._win:
+            if abs(s - st.s) <= st.w:
+                t = s - st.s
+                return (sc + st.alpha * np.sign(t) * abs(t) ** (st.m + 1)) / self.length
+        k = int(np.clip(np.searchsorted(self._edges, s, side="right") - 1, 0,
+                        self._edges.size - 2))
+        return (self._sig[k] + (s - self._edges[k])) / self.length
+
+    def s_of_u(self, u) -> np.ndarray:
+        sigma = np.asarray(u, float) * self.length
+        s = np.interp(sigma, self._sig, self._edges)        # exact on the linear parts
+        for sc, st in self._win:
+            inside = np.abs(sigma - sc) <= st.w / (st.m + 1)
+            d = sigma[inside] - sc
+            s[inside] = st.s + np.sign(d) * (np.abs(d) / st.alpha) ** (1.0 / (st.m + 1))
+        return s
+
+    def __call__(self, u, order: int = 0) -> np.ndarray:
+        if order not in (0, 1, 2):
+            raise InvalidInputError(f"order: the solver path has derivatives 0..2, got {order}")
+        u = np.asarray(u, float)
+        shape = u.shape
+        u = np.clip(u.reshape(-1), 0.0, 1.0)
+        s = np.clip(self.s_of_u(u), *self.path.s_range)
+        out = self.path(s, order).reshape(u.size, self.dof) * self.length ** order
+        sigma = u * self.length
+        for sc, st in self._win:
+            half = st.w / (st.m + 1)     # right-continuous at the window edges, like PPoly
+            inside = (sigma >= sc - half) & (sigma < sc + half)
+            if np.any(inside):
+                out[inside] = self._window(st, s[inside] - st.s, order) * self.length ** order
+        return out.reshape(shape + (self.dof,))
+
+    @staticmethod
+    def _window(st: Stop, tau: np.ndarray, order: int) -> np.ndarray:
+        m, al = st.m, st.alpha
+        out = np.zeros((tau.size, st.left.shape[1]))
+        for side, e in ((tau < 0, st.left), (tau >= 0, st.right)):
+            t = tau[side][:, None]
+            if order == 0:
+                out[side] = sum(e[k] * t ** k for k in range(e.shape[0]))
+                continue
+            tt = np.where(np.abs(t) > 0, t, 0.0)
+            acc = np.zeros((t.shape[0], e.shape[1]))
+            for k in range(m + 1, e.shape[0]):
+                if order == 1:
+                    acc = acc + k * e[k] * tt ** (k - 1 - m)
+                elif k >= m + 2:
+                    p = k - 2 - 2 * m
+                    tg = tt if p >= 0 else np.where(np.abs(tt) > 1e-9 * st.w, tt,
+                                                    1e-9 * st.w)
+                    acc = acc + k * (k - 1 - m) * e[k] * tg ** p
+            out[side] = acc / (al * (m + 1)) ** order
+        return out
+
+
+def solver_path(path) -> SolverPath:
+    return SolverPath(path, monotone_stops(path))
+
+
+def grid_with_breakpoints(g: np.ndarray, breakpoints) -> np.ndarray:
+    r"""Grid ``g`` on [0, 1] with the breakpoints inserted; grid points closer than a
+    quarter of the local spacing to a breakpoint are dropped."""
+    bps = np.array([b for b in breakpoints if 0.0 < b < 1.0])
+    if bps.size == 0:
+        return g
+    keep = np.ones(g.size, bool)
+    for b in bps:
+        k = int(np.searchsorted(g, b))
+        for j in (k - 1, k):
+            if 0 < j < g.size - 1:
+                hloc = g[min(j + 1, g.size - 1)] - g[max(j - 1, 0)]
+                if abs(g[j] - b) < 0.125 * hloc:
+                    keep[j] = False
+    out = np.unique(np.concatenate([g[keep], bps]))
+    return out
+
+
+def time_scale(P: SolverPath, bounds: JointBounds, u: np.ndarray) -> float:
+    r"""A rough motion time [s]: the solvers work on the parameter :math:`w = \lambda u`,
+    :math:`\lambda` this time, so that :math:`\dot w^2 = O(1)` whatever the bounds' scale."""
+    um = 0.5 * (u[:-1] + u[1:])
+    du = np.diff(u)
+    d1 = np.abs(P(um, 1))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        tv = float(np.sum(du * np.max(d1 / bounds.v, axis=1)))
+        ta = 0.0
+        if bounds.has_acceleration:
+            dist = np.sum(du[:, None] * d1, axis=0)
+            fin = np.isfinite(bounds.a)
+            ta = float(2 * np.sqrt(np.max(dist[fin] / bounds.a[fin])))
+    T = max(tv, ta)
+    return T if np.isfinite(T) and T > 0 else 1.0
+
+
+# ----------------------------------------------------------------- overshoot
+def _peak(R: np.ndarray) -> np.ndarray:
+    r"""Largest value along axis 1 of samples ``R`` (intervals, samples, joints), refined
+    by the vertex of the parabola through the best sample and its neighbours."""
+    m = R.shape[1]
+    j = np.clip(np.argmax(R, axis=1), 1, m - 2)                     # (n, dof)
+    take = np.take_along_axis
+    y0, y1, y2 = (take(R, (j + d)[:, None, :], axis=1)[:, 0, :] for d in (-1, 0, 1))
+    den = y0 - 2 * y1 + y2
+    with np.errstate(divide="ignore", invalid="ignore"):
+        vert = y1 - 0.125 * (y2 - y0) ** 2 / den
+        off = 0.5 * (y0 - y2) / den                  # vertex offset, in samples
+    vert = np.where((den < 0) & np.isfinite(vert) & (np.abs(off) <= 1.0), vert, -np.inf)
+    return np.max(np.maximum(np.max(R, axis=1), vert), axis=1)
+
+
+def interval_ratios(P, u: np.ndarray, sdot: np.ndarray, bounds: JointBounds,
+                    samples: int = SAMPLES_PER_INTERVAL):
+    r"""Largest peak/bound of velocity and acceleration inside each grid interval of the
+    constant-:math:`\ddot u` profile (:math:`b` linear in :math:`u`), sampled just inside
+    both ends (so the one-sided path derivatives at breakpoints are used) and refined
+    by a parabola through the best samples."""
+    h = np.diff(u)
+    t = np.linspace(0.0, 1.0, samples)
+    t[0], t[-1] = 1e-9, 1 - 1e-9
+    pts = u[:-1, None] + h[:, None] * t[None]
+    b = sdot ** 2
+    bb = b[:-1, None] + (b[1:] - b[:-1])[:, None] * t[None]
+    acc = ((b[1:] - b[:-1]) / (2 * h))[:, None]
+    d1 = P(pts.ravel(), 1).reshape(pts.shape + (P.dof,))
+    qd = np.abs(d1) * np.sqrt(np.maximum(bb, 0.0))[..., None]
+    rv = _peak(qd / bounds.v)
+    ra = np.zeros_like(rv)
+    if bounds.has_acceleration:
+        d2 = P(pts.ravel(), 2).reshape(pts.shape + (P.dof,))
+        qdd = np.abs(d2 * bb[..., None] + d1 * acc[..., None])
+        ra = _peak(qdd / bounds.a)
+    return rv, ra
+
+
+def tighten(fv: np.ndarray, fa: np.ndarray, rv: np.ndarray, ra: np.ndarray) -> bool:
+    r"""Per-interval bound factors: where the measured peak/bound exceeds 1, divide the
+    factor by it (aiming at :math:`1 - ` ``REPAIR_MARGIN``).  Returns whether anything
+    changed."""
+    lim = 1.0 - REPAIR_MARGIN
+    changed = False
+    for f, r in ((fv, rv), (fa, ra)):
+        bad = r > 1.0 + 0.1 * REPAIR_MARGIN
+        if np.any(bad):
+            f[bad] = f[bad] * lim / r[bad]
+            changed = True
+    return changed
+
+
+def node_factors(f: np.ndarray) -> np.ndarray:
+    r"""Per-node factor from per-interval factors: the smaller of the adjacent intervals."""
+    out = np.ones(f.size + 1)
+    out[:-1] = f
+    out[1:] = np.minimum(out[1:], f)
+    return out
+
+
+CALLABLE_NOTE = ("path given as a function (no polynomial pieces): the solver works from "
+                 "samples at the gridpoints, its accuracy is the grid's and the bounds "
+                 "are checked only on samples between gridpoints")
