@@ -45,6 +45,9 @@ STOP_TOL = 1e-7
 SAMPLES_PER_INTERVAL = 13
 #: A repaired profile aims at peak/bound <= 1 - REPAIR_MARGIN (sampling error margin).
 REPAIR_MARGIN = 1e-8
+#: Repair acts on an interval whose measured peak/bound exceeds 1 + REPAIR_TRIGGER
+#: (10x below the verifier's default tolerance 1e-6).
+REPAIR_TRIGGER = 1e-7
 
 
 def check_inputs(path, bounds, method: str):
@@ -146,7 +149,7 @@ def monotone_stops(path) -> list[Stop]:
         return []
     s0, s1 = path.s_range
     found = []            # (s, m, left coef, right coef, lo, hi): window limits
-    for k, p in enumerate(pieces):
+    for p in pieces:
         h = p.s_b - p.s_a
         xs = sorted(set(round(x / h, 9) * h for x in _candidates(p)))
         for x in xs:
@@ -364,14 +367,14 @@ def interval_ratios(P, u: np.ndarray, sdot: np.ndarray, bounds: JointBounds,
 
 def tighten(fv: np.ndarray, fa: np.ndarray, rv: np.ndarray, ra: np.ndarray) -> bool:
     r"""Per-interval bound factors: where the measured peak/bound exceeds 1, divide the
-    factor by it (aiming at :math:`1 - ` ``REPAIR_MARGIN``).  Returns whether anything
+    factor by its square (aiming at :math:`1 - ` ``REPAIR_MARGIN``).  Returns whether anything
     changed."""
     lim = 1.0 - REPAIR_MARGIN
     changed = False
     for f, r in ((fv, rv), (fa, ra)):
-        bad = r > 1.0 + 0.1 * REPAIR_MARGIN
+        bad = r > 1.0 + REPAIR_TRIGGER
         if np.any(bad):
-            f[bad] = f[bad] * lim / r[bad]
+            f[bad] = f[bad] * (lim / r[bad]) ** 2      # over-correct: fewer re-solves
             changed = True
     return changed
 

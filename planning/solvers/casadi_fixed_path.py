@@ -1,16 +1,32 @@
 r"""casadi adapter: fixed-path minimum time, the convex program of Verscheure et al.
 
 :func:`fixed_path_min_time` solves the formulation of Verscheure et al.
-(IEEE TAC 2009) in :math:`b = \dot s^2` and :math:`a = \ddot s` on a grid;
+(IEEE TAC 2009) in :math:`b = \dot w^2` and :math:`a = \ddot w` on a grid;
 :math:`b_0 = b_N = 0` are constants, not variables, so no :math:`\sqrt{0}`
-appears in the gradient.  Velocity bounds are variable bounds on :math:`b_k`;
-acceleration bounds are imposed at the interval midpoints (``acc_at="midpoint"``,
-second order, may exceed the bounds by O(h^2) between nodes) or at both interval
-ends (``"ends"``, conservative, first order).
+appears in the gradient.  Velocity bounds are variable bounds on :math:`b_k` and
+constraints on :math:`(b_k + b_{k+1})/2` at the interval midpoints; acceleration
+bounds are imposed at the interval midpoints (``acc_at="midpoint"``, second
+order), at both interval ends (``"ends"``, one-sided path derivatives, so that
+:math:`q''` may jump at a breakpoint) or at all three (``"ends+midpoint"``, the
+:math:`b` is linear in :math:`w` on an interval, so the constraint at any point is
+linear in :math:`(b_k, a_k)`).
 
-Every solve returns a :class:`~planning.results.MinTimeResult` with IPOPT's
-status, iteration count and wall time; a failed solve says so.  casadi is
-imported lazily.
+The path is any :class:`~planning.paths.Path`: the grid contains its breakpoints;
+monotone stop points are reparametrised (:mod:`planning.solvers._common`); a
+:class:`~planning.paths.CallablePath` is used from samples (``details["note"]``).
+
+Scaling: the NLP works on :math:`w = \lambda u`, :math:`\lambda` a rough motion
+time, so :math:`b = O(1)` and the objective is :math:`O(\lambda)`; each
+acceleration row is divided by its bound.  The path samples and the row scales
+are NLP *parameters*: one solver per (grid size, joints, scheme) serves every
+path and every bound, and tiny and huge bounds give the same relative accuracy.
+
+Repair (default): between grid points the profile may exceed a bound; the
+overshoot is measured in every interval and the NLP re-solved (warm) with the
+bounds of the offending intervals tightened by the measured ratio, until every
+interval holds.  ``details["raw"]`` keeps the unrepaired result.
+
+casadi is imported lazily.
 """
 
 from __future__ import annotations
@@ -22,111 +38,219 @@ import numpy as np
 from ..bounds import JointBounds
 from ..errors import InvalidInputError
 from ..grids import gridpoints
-from ..paths import PolynomialPath
 from ..results import MinTimeResult, Status
 from ..trajectory import ProfileTrajectory
 from ._casadi_common import IPOPT_DEFAULTS, _casadi, _stats
+from ._common import (
+    CALLABLE_NOTE,
+    REPAIR_TRIGGER,
+    check_inputs,
+    grid_with_breakpoints,
+    interval_ratios,
+    solver_path,
+    tighten,
+    time_scale,
+)
 
-# ------------------------------------------------------------------ fixed path
 _SOLVER_CACHE: dict = {}
+#: Where the acceleration constraints are imposed in each interval.
+ACC_AT = ("midpoint", "ends", "ends+midpoint")
 
 
-def _fixed_path_solver(path, s, acc: bool, acc_at: str, mask: tuple, ipopt: dict):
-    r"""Build (or reuse) the NLP of a path and grid; bounds enter as numbers at solve time,
-    so sweeps over V and A reuse one solver per worker."""
+def _fixed_path_solver(n: int, d: int, acc: bool, ipopt: dict):
+    r"""The NLP for ``n`` intervals and ``d`` acceleration-bounded joints; the grid
+    steps and the scaled path derivatives are parameters."""
     ca = _casadi()
-    key = (path.coefficients.tobytes(), path.coefficients.shape, s.tobytes(), acc, acc_at,
-           mask, tuple(sorted(ipopt.items())))
+    key = (n, d, acc, tuple(sorted(ipopt.items())))
     if key in _SOLVER_CACHE:
         return _SOLVER_CACHE[key]
-    n = s.size - 1
-    ds = np.diff(s)
+    ds = ca.SX.sym("ds", n)
     bi = ca.SX.sym("b", n - 1)                            # b_1 .. b_{N-1}; b_0 = b_N = 0
     b = ca.vertcat(0, bi, 0)
     sq = ca.vertcat(0, ca.sqrt(bi), 0)
-    J = ca.sum1(2 * ca.DM(ds) / (sq[:-1] + sq[1:]))
-    x, g, rows = bi, [], []
+    J = ca.sum1(2 * ds / (sq[:-1] + sq[1:]))
+    x, g, p = bi, [], [ds]
     if acc:
         a = ca.SX.sym("a", n)
         x = ca.vertcat(bi, a)
-        g.append(b[1:] - b[:-1] - 2 * ca.DM(ds) * a)
-        if acc_at == "midpoint":
-            sm = 0.5 * (s[:-1] + s[1:])
-            pts = [(path(sm, 1), path(sm, 2), 0.5 * (b[:-1] + b[1:]))]
-        else:
-            pts = [(path(s[:-1], 1), path(s[:-1], 2), b[:-1]),
-                   (path(s[1:], 1), path(s[1:], 2), b[1:])]
-        for p1, p2, bb in pts:
-            for i in range(path.dof):
-                if mask[i]:
-                    g.append(ca.DM(p1[:, i]) * a + ca.DM(p2[:, i]) * bb)
-                    rows.append(i)
+        g.append(b[1:] - b[:-1] - 2 * ds * a)
+        sets = [0.5 * (b[:-1] + b[1:]), b[:-1], b[1:]]     # midpoint, left, right end
+        for k, bb in enumerate(sets):
+            p1, p2 = ca.SX.sym(f"p1_{k}", n, d), ca.SX.sym(f"p2_{k}", n, d)
+            p += [ca.vec(p1), ca.vec(p2)]
+            for i in range(d):
+                g.append(p1[:, i] * a + p2[:, i] * bb)
     g.append(0.5 * (b[:-1] + b[1:]))       # velocity bounds at the interval midpoints too
-    nlp = {"x": x, "f": J, "g": ca.vertcat(*g)}
-    solver = ca.nlpsol("verscheure", "ipopt", nlp, {**IPOPT_DEFAULTS, **ipopt})
-    if len(_SOLVER_CACHE) > 32:
+    nlp = {"x": x, "p": ca.vertcat(*p), "f": J, "g": ca.vertcat(*g)}
+    opts = {**IPOPT_DEFAULTS, "ipopt.bound_relax_factor": 0.0, **ipopt}
+    solver = ca.nlpsol("verscheure", "ipopt", nlp, opts)
+    if len(_SOLVER_CACHE) > 16:
         _SOLVER_CACHE.clear()
-    _SOLVER_CACHE[key] = (solver, rows)
-    return solver, rows
+    _SOLVER_CACHE[key] = solver
+    return solver
 
 
-def fixed_path_min_time(path: PolynomialPath, bounds: JointBounds, *, n: int = 400,
-                        grid: str = "chebyshev", acc_at: str = "midpoint",
-                        ipopt: dict | None = None) -> MinTimeResult:
+def _xmax(d1: np.ndarray, v: np.ndarray) -> np.ndarray:
+    with np.errstate(divide="ignore", invalid="ignore"):
+        r = np.where(np.abs(d1) > 0, (v / np.abs(d1)) ** 2, np.inf)
+    return np.min(r, axis=1)
+
+
+def fixed_path_min_time(path, bounds: JointBounds, *, n: int = 400, grid: str = "chebyshev",
+                        acc_at: str = "midpoint", ipopt: dict | None = None,
+                        repair: bool = True, max_repairs: int = 12) -> MinTimeResult:
     r"""Verscheure et al.'s fixed-path minimum-time problem, solved by IPOPT.
 
-    Minimise :math:`\sum_k 2\Delta s_k / (\sqrt{b_k} + \sqrt{b_{k+1}})` subject to
-    :math:`b_{k+1} - b_k = 2 a_k \Delta s_k`, :math:`0 \le b_k \le \min_i V_i^2/q_i'(s_k)^2`
-    at the gridpoints and for :math:`(b_k + b_{k+1})/2` at the interval midpoints (which
-    removes most of the overshoot of the linear-in-b interpolation between nodes), and
-    :math:`|q_i' a_k + q_i'' b| \le A_i` (at midpoints or interval ends).
-    The solver is cached per path and grid: only the bounds change between calls.
+    Minimise :math:`\sum_k 2\Delta w_k / (\sqrt{b_k} + \sqrt{b_{k+1}})` subject to
+    :math:`b_{k+1} - b_k = 2 a_k \Delta w_k`, :math:`0 \le b_k \le f_k^2\min_i V_i^2/q_i'(w_k)^2`
+    at the gridpoints and for :math:`(b_k + b_{k+1})/2` at the interval midpoints, and
+    :math:`|q_i' a_k + q_i'' b| \le f_k A_i` (at the midpoints, and at the ends of the
+    intervals where repair needs them: :math:`b` is linear in :math:`w` on an interval,
+    so these are linear constraints on :math:`(b_k, a_k)` wherever imposed);
+    :math:`f_k = 1` unless repair tightened interval k.
+
+    Parameters
+    ----------
+    path : Path
+    bounds : JointBounds
+        One bound per joint (``InvalidInputError`` otherwise); ``inf`` drops a bound.
+    n : int
+        Grid intervals before the breakpoints are added.
+    grid : {"chebyshev", "uniform"}
+    acc_at : {"midpoint", "ends", "ends+midpoint"}
+        Where the acceleration rows are imposed.  "midpoint" (default) is second
+        order; repair then adds the rows at the ends of every interval that
+        overshoots (near the rest ends the overshoot is first order), and only
+        if that is not enough tightens that interval's bounds.
+    ipopt : dict, optional
+        casadi/IPOPT options added to :data:`IPOPT_DEFAULTS`.
+    repair : bool
+        Re-solve with locally tightened bounds until the profile holds between
+        gridpoints (default); ``False``: the raw optimum of the discretised NLP.
+    max_repairs : int
+
+    Returns
+    -------
+    MinTimeResult
+        OPTIMAL with IPOPT's status and iterations (summed over the re-solves);
+        ``details``: ``objective`` (T of the last NLP), ``n``, ``gridpoints`` (u),
+        ``sdot`` (du/dt), ``build_time_s``, ``time_scale``, ``T_raw``, ``raw``,
+        ``repair_iterations``, ``repair_cost``, ``overshoot_raw``, ``stop_points``,
+        ``s_of_u``, ``note`` (callable paths).
     """
-    if not isinstance(bounds, JointBounds):
-        raise InvalidInputError("bounds: expected JointBounds")
-    if not isinstance(path, PolynomialPath):
-        raise InvalidInputError("path: the NLP adapter needs a PolynomialPath")
-    if acc_at not in ("midpoint", "ends"):
-        raise InvalidInputError(f"acc_at: 'midpoint' or 'ends', got {acc_at!r}")
+    path = check_inputs(path, bounds, "casadi fixed path")
+    if acc_at not in ACC_AT:
+        raise InvalidInputError(f"acc_at: one of {ACC_AT}, got {acc_at!r}")
     acc = bounds.has_acceleration
     name = "casadi-fixed-path-vel-acc" if acc else "casadi-fixed-path-velocity"
-    s = gridpoints(n, grid)
-    d1 = path(s, 1)
-    with np.errstate(divide="ignore"):
-        bmax = np.min(np.where(d1 != 0, (bounds.v / d1) ** 2, np.inf), axis=1)
-    bmax = np.where(np.isfinite(bmax), bmax, 1e20)      # IPOPT's "no bound" convention
-    mask = tuple(bool(np.isfinite(a)) for a in bounds.a)
     t0 = time.perf_counter()
-    solver, rows = _fixed_path_solver(path, s, acc, acc_at, mask, dict(ipopt or {}))
+    P = solver_path(path)
+    u = grid_with_breakpoints(gridpoints(n, grid), P.breakpoints)
+    ni = u.size - 1
+    lam = time_scale(P, bounds, u)
+    dw = lam * np.diff(u)
+    h = np.diff(u)
+    um = 0.5 * (u[:-1] + u[1:])
+    mask = np.isfinite(bounds.a)
+    d = int(np.sum(mask)) if acc else 0
+    # path derivatives with respect to w = lam u, at nodes (one-sided) and midpoints
+    d1n = np.maximum(np.abs(P(u, 1)), np.abs(P(np.concatenate([[0.0], u[1:] - 1e-9 * h]), 1)))
+    d1n = d1n / lam                                        # both one-sided values at nodes
+    d1m = P(um, 1) / lam
+    xv_node, xv_mid = _xmax(d1n, bounds.v), _xmax(d1m, bounds.v)
+    params = [dw]
+    if acc:
+        inv = 1.0 / bounds.a[mask]
+        pts = [um, u[:-1] + 1e-9 * h, u[1:] - 1e-9 * h]
+        for x in pts:
+            params += [(P(x, 1)[:, mask] / lam * inv).ravel(order="F"),
+                       (P(x, 2)[:, mask] / lam ** 2 * inv).ravel(order="F")]
+    pvec = np.concatenate(params)
+    base = {"n": ni, "gridpoints": u, "time_scale": lam,
+            "stop_points": tuple(st.s for st in P.stops), "s_of_u": P.s_of_u}
+    if not P.exact:
+        base["note"] = CALLABLE_NOTE
+    solver = _fixed_path_solver(ni, d, acc, dict(ipopt or {}))
+    # which rows are imposed: midpoint, interval ends (repair switches the ends on where
+    # the profile overshoots)
+    on_mid = np.full(ni, acc_at != "ends")
+    on_end = np.full(ni, acc_at != "midpoint")
     t1 = time.perf_counter()
-    lbx = [0.0] * (n - 1) + ([-np.inf] * n if acc else [])
-    ubx = list(bmax[1:-1]) + ([np.inf] * n if acc else [])
-    lbg = [0.0] * n if acc else []
-    ubg = [0.0] * n if acc else []
-    for i in rows:
-        lbg += [-bounds.a[i]] * n
-        ubg += [bounds.a[i]] * n
-    dm = path(0.5 * (s[:-1] + s[1:]), 1)
-    with np.errstate(divide="ignore"):
-        bmid = np.min(np.where(dm != 0, (bounds.v / dm) ** 2, np.inf), axis=1)
-    lbg += [0.0] * n
-    ubg += list(np.where(np.isfinite(bmid), bmid, 1e20))
-    # start from a feasible profile close to the velocity limit (nodes and midpoints)
-    bm = np.where(np.isfinite(bmid), bmid, 1e3)
-    b_start = 0.95 * np.minimum.reduce([np.minimum(bmax[1:-1], 1e3), bm[:-1], bm[1:]])
-    x0 = np.concatenate([b_start, np.diff(np.concatenate([[0], b_start, [0]])) / (2 * np.diff(s))
-                         if acc else []])
-    sol = solver(x0=x0, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg)
+    # start: half the velocity limit and the acceleration-only limit A/|q''| at the nodes
+    x_start = np.minimum(xv_node, 1e3)
+    if acc:
+        d2n = np.abs(P(u, 2)[:, mask]) / lam ** 2 * inv
+        with np.errstate(divide="ignore"):
+            x_start = np.minimum(x_start, np.min(np.where(d2n > 0, 1 / d2n, np.inf), axis=1))
+    x_start = 0.5 * np.minimum(x_start, np.concatenate([[np.inf], np.minimum(
+        xv_mid[:-1], xv_mid[1:]), [np.inf]]))[1:-1]
+    bk = np.concatenate([[0.0], x_start, [0.0]])
+    x0 = np.concatenate([x_start, np.diff(bk) / (2 * dw)]) if acc else x_start
+    fv, fa = np.ones(ni), np.ones(ni)
+    raw, iters_total, over = None, 0, 0.0
+    for it in range(max_repairs + 1):
+        fvn = np.ones(ni + 1)
+        fvn[:-1], fvn[1:] = fv, np.minimum(fvn[1:], fv)
+        lbx = [0.0] * (ni - 1) + ([-np.inf] * ni if acc else [])
+        ubx = list(np.minimum(xv_node * fvn ** 2, 1e20)[1:-1]) + ([np.inf] * ni if acc else [])
+        lbg, ubg = [], []
+        if acc:
+            lbg, ubg = [0.0] * ni, [0.0] * ni
+            for on in (on_mid, on_end, on_end):
+                lim = np.where(on, fa, np.inf)
+                lbg += list(np.tile(-lim, d))
+                ubg += list(np.tile(lim, d))
+        lbg += [0.0] * ni
+        ubg += list(np.minimum(xv_mid * fv ** 2, 1e20))
+        sol = solver(x0=x0, p=pvec, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg)
+        ok, status, iters = _stats(solver)
+        iters_total += max(iters, 0)
+        if not ok:
+            return MinTimeResult(name, Status.FAILED, None,
+                                 solve_time_s=time.perf_counter() - t1, iterations=iters_total,
+                                 message=f"IPOPT: {status}" + (f" (repair re-solve {it})"
+                                                               if it else ""),
+                                 details={**base, "raw": raw})
+        xs = np.array(sol["x"]).ravel()
+        x0 = xs
+        bk = np.concatenate([[0.0], np.maximum(xs[: ni - 1], 0.0), [0.0]])
+        sdot = np.sqrt(bk) / lam
+        traj = ProfileTrajectory(P, u, sdot)
+        rv, ra = interval_ratios(P, u, sdot, bounds)
+        over = float(max(np.max(rv), np.max(ra)) - 1.0)
+        if raw is None:
+            raw = MinTimeResult(name + "-raw", Status.OPTIMAL, traj.duration, traj,
+                                time.perf_counter() - t1, iters,
+                                f"IPOPT: {status}; raw optimum of the discretised NLP",
+                                {**base, "sdot": sdot, "objective": float(sol["f"]),
+                                 "overshoot": max(over, 0.0)})
+            if not repair:
+                break
+        switch = (ra > 1.0 + REPAIR_TRIGGER) & ~on_end
+        if np.any(switch):                 # first: constraints at the interval ends
+            on_end |= switch
+            ra = np.where(switch, 0.0, ra)
+            tighten(fv, fa, rv, ra)
+            continue
+        if not tighten(fv, fa, rv, ra):
+            break
+    else:
+        return MinTimeResult(name, Status.FAILED, None, solve_time_s=time.perf_counter() - t1,
+                             iterations=iters_total,
+                             message=f"repair did not converge in {max_repairs} re-solves "
+                                     f"(still {100 * over:.3g} % over a bound)",
+                             details={**base, "raw": raw, "T_raw": raw.T})
     dt = time.perf_counter() - t1
-    ok, status, iters = _stats(solver)
-    if not ok:
-        return MinTimeResult(name, Status.FAILED, None, solve_time_s=dt, iterations=iters,
-                             message=f"IPOPT: {status}")
-    bk = np.concatenate([[0.0], np.maximum(np.array(sol["x"]).ravel()[: n - 1], 0.0), [0.0]])
-    traj = ProfileTrajectory(path, s, np.sqrt(bk))
-    return MinTimeResult(name, Status.OPTIMAL, traj.duration, traj, dt, iters,
-                         f"IPOPT: {status}; {grid} grid of {n} intervals, acceleration "
-                         f"constraints at {acc_at}",
-                         {"objective": float(sol["f"]), "build_time_s": t1 - t0, "n": n})
-
-
+    T = traj.duration
+    det = {**base, "sdot": sdot, "objective": float(sol["f"]), "build_time_s": t1 - t0,
+           "T_raw": raw.T}
+    msg = (f"IPOPT: {status}; {grid} grid of {ni} intervals, acceleration constraints at "
+           f"{acc_at}")
+    if repair:
+        det.update(raw=raw, repair_iterations=it, repair_cost=T / raw.T - 1.0,
+                   overshoot_raw=raw.details["overshoot"])
+        msg += f", repaired between gridpoints in {it} re-solves"
+    else:
+        det["overshoot"] = raw.details["overshoot"]
+        msg += " (not repaired: bounds hold at the constraint points only)"
+    return MinTimeResult(name, Status.OPTIMAL, T, traj, dt, iters_total, msg, det)

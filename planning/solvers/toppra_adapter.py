@@ -46,8 +46,16 @@ from ..grids import gridpoints
 from ..paths import as_path
 from ..results import MinTimeResult, Status
 from ..trajectory import ProfileTrajectory
-from ._common import (CALLABLE_NOTE, check_inputs, grid_with_breakpoints, interval_ratios,
-                      node_factors, solver_path, tighten, time_scale)
+from ._common import (
+    CALLABLE_NOTE,
+    check_inputs,
+    grid_with_breakpoints,
+    interval_ratios,
+    node_factors,
+    solver_path,
+    tighten,
+    time_scale,
+)
 
 #: Cap of toppra's x = wdot^2 where no velocity bound applies (w scaled: x = O(1)).
 X_CAP = 1e8
@@ -231,7 +239,7 @@ def toppra_min_time(path, bounds: JointBounds, *, n: int | None = None,
 
     raw = None
     code = ""
-    for it in range(max_repairs + 1):
+    for it in range(max_repairs + 1):  # noqa: B007 - it is reported after the loop
         try:
             sd, code = _solve_once(tp, lam * g, bounds, node_factors(fv), node_factors(fa))
         except Exception as exc:  # noqa: BLE001 - toppra raises assorted errors
