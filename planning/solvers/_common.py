@@ -48,6 +48,9 @@ REPAIR_MARGIN = 1e-8
 #: Repair acts on an interval whose measured peak/bound exceeds 1 + REPAIR_TRIGGER
 #: (10x below the verifier's default tolerance 1e-6).
 REPAIR_TRIGGER = 1e-7
+#: After the last allowed re-solve, a residual peak/bound - 1 up to this (the verifier's
+#: default tolerance) is accepted; above it the result is FAILED.
+RESIDUAL_TOL = 1e-6
 
 
 def check_inputs(path, bounds, method: str):

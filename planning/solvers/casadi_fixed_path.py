@@ -44,6 +44,7 @@ from ._casadi_common import IPOPT_DEFAULTS, _casadi, _stats
 from ._common import (
     CALLABLE_NOTE,
     REPAIR_TRIGGER,
+    RESIDUAL_TOL,
     check_inputs,
     grid_with_breakpoints,
     interval_ratios,
@@ -98,7 +99,7 @@ def _xmax(d1: np.ndarray, v: np.ndarray) -> np.ndarray:
 
 def fixed_path_min_time(path, bounds: JointBounds, *, n: int = 400, grid: str = "chebyshev",
                         acc_at: str = "midpoint", ipopt: dict | None = None,
-                        repair: bool = True, max_repairs: int = 12) -> MinTimeResult:
+                        repair: bool = True, max_repairs: int = 6) -> MinTimeResult:
     r"""Verscheure et al.'s fixed-path minimum-time problem, solved by IPOPT.
 
     Minimise :math:`\sum_k 2\Delta w_k / (\sqrt{b_k} + \sqrt{b_{k+1}})` subject to
@@ -234,7 +235,7 @@ def fixed_path_min_time(path, bounds: JointBounds, *, n: int = 400, grid: str = 
             continue
         if not tighten(fv, fa, rv, ra):
             break
-    else:
+    if over > RESIDUAL_TOL:
         return MinTimeResult(name, Status.FAILED, None, solve_time_s=time.perf_counter() - t1,
                              iterations=iters_total,
                              message=f"repair did not converge in {max_repairs} re-solves "

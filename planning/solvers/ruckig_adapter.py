@@ -28,10 +28,11 @@ from scipy.optimize import minimize_scalar
 from kinematics.validation import as_array
 
 from ..bounds import JointBounds
-from ..errors import SolverFailedError
-from ..paths import PolynomialPath
+from ..errors import InvalidInputError, SolverFailedError
+from ..paths import exact_pieces, real_roots
 from ..results import MinTimeResult, Status
 from ..trajectory import FunctionTrajectory, ppoly_trajectory
+from ._common import check_inputs
 
 
 def _ruckig():
@@ -96,6 +97,8 @@ def ruckig_joint_space(q_a, q_b, bounds: JointBounds) -> MinTimeResult:
     The result follows the **straight joint path** from ``q_a`` to ``q_b``: it
     ignores any Cartesian departure/arrival tangent.
     """
+    if not isinstance(bounds, JointBounds):
+        raise InvalidInputError(f"bounds: expected JointBounds, got {type(bounds).__name__}")
     q_a = as_array("q_a", q_a, shape=(bounds.n,))
     q_b = as_array("q_b", q_b, shape=(bounds.n,))
     t0 = time.perf_counter()
@@ -112,33 +115,110 @@ def ruckig_joint_space(q_a, q_b, bounds: JointBounds) -> MinTimeResult:
                          {"path": "straight joint path (tangents ignored)"})
 
 
-def path_limits(path: PolynomialPath, bounds: JointBounds, fraction: float):
+#: Sub-intervals per path piece on which the path's derivative maxima are taken.
+CELLS_PER_PIECE = 32
+
+
+def _cell_maxima(path, cells: int = CELLS_PER_PIECE) -> np.ndarray:
+    r"""Exact :math:`\max |q_i^{(k)}|` on each of ``cells`` equal sub-intervals of every
+    piece: array ``(3, n_cells, dof)`` for k = 1, 2, 3 (ends and interior critical
+    points of each sub-interval)."""
+    pieces = exact_pieces(path, "ruckig along the path")
+    out = []
+    for p in pieces:
+        h = p.s_b - p.s_a
+        edges = np.linspace(0.0, h, cells + 1)
+        M = np.zeros((3, cells, p.coef.shape[1]))
+        for i in range(p.coef.shape[1]):
+            for k in (1, 2, 3):
+                f = p.joint(i, k)
+                crit = np.array(real_roots(p.joint(i, k + 1), 0.0, h))
+                vals_e = np.abs(f(edges))
+                m = np.maximum(vals_e[:-1], vals_e[1:])
+                if crit.size:
+                    cell = np.clip(np.searchsorted(edges, crit) - 1, 0, cells - 1)
+                    np.maximum.at(m, cell, np.abs(f(crit)))
+                M[k - 1, :, i] = m
+        out.append(M)
+    return np.concatenate(out, axis=1)
+
+
+def path_limits(path, bounds: JointBounds, fraction: float, maxima=None):
     r"""Path limits :math:`(\dot s_{max}, \ddot s_{max}, \dddot s_{max})` that imply the joint
-    bounds, with :math:`\dot s_{max}` a ``fraction`` of its velocity-only maximum."""
-    M = [path.max_abs_derivative(k)[0] for k in (1, 2, 3)]
-    with np.errstate(divide="ignore"):
-        sd = fraction * np.min(bounds.v / M[0])
-        sdd = np.min((bounds.a - M[1] * sd**2) / M[0])
-        sddd = np.min((bounds.j - M[2] * sd**3 - 3 * M[1] * sd * sdd) / M[0])
-    return float(sd), float(sdd), float(sddd)
+    bounds, with :math:`\dot s_{max}` a ``fraction`` of its velocity-only maximum.
+
+    The triangle inequalities :math:`|q_i''|\dot s^2 + |q_i'|\ddot s \le A_i` and
+    :math:`|q_i^{(3)}|\dot s^3 + 3|q_i''|\dot s\ddot s + |q_i'|\dddot s \le J_i` are imposed
+    on every sub-interval with that sub-interval's exact maxima of :math:`|q_i^{(k)}|`
+    (``maxima`` from :func:`_cell_maxima`): provably safe, and less conservative
+    than path-wide maxima when :math:`q'` and :math:`q''` peak in different places.
+    """
+    M1, M2, M3 = _cell_maxima(path) if maxima is None else maxima
+    v, a, j = bounds.v, bounds.a, bounds.j
+    with np.errstate(divide="ignore", invalid="ignore"):
+        vmax = np.where(M1 > 0, v / M1, np.inf)
+        sd = fraction * float(np.min(vmax))
+        need_a = M2 * sd ** 2
+        ra = np.where(M1 > 0, (a - need_a) / M1, np.where(need_a <= a, np.inf, -np.inf))
+        sdd = float(np.min(ra))
+        need_j = M3 * sd ** 3 + 3 * M2 * sd * sdd
+        rj = np.where(M1 > 0, (j - need_j) / M1, np.where(need_j <= j, np.inf, -np.inf))
+        sddd = float(np.min(np.nan_to_num(rj, nan=np.inf, posinf=np.inf)))
+    return float(sd), sdd, sddd
 
 
-def ruckig_path_timing(path: PolynomialPath, bounds: JointBounds) -> MinTimeResult:
-    r"""Jerk-limited timing law along ``path`` whose joint bounds hold by construction."""
+def ruckig_path_timing(path, bounds: JointBounds) -> MinTimeResult:
+    r"""Jerk-limited timing law along ``path`` whose joint bounds hold by construction.
+
+    ``path`` is any exact path (polynomial pieces, any ``s_range``, N joints);
+    ``bounds`` must have one entry per joint.  The speed fraction is searched over
+    the whole range :math:`(0, 1]` (a log scan, then a bounded refinement around the
+    best feasible value), so a feasible problem is never reported infeasible: as
+    the fraction tends to 0 the acceleration and jerk budgets tend to
+    :math:`\min A_i/|q_i'|` and :math:`\min J_i/|q_i'|`, which are positive.
+
+    ``details``: ``speed_fraction``, ``limits`` (path speed, acceleration, jerk),
+    ``cells`` (sub-intervals of the local maxima).
+    """
+    path = check_inputs(path, bounds, "ruckig along the path")
+    exact_pieces(path, "ruckig along the path")
+    s0, s1 = path.s_range
     t0 = time.perf_counter()
+    maxima = _cell_maxima(path)
+    cache = {}
 
     def duration(frac):
-        sd, sdd, sddd = path_limits(path, bounds, frac)
-        if not (sdd > 0 and sddd > 0):
-            return np.inf, None
-        traj = _solve([0.0], [1.0], [sd], [sdd], [sddd], sync=False)
-        return float(traj.duration), traj
+        frac = float(frac)
+        if frac not in cache:
+            sd, sdd, sddd = path_limits(path, bounds, frac, maxima)
+            if not (sd > 0 and sdd > 0 and sddd > 0 and np.isfinite(sd)):
+                cache[frac] = (np.inf, None)
+            else:
+                try:
+                    traj = _solve([s0], [s1], [sd], [sdd], [sddd], sync=False)
+                    cache[frac] = (float(traj.duration), traj)
+                except SolverFailedError:      # ruckig's numerics at extreme limits
+                    cache[frac] = (np.inf, None)
+        return cache[frac]
 
     try:
         if bounds.has_acceleration or bounds.has_jerk:
-            res = minimize_scalar(lambda f: duration(f)[0], bounds=(1e-3, 1.0),
-                                  method="bounded", options={"xatol": 1e-6})
-            frac = float(res.x) if np.isfinite(res.fun) else 1.0
+            scan = np.geomspace(1e-4, 1.0, 41)
+            Ts = np.array([duration(f)[0] for f in scan])
+            if np.all(~np.isfinite(Ts)):
+                frac = 1.0
+            else:
+                k = int(np.argmin(Ts))
+                lo, hi = scan[max(k - 1, 0)], scan[min(k + 1, scan.size - 1)]
+                big = 10.0 * float(Ts[k])          # finite penalty: no inf in the search
+
+                def obj(f):
+                    T = duration(f)[0]
+                    return T if np.isfinite(T) else big * (1.0 + f)
+
+                res = minimize_scalar(obj, bounds=(lo, hi), method="bounded",
+                                      options={"xatol": 1e-7 * hi})
+                frac = float(res.x) if duration(res.x)[0] <= Ts[k] else float(scan[k])
         else:
             frac = 1.0
         T, traj = duration(frac)
@@ -153,8 +233,11 @@ def ruckig_path_timing(path: PolynomialPath, bounds: JointBounds) -> MinTimeResu
     timing = _PPolyTiming(pp)
     out = _TimedPath(path, timing, T)
     return MinTimeResult("ruckig-path", Status.SUCCESS, T, out, dt, None,
-                         "ruckig jerk-limited s(t) with path limits implied by the joint bounds",
-                         {"speed_fraction": frac, "limits": path_limits(path, bounds, frac)})
+                         "ruckig jerk-limited s(t) with path limits implied by the joint bounds "
+                         "(local maxima of the path derivatives on sub-intervals)",
+                         {"speed_fraction": frac,
+                          "limits": path_limits(path, bounds, frac, maxima),
+                          "cells": maxima.shape[1]})
 
 
 class _PPolyTiming:
@@ -170,7 +253,7 @@ class _TimedPath(FunctionTrajectory):
 
     def __init__(self, path, timing: _PPolyTiming, T: float):
         def f(t, order):
-            s = np.clip(timing.d[0](t).reshape(-1), 0.0, 1.0)
+            s = np.clip(timing.d[0](t).reshape(-1), *path.s_range)
             sd, sdd, sddd = (timing.d[k](t).reshape(-1)[:, None] for k in (1, 2, 3))
             if order == 0:
                 return path(s)

@@ -48,6 +48,7 @@ from ..results import MinTimeResult, Status
 from ..trajectory import ProfileTrajectory
 from ._common import (
     CALLABLE_NOTE,
+    RESIDUAL_TOL,
     check_inputs,
     grid_with_breakpoints,
     interval_ratios,
@@ -183,7 +184,7 @@ def _solve_once(tp, g_w, bounds: JointBounds, fv_nodes, fa_nodes):
 def toppra_min_time(path, bounds: JointBounds, *, n: int | None = None,
                     grid: str = "chebyshev", method: str | None = None,
                     extrapolate: bool = False, repair: bool = True,
-                    max_repairs: int = 12) -> MinTimeResult:
+                    max_repairs: int = 6) -> MinTimeResult:
     r"""Minimum-time rest-to-rest parametrization of ``path`` by TOPP-RA.
 
     Parameters
@@ -261,7 +262,7 @@ def toppra_min_time(path, bounds: JointBounds, *, n: int | None = None,
                 break
         if not tighten(fv, fa, rv, ra):
             break
-    else:
+    if repair and over > RESIDUAL_TOL:
         return fail(Status.FAILED, f"repair did not converge in {max_repairs} re-solves "
                     f"(still {100 * over:.3g} % over a bound between gridpoints)",
                     {"raw": raw, "T_raw": raw.T})

@@ -1,5 +1,6 @@
 r"""One benchmark per method at the comparison settings."""
 
+import numpy as np
 import pytest
 
 from kinematics.robots import planar_2r
@@ -8,6 +9,7 @@ from planning.solvers.casadi_fixed_path import fixed_path_min_time
 from planning.solvers.casadi_free_path import Cone, free_path_min_time
 from planning.solvers.ruckig_adapter import ruckig_joint_space, ruckig_path_timing
 from planning.solvers.toppra_adapter import toppra_min_time
+from planning.waypoints import waypoint_path
 from studies.exam.tangent import tangent_problem
 
 PROB = tangent_problem()
@@ -25,6 +27,25 @@ def test_bench_toppra(benchmark, bounds):
 @pytest.mark.parametrize("bounds", [V, VA], ids=["velocity", "vel-acc"])
 def test_bench_casadi_fixed_path(benchmark, bounds):
     assert benchmark(fixed_path_min_time, PROB.path, bounds, n=200).ok
+
+
+@pytest.mark.parametrize("bounds", [VA], ids=["vel-acc"])
+def test_bench_repair_default(benchmark, bounds):
+    r = benchmark(fixed_path_min_time, PROB.path, bounds)        # 400 intervals, repaired
+    assert r.ok and "raw" in r.details
+
+
+SPLINE = waypoint_path(np.cumsum(np.random.default_rng(1).uniform(-1, 1, (5, 6)), axis=0))
+B6 = JointBounds((1.0,) * 6, (2.0,) * 6)
+
+
+def test_bench_toppra_spline_6dof(benchmark):
+    assert benchmark(toppra_min_time, SPLINE, B6, n=400).ok      # target < 50 ms
+
+
+def test_bench_casadi_spline_6dof(benchmark):
+    fixed_path_min_time(SPLINE, B6, n=200)                       # build the NLP once
+    assert benchmark(fixed_path_min_time, SPLINE, B6, n=200).ok  # target < 500 ms
 
 
 def test_bench_casadi_free_path(benchmark):

@@ -36,35 +36,46 @@ def fk(q):
 def test_toppra_accuracy_and_verification(bounds, ref, tol):
     r = toppra_min_time(PROB.path, bounds)
     assert r.status is Status.SUCCESS
-    assert abs(r.T - ref) <= tol * ref
+    assert ref <= r.T <= ref * (1 + tol)
     rep = verify(r.trajectory, bounds, PROB.boundary_conditions())
-    assert rep.positions_ok and rep.directions_ok
-    assert rep.max_violation < 1e-3          # ConstAccel: O(h^2) between gridpoints
+    assert rep.ok and rep.directions_ok              # repaired: feasible between gridpoints
+    raw = r.details["raw"]
+    assert raw.T <= r.T and r.details["repair_cost"] >= 0
 
 
 def test_toppra_chebyshev_grid_beats_uniform():
-    e = [abs(toppra_min_time(PROB.path, VA, n=400, grid=g).T - T_VA) for g in
+    e = [abs(toppra_min_time(PROB.path, VA, n=400, grid=g, repair=False).T - T_VA) for g in
          ("uniform", "chebyshev")]
     assert e[1] < e[0] / 2
     g = gridpoints(10)
     assert g[0] == 0 and g[-1] == 1 and np.all(np.diff(g) > 0)
 
 
-@pytest.mark.parametrize("bounds,ref", [(V, T_V), (VA, T_VA)])
-def test_casadi_fixed_path_accuracy(bounds, ref):
+@pytest.mark.parametrize("bounds,ref,tol", [(V, T_V, 5e-5), (VA, T_VA, 4e-4)])
+def test_casadi_fixed_path_accuracy(bounds, ref, tol):
     r = fixed_path_min_time(PROB.path, bounds)            # 400 Chebyshev intervals
     assert r.status is Status.OPTIMAL and r.iterations > 0
-    assert abs(r.T - ref) <= 1e-4 * ref
-    assert abs(r.T - r.details["objective"]) <= 1e-9 * ref
-    rep = verify(r.trajectory, bounds)
-    assert rep.worst_violation["velocity"] < 1e-5   # velocity at nodes and midpoints
-    assert rep.max_violation < 0.1              # midpoint accelerations: reported, not hidden
+    assert ref <= r.T <= ref * (1 + tol)                  # repaired: feasible, so above
+    assert verify(r.trajectory, bounds).feasible
+    raw = r.details["raw"]                                # the raw midpoint optimum
+    assert abs(raw.T - ref) <= 2e-5 * ref and raw.T <= r.T
+    assert abs(raw.T - raw.details["objective"]) <= 1e-9 * ref
 
 
 def test_casadi_fixed_path_conservative_variant():
     r = fixed_path_min_time(PROB.path, VA, n=200, acc_at="ends")
     assert r.T > T_VA
-    assert verify(r.trajectory, VA).max_violation < 1e-3
+    assert verify(r.trajectory, VA).feasible
+
+
+@pytest.mark.parametrize("scale", [1e-4, 1e-3, 1e3])
+def test_casadi_fixed_path_scaling(scale):
+    # V -> cV, A -> c^2 A is a pure time scaling: T -> T / c, same relative accuracy
+    b = JointBounds(tuple(scale * VA.v), tuple(scale ** 2 * VA.a))
+    r = fixed_path_min_time(PROB.path, b, n=200)
+    ref = fixed_path_min_time(PROB.path, VA, n=200)
+    assert r.status is Status.OPTIMAL and verify(r.trajectory, b).feasible
+    assert abs(r.T * scale / ref.T - 1) < 1e-5 and r.T * scale >= T_VA
 
 
 def test_free_path_cones_lower_bound_and_warm_start():
@@ -139,6 +150,7 @@ def test_toppra_output_equals_its_constaccel_evaluation():
 
     from planning.solvers.toppra_adapter import toppra_path
     r = toppra_min_time(PROB.path, VA, n=300)
+    assert np.all(np.isin(PROB.path.breakpoints, r.details["gridpoints"]))
     out = ParametrizeConstAccel(toppra_path(PROB.path), r.details["gridpoints"],
                                 r.details["sdot"])
     t = np.linspace(0, r.T, 777)
@@ -150,7 +162,7 @@ def test_toppra_output_equals_its_constaccel_evaluation():
 def test_toppra_richardson_estimate():
     r = toppra_min_time(PROB.path, VA, n=800, extrapolate=True)
     assert abs(r.details["T_extrapolated"] - T_VA) < 2e-5 * T_VA
-    assert abs(r.T - T_VA) > abs(r.details["T_extrapolated"] - T_VA)
+    assert abs(r.details["T_raw"] - T_VA) > abs(r.details["T_extrapolated"] - T_VA)
 
 
 def test_ruckig_ppoly_matches_ruckig_at_time():

@@ -1,0 +1,153 @@
+r"""Solver adapters on seeded random problems: every default output verified, close to the
+oracle (or to closed forms), bounds of the wrong joint count refused, 1-DoF paths,
+monotone stop points, callable paths, ruckig's feasibility search."""
+
+import math
+
+import numpy as np
+import pytest
+
+from planning.bounds import JointBounds
+from planning.errors import InvalidInputError
+from planning.paths import CallablePath, PolynomialPath, cubic_hermite_path
+from planning.results import Status
+from planning.solvers.casadi_fixed_path import fixed_path_min_time
+from planning.solvers.ruckig_adapter import ruckig_path_timing
+from planning.solvers.toppra_adapter import toppra_min_time
+from planning.verify import verify
+from planning.waypoints import waypoint_path
+from tests.oracle.oracle import oracle_time
+from tests.oracle.problems import random_problems
+
+EXAM = cubic_hermite_path([math.pi / 2, math.pi], [0, 0], [-2.5, 2.5], [-0.3, -0.1])
+T_EXAM = 1.620280260446
+#: Stated accuracy (relative, from above) of the default settings; first order in h.
+TOL = {"toppra": 2e-2, "casadi": 2e-2}
+
+
+def _bounds(pb):
+    return JointBounds(tuple(pb.V), None if pb.A is None else tuple(pb.A))
+
+
+def _reference(pb):
+    r"""Closed form where there is one (the monotone stop: pass-through value), else the
+    oracle (skipped for monotone stops until the oracle is fixed)."""
+    if "stop_monotone" in pb.kinds:
+        if pb.A is None:
+            return pb.exact
+        # straight line q0 + d((u-u*)^3 + u*^3): one line of length us^3 + (L-us)^3
+        c = pb.path.pieces[0].coef
+        d = c[3]
+        us = -c[2] / (3 * c[3])
+        us = float(us[np.argmax(np.abs(d))])
+        L = pb.path.s_range[1] - pb.path.s_range[0]
+        from tests.oracle.problems import _eff, line_time
+        Ve, Ae = _eff(d, pb.V, pb.A)
+        return line_time(us ** 3 + (L - us) ** 3, Ve, Ae)
+    if pb.exact is not None:
+        return pb.exact
+    return oracle_time(pb.path, pb.V, pb.A, tol=1e-5, max_nodes=40_000).T
+
+
+def _run(pb, solver):
+    b = _bounds(pb)
+    if solver == "toppra":
+        r = toppra_min_time(pb.path, b, n=400)
+    else:
+        r = fixed_path_min_time(pb.path, b, n=200)
+    return b, r
+
+
+def _check(pb, solver):
+    b, r = _run(pb, solver)
+    assert r.ok, (pb.name, r.message)
+    rep = verify(r.trajectory, b)
+    assert rep.feasible, (pb.name, rep.summary())
+    ref = _reference(pb)
+    if ref is not None and ref > 0:
+        assert r.T >= ref * (1 - 1e-6), (pb.name, r.T, ref)
+        assert r.T <= ref * (1 + TOL[solver]), (pb.name, r.T, ref)
+
+
+FAST = list(random_problems(3, 8))
+SLOW = list(random_problems(5, 30))
+
+
+@pytest.mark.parametrize("solver", ["toppra", "casadi"])
+@pytest.mark.parametrize("pb", FAST, ids=[p.name for p in FAST])
+def test_random_problems(pb, solver):
+    _check(pb, solver)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("solver", ["toppra", "casadi"])
+@pytest.mark.parametrize("pb", SLOW, ids=[p.name for p in SLOW])
+def test_random_problems_slow(pb, solver):
+    _check(pb, solver)
+
+
+MONO = PolynomialPath(np.array([[0.064], [0.48], [-1.2], [1.0]]))   # (s-.4)^3 + .128
+
+
+@pytest.mark.parametrize("solver", [toppra_min_time, fixed_path_min_time])
+def test_monotone_stop_passes_through(solver):
+    b = JointBounds((1e3,), (1.0,))
+    r = solver(MONO, b)
+    assert r.ok and r.details["stop_points"] == pytest.approx((0.4,))
+    assert verify(r.trajectory, b).feasible
+    exact = 2 * math.sqrt(0.28)                      # bang-bang in q, sdot -> inf at s*
+    assert exact <= r.T <= exact * 1.01
+
+
+@pytest.mark.parametrize("solver", [toppra_min_time, fixed_path_min_time])
+def test_one_dof_and_shifted_range(solver):
+    p = PolynomialPath(np.array([[0.0], [0.5]]), s_range=(2.0, 4.0))   # q from 1 to 2
+    b = JointBounds((10.0,), (1.0,))
+    r = solver(p, b)
+    assert r.ok and verify(r.trajectory, b).feasible
+    assert 2.0 <= r.T <= 2.0 * 1.01                     # 2 sqrt(L / A), L = 1
+
+
+@pytest.mark.parametrize("call", [toppra_min_time, fixed_path_min_time, ruckig_path_timing])
+def test_wrong_joint_count_refused(call):
+    with pytest.raises(InvalidInputError, match="bounds"):
+        call(EXAM, JointBounds((2.0, 3.0, 1.0), (10.0, 10.0, 1.0), (1.0, 1.0, 1.0)))
+    with pytest.raises(InvalidInputError, match="bounds"):
+        call(EXAM, JointBounds((2.0,), (10.0,), (1.0,)))
+
+
+@pytest.mark.parametrize("solver", [toppra_min_time, fixed_path_min_time])
+def test_callable_path_accepted_with_note(solver):
+    cp = CallablePath(lambda s, k: EXAM(s, k), 2, (0.0, 1.0))
+    b = JointBounds((2.0, 3.0), (10.0, 10.0))
+    r = solver(cp, b, n=300)
+    assert r.ok and "accuracy is the grid's" in r.details["note"]
+    assert abs(r.T / T_EXAM - 1) < 2e-3
+
+
+def test_piecewise_path_breakpoints_in_grid():
+    rng = np.random.default_rng(1)
+    p = waypoint_path(np.cumsum(rng.uniform(-1, 1, (5, 6)), axis=0))
+    b = JointBounds((1.0,) * 6, (2.0,) * 6)
+    for r in (toppra_min_time(p, b), fixed_path_min_time(p, b)):
+        assert r.ok and verify(r.trajectory, b).feasible
+        u_of_s = r.details["s_of_u"](r.details["gridpoints"])
+        for bp in p.breakpoints:
+            assert np.min(np.abs(u_of_s - bp)) < 1e-9
+
+
+def test_ruckig_feasible_problems_never_infeasible():
+    p = PolynomialPath(np.array([[0.0], [1.0], [2.0]]))
+    b = JointBounds((10.0,), (1.0,))
+    r = ruckig_path_timing(p, b)
+    assert r.status is Status.SUCCESS and verify(r.trajectory, b).feasible
+    b2 = JointBounds((2.0, 3.0), (50.0, 50.0), (100.0, 100.0))
+    r2 = ruckig_path_timing(EXAM, b2)
+    assert r2.status is Status.SUCCESS and verify(r2.trajectory, b2).feasible
+
+
+def test_ruckig_ratio_to_va_optimum():
+    b = JointBounds((2.0, 3.0), (10.0, 10.0), (100.0, 100.0))
+    r = ruckig_path_timing(EXAM, b)
+    assert verify(r.trajectory, b).feasible
+    assert r.T / T_EXAM < 1.56                    # was 1.6 with path-wide maxima
