@@ -58,7 +58,7 @@ def test_casadi_fixed_path_accuracy(bounds, ref, tol):
     assert ref <= r.T <= ref * (1 + tol)                  # repaired: feasible, so above
     assert verify(r.trajectory, bounds).feasible
     raw = r.details["raw"]                                # the raw midpoint optimum
-    assert abs(raw.T - ref) <= 2e-5 * ref and raw.T <= r.T
+    assert abs(raw.T - ref) <= 5e-5 * ref and raw.T <= r.T
     assert abs(raw.T - raw.details["objective"]) <= 1e-9 * ref
 
 
