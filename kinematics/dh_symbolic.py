@@ -35,7 +35,7 @@ def fk_symbolic(table, q=None):
     table : DHTable
         The robot.
     q : casadi.SX or casadi.MX, optional
-        A vector symbol/expression with ``table.n`` entries (default: a new
+        A vector symbol/expression (or a numeric DM) with ``table.n`` entries (default: a new
         ``SX`` symbol named ``q``).
 
     Returns
@@ -54,8 +54,9 @@ def fk_symbolic(table, q=None):
 
     if q is None:
         q = ca.SX.sym("q", table.n)
-    elif not isinstance(q, (ca.SX, ca.MX)):
-        raise InvalidInputError(f"q: expected a casadi SX or MX vector, got {type(q).__name__}")
+    elif not isinstance(q, (ca.SX, ca.MX, ca.DM)):
+        raise InvalidInputError(f"q: expected a casadi SX, MX or DM vector, got "
+                                f"{type(q).__name__}")
     elif min(q.shape) != 1 or q.numel() != table.n:
         raise InvalidInputError(
             f"q: expected a casadi vector with {table.n} entries, got shape {q.shape}")
