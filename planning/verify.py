@@ -35,6 +35,8 @@ GL_NODES = 5
 #: above rounding (1e-12 for exact trajectories, 1e-9 for interpolated s(t)),
 #: far below a wrong derivative (the phase-plane defect showed 1e4).
 CONSISTENCY_TOL = 1e-6
+#: Samples of the second consistency pass, run only when the first one fails.
+REFINED_SAMPLES = 32001
 
 
 @dataclass(frozen=True)
@@ -223,6 +225,12 @@ def verify(traj, bounds: JointBounds, bc: BoundaryConditions | None = None, *,
         peaks[name] = [(float(v), p.t) for v, p in zip(vals, pk)]
         worst[name] = float(max(np.max(r) - 1.0, 0.0))
     consistency = consistency_errors(traj, bounds)
+    if any(e > consistency_tol for e in consistency.values()):
+        # an undeclared kink of the integrated derivative (e.g. where the path's third
+        # derivative jumps) costs quadrature accuracy O(h): a finer sample tells it from
+        # a derivative that disagrees with the positions, whose mismatch does not shrink
+        fine = consistency_errors(traj, bounds, samples=REFINED_SAMPLES)
+        consistency = {k: min(v, fine[k]) for k, v in consistency.items()}
     reasons = [f"{k} over its bound by {100 * w:.3g} %" for k, w in worst.items() if w > tol]
     reasons += [f"{k} disagrees with the positions (mismatch {e:.2g} of the bound)"
                 for k, e in consistency.items() if e > consistency_tol]
