@@ -85,7 +85,8 @@ def figure_md(path: Path, caption: str = "", folder: str = "figures") -> str:
     r"""One figure: the image and, on the next paragraph, its caption in italics."""
     path = Path(path)
     img = f"![{path.stem}]({folder}/{path.name})"
-    return f"{img}\n\n*{caption}*" if caption else img
+    cap = caption.replace("\\", "\\\\").replace("*", "\\*").replace("\n", " ")
+    return f"{img}\n\n*{cap}*" if caption else img
 
 
 def figure_links(figs) -> list[str]:

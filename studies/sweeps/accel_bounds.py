@@ -16,6 +16,7 @@ from planning.solvers.ruckig_adapter import ruckig_path_timing
 from planning.solvers.toppra_adapter import toppra_min_time
 from studies.exam.data import EX3
 from studies.io import timed
+from studies.palette import method_color
 from studies.plotting import plt, save
 from studies.sweeps.common import (
     EXTRA,
@@ -79,15 +80,21 @@ def point(point, settings):
 def figures(rows, out: Path, baseline=None):
     r"""The figures and the summary table (Markdown) of the rows."""
     fig, ax = plt.subplots(figsize=(7, 4.2))
-    for m, rs in by_method(rows).items():
+    for k, (m, rs) in enumerate(by_method(rows).items()):
         rs = sorted((r for r in rs if r["T"] is not None), key=lambda r: r["A"])
-        ax.plot([r["A"] for r in rs], [r["T"] for r in rs], marker=".", label=m)
+        # coinciding methods stay visible: wide solid below, thin dashed above
+        ax.plot([r["A"] for r in rs], [r["T"] for r in rs], marker="o"[: k % 2] or ".",
+                ms=4, lw=max(0.8, 3.0 - 0.5 * k), ls=("-", "--", "-.", ":")[k % 4],
+                color=method_color(m), label=m, zorder=2 + k)
     inf = sorted({(r["A"], r["velocity_infimum"]) for r in rows
                   if r.get("velocity_infimum") is not None})
     if inf:
         ax.axhline(inf[0][1], color="k", ls="--", label="velocity-only infimum")
-    ax.set(xscale="log", xlabel="A [rad/s^2]", ylabel="T [s]",
-           title="Minimum time against the acceleration bound")
+    ax.set(xscale="log", xlabel="acceleration bound A1 = A2 [rad/s²]",
+           ylabel="minimum time T [s]", title="Minimum time against the acceleration bound")
     ax.grid(alpha=0.3, which="both")
-    ax.legend(fontsize=7)
-    return [save(fig, out / "accel-bounds_T.png")], stats_table(rows)
+    ax.legend(fontsize=7.5)
+    return [save(fig, out / "accel-bounds_T.png", caption=(
+        "Accel-bounds sweep: the minimum time of each method as the acceleration bound "
+        "grows; every fixed-path method falls towards the velocity-only infimum (dashed), "
+        "reached only in the limit of unbounded acceleration."))], stats_table(rows)

@@ -76,19 +76,24 @@ def figures(rows, out: Path, baseline=None):
             body.append([m, "velocity only" if acc == 0 else f"A = {acc:g}", f"{slope:.2f}",
                          f"{e[-1]:.2e} at N = {int(N[-1])}",
                          f"{1e3 * rs[-1]['solve_time_s']:.1f}"])
-        ax.set(xlabel="N", ylabel="|T - T_ref| / T_ref",
+        ax.set(xlabel="grid intervals N [-]", ylabel="relative error |T - T_ref| / T_ref [-]",
                title="velocity only" if acc == 0 else f"A = {acc:g} rad/s^2")
         ax.grid(alpha=0.3, which="both")
         ax.legend(fontsize=7)
-    figs = [save(fig, out / "grid-resolution_convergence.png")]
+    figs = [save(fig, out / "grid-resolution_convergence.png", caption=(
+        "Grid-resolution sweep: relative error of toppra's and casadi's minimum time "
+        "against the number N of grid intervals (log-log), with the fitted convergence "
+        "slope of each method in the legend."))]
     fig, ax = plt.subplots(figsize=(6, 4))
     for m, rs in by_method(rows).items():
         rs = sorted((r for r in rs if r.get("solve_time_s") and r["A"] == 10.0),
                     key=lambda r: r["N"])
         ax.loglog([r["N"] for r in rs], [r["solve_time_s"] for r in rs], marker="o", label=m)
-    ax.set(xlabel="N", ylabel="solve time [s]", title="Solve time, A = 10")
+    ax.set(xlabel="grid intervals N [-]", ylabel="solve time [s]", title="Solve time, A = 10")
     ax.grid(alpha=0.3, which="both")
     ax.legend(fontsize=7)
-    figs.append(save(fig, out / "grid-resolution_time.png"))
+    figs.append(save(fig, out / "grid-resolution_time.png", caption=(
+        "Grid-resolution sweep: solve time against the number N of grid intervals "
+        "(log-log): the price of each digit of accuracy in the previous figure.")))
     return figs, md_table(["method", "problem", "fitted slope", "finest error",
                            "time at finest [ms]"], body)

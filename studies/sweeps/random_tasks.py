@@ -101,13 +101,17 @@ def figures(rows, out: Path, baseline=None):
     data = [[r["ratio"] for r in by[m] if r.get("ratio") is not None] for m in names]
     axes[0].boxplot([d if d else [np.nan] for d in data])
     axes[0].set_xticks(range(1, len(names) + 1), names, rotation=60, ha="right", fontsize=7)
-    axes[0].set(ylabel="T / reference", title="Time ratio to the reference")
+    axes[0].set(xlabel="method", ylabel="T / reference [-]", title="Time ratio to the reference")
     succ = [np.mean([r["T"] is not None for r in by[m]]) for m in names]
     ver = [np.mean([r["verified"] is True for r in by[m]]) for m in names]
     x = np.arange(len(names))
     axes[1].bar(x - 0.2, succ, 0.4, label="solved")
     axes[1].bar(x + 0.2, ver, 0.4, label="verified")
     axes[1].set_xticks(x, names, rotation=60, ha="right", fontsize=7)
-    axes[1].set(ylim=(0, 1.05), title="Success and verification rates")
+    axes[1].set(xlabel="method", ylabel="share of the tasks [-]", ylim=(0, 1.05),
+                title="Success and verification rates")
     axes[1].legend(fontsize=7)
-    return [save(fig, out / "random-tasks_distributions.png")], stats_table(rows)
+    return [save(fig, out / "random-tasks_distributions.png", caption=(
+        "Random-tasks sweep: over seeded random start/goal pairs and tangents, the "
+        "distribution of each method's time over its reference (left) and the share of "
+        "tasks each method solved and passed the verifier (right)."))], stats_table(rows)

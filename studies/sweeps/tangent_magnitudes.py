@@ -58,7 +58,7 @@ def figures(rows, out: Path, baseline=None):
     ma = sorted({r["mag_A"] for r in rows})
     mb = sorted({r["mag_B"] for r in rows})
     figs, lines = [], []
-    fig, axes = plt.subplots(1, 3, figsize=(13, 3.8))
+    fig, axes = plt.subplots(1, 3, figsize=(12, 4.3))
     best = {}
     for ax, m in zip(axes, ("exam-uniform-scaling", "fixed-path-velocity-closed-form",
                             "fixed-path-phase-plane")):
@@ -67,15 +67,22 @@ def figures(rows, out: Path, baseline=None):
             if r["method"] == m and r["T"] is not None:
                 z[mb.index(r["mag_B"]), ma.index(r["mag_A"])] = r["T"]
         im = ax.pcolormesh(ma, mb, z, shading="auto")
-        ax.set(xscale="log", yscale="log", xlabel="|dp/ds| at A", ylabel="|dp/ds| at B",
-               title=f"{m} T [s]")
-        ax.plot([BASELINE["mag_A"]], [BASELINE["mag_B"]], "w*", ms=10)
-        fig.colorbar(im, ax=ax)
+        ax.set(xscale="log", yscale="log", xlabel="|dp/ds| at A [m]",
+               ylabel="|dp/ds| at B [m]", title=m)
+        ax.plot([BASELINE["mag_A"]], [BASELINE["mag_B"]], "w*", ms=11, mec="k",
+                label="the exam's tangents")
+        fig.colorbar(im, ax=ax, label="T [s]")
         if np.any(np.isfinite(z)):
             k = np.nanargmin(z)
             best[m] = (ma[k % len(ma)], mb[k // len(ma)], float(np.nanmin(z)))
-            ax.plot([best[m][0]], [best[m][1]], "r+", ms=12)
-    figs.append(save(fig, out / "tangent-magnitudes_T.png"))
+            ax.plot([best[m][0]], [best[m][1]], "+", color="#D55E00", ms=13, mew=2,
+                    label="fastest point of the grid")
+    fig.legend(*axes[0].get_legend_handles_labels(), loc="lower center", ncol=2)
+    fig.tight_layout(rect=(0, 0.1, 1, 1))
+    figs.append(save(fig, out / "tangent-magnitudes_T.png", tight=False, caption=(
+        "Tangent-magnitudes sweep: the minimum time of three methods against the "
+        "magnitudes of the tangents at A and B (log axes). The star marks the exam's "
+        "tangents, the cross the fastest grid point of each method.")))
     exam_rows = {r["method"]: r["T"] for r in baseline or []}
     body = []
     for m, (a, b, T) in best.items():

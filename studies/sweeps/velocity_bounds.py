@@ -63,21 +63,31 @@ def figures(rows, out: Path, baseline=None):
     methods = [m for m in by_method(rows) if m != "fixed-path-velocity-closed-form"]
     v1 = sorted({r["V1"] for r in rows})
     v2 = sorted({r["V2"] for r in rows})
-    fig, axes = plt.subplots(1, len(methods) + 1, figsize=(4 * (len(methods) + 1), 3.6))
+    cols = min(2, len(methods) + 1)
+    nrow = -(-(len(methods) + 1) // cols)
+    fig, axes = plt.subplots(nrow, cols, figsize=(9.5, 3.9 * nrow), squeeze=False)
+    for ax in axes.ravel()[len(methods) + 1:]:
+        ax.axis("off")
+    axes = axes.ravel()
     ref = np.full((len(v2), len(v1)), np.nan)
     for r in rows:
         if r["method"] == "fixed-path-velocity-closed-form" and r["T"] is not None:
             ref[v2.index(r["V2"]), v1.index(r["V1"])] = r["T"]
     im = axes[0].pcolormesh(v1, v2, ref, shading="auto")
-    fig.colorbar(im, ax=axes[0])
-    axes[0].set(title="exact T (closed form) [s]", xlabel="V1", ylabel="V2")
+    fig.colorbar(im, ax=axes[0], label="T [s]")
+    axes[0].set(title="exact minimum time (closed form)", xlabel="V1 [rad/s]",
+                ylabel="V2 [rad/s]")
     for ax, m in zip(axes[1:], methods):
         z = np.full_like(ref, np.nan)
         for r in rows:
             if r["method"] == m and r.get("ratio") is not None:
                 z[v2.index(r["V2"]), v1.index(r["V1"])] = r["ratio"]
         im = ax.pcolormesh(v1, v2, z, shading="auto")
-        fig.colorbar(im, ax=ax)
-        ax.set(title=f"{m}: T / exact", xlabel="V1")
-    figs.append(save(fig, out / "velocity-bounds_heatmaps.png"))
+        fig.colorbar(im, ax=ax, label="T / exact [-]")
+        ax.set(title=m, xlabel="V1 [rad/s]", ylabel="V2 [rad/s]")
+    figs.append(save(fig, out / "velocity-bounds_heatmaps.png", caption=(
+        "Velocity-bounds sweep: the exact fixed-path minimum time over the grid of joint "
+        "velocity bounds (first panel), and each method's time divided by it (the others; "
+        "1 = optimal). The uniform scaling stays near 2 everywhere; toppra and casadi "
+        "stay within a fraction of a percent.")))
     return figs, stats_table(rows)
