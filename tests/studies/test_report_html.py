@@ -17,7 +17,6 @@ import shutil
 import subprocess
 import tempfile
 import time
-from pathlib import Path
 from urllib.parse import unquote, urlparse
 
 import pytest
