@@ -23,7 +23,7 @@ from studies.compare.methods import CONE_SETTINGS, DEFAULT_CONE, METHODS, Contex
 from studies.exam.data import EX3
 from studies.exam.tangent import tangent_problem
 from studies.io import write_json
-from studies.markdown import figure_links, md_table
+from studies.markdown import figure_links, md_table, num
 
 DEFAULT_ACCEL = (10.0, 10.0)
 DEFAULT_JERK = (100.0, 100.0)
@@ -88,8 +88,8 @@ def run_comparison(accel=DEFAULT_ACCEL, jerk=DEFAULT_JERK, repeats: int = 5,
             rows.append(row)
             if drawn is not None:
                 trajs[entry.method] = drawn
-    data = {"rows": rows, "velocity": list(c.V.v), "accel": list(c.VA.a),
-            "jerk": list(c.VAJ.j), "references": c.refs,
+    data = {"rows": rows, "velocity": [float(x) for x in c.V.v],
+            "accel": [float(x) for x in c.VA.a], "jerk": [float(x) for x in c.VAJ.j], "references": c.refs,
             "cone_default": {"half_angle_deg": DEFAULT_CONE[0], "fraction": DEFAULT_CONE[1]}}
     return Comparison(data, trajs)
 
@@ -114,8 +114,8 @@ def _cell(v):
 def compare_markdown(data: dict, figs: list[Path]) -> str:
     r"""The text of ``compare.md``."""
     lines = ["# Minimum-time methods on exercise 3", "",
-             f"Bounds: V = {data['velocity']} rad/s, A = {data['accel']} rad/s^2, "
-             f"J = {data['jerk']} rad/s^3. Every trajectory is judged by the same verifier "
+             f"Bounds: V = {num(data['velocity'])} rad/s, A = {num(data['accel'])} rad/s^2, "
+             f"J = {num(data['jerk'])} rad/s^3. Every trajectory is judged by the same verifier "
              "(exact peak search plus dense sampling, tolerance 1e-6 relative); `T` is "
              "compared with the exact reference of the problem the method solves.", "",
              "References: " + "; ".join(f"{k}: {v:.6f} s"
