@@ -89,7 +89,8 @@ def run_comparison(accel=DEFAULT_ACCEL, jerk=DEFAULT_JERK, repeats: int = 5,
             if drawn is not None:
                 trajs[entry.method] = drawn
     data = {"rows": rows, "velocity": [float(x) for x in c.V.v],
-            "accel": [float(x) for x in c.VA.a], "jerk": [float(x) for x in c.VAJ.j], "references": c.refs,
+            "accel": [float(x) for x in c.VA.a], "jerk": [float(x) for x in c.VAJ.j],
+            "references": c.refs,
             "cone_default": {"half_angle_deg": DEFAULT_CONE[0], "fraction": DEFAULT_CONE[1]}}
     return Comparison(data, trajs)
 
@@ -115,7 +116,8 @@ def compare_markdown(data: dict, figs: list[Path]) -> str:
     r"""The text of ``compare.md``."""
     lines = ["# Minimum-time methods on exercise 3", "",
              f"Bounds: V = {num(data['velocity'])} rad/s, A = {num(data['accel'])} rad/s^2, "
-             f"J = {num(data['jerk'])} rad/s^3. Every trajectory is judged by the same verifier "
+             f"J = {num(data['jerk'])} rad/s^3. Every trajectory is judged by the same "
+             "verifier "
              "(exact peak search plus dense sampling, tolerance 1e-6 relative); `T` is "
              "compared with the exact reference of the problem the method solves.", "",
              "References: " + "; ".join(f"{k}: {v:.6f} s"
