@@ -183,6 +183,8 @@ class ProfileTrajectory(Trajectory):
 
     :math:`\Delta t_k = 2\Delta s_k / (\dot s_k + \dot s_{k+1})`,
     :math:`\ddot s_k = (\dot s_{k+1}^2 - \dot s_k^2) / (2\Delta s_k)`.
+    :math:`s(t)` is clipped to the path's ``s_range`` (rounding at the ends), or to
+    :math:`[s_0, s_N]` for a path without one.
     """
 
     path: object
@@ -221,7 +223,8 @@ class ProfileTrajectory(Trajectory):
         tau = t - self._t[k]
         u = self._u[k]
         sd = self.sdot[k] + u * tau
-        s = np.clip(self.s[k] + self.sdot[k] * tau + 0.5 * u * tau**2, 0.0, 1.0)
+        lo, hi = getattr(self.path, "s_range", (self.s[0], self.s[-1]))
+        s = np.clip(self.s[k] + self.sdot[k] * tau + 0.5 * u * tau**2, lo, hi)
         return s, sd, u
 
     def __call__(self, t, order: int = 0) -> np.ndarray:
