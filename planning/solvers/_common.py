@@ -344,28 +344,57 @@ def _peak(R: np.ndarray) -> np.ndarray:
     return np.max(np.maximum(np.max(R, axis=1), vert), axis=1)
 
 
+def _profile_ratios(P, u, b, bounds, k, tt, kind):
+    r"""peak/bound ratios (m, s, dof) of velocity or acceleration on intervals ``k`` at the
+    local parameters ``tt`` (m, s) of the constant-:math:`\ddot u` profile."""
+    h = (u[1:] - u[:-1])[k]
+    pts = u[k][:, None] + h[:, None] * tt
+    b0, b1 = b[k], b[k + 1]
+    bb = np.maximum(b0[:, None] + (b1 - b0)[:, None] * tt, 0.0)
+    d1 = P(pts.ravel(), 1).reshape(pts.shape + (P.dof,))
+    if kind == "v":
+        return np.abs(d1) * np.sqrt(bb)[..., None] / bounds.v
+    acc = ((b1 - b0) / (2 * h))[:, None, None]
+    d2 = P(pts.ravel(), 2).reshape(pts.shape + (P.dof,))
+    with np.errstate(invalid="ignore"):
+        r = np.abs(d2 * bb[..., None] + d1 * acc) / bounds.a
+    return np.where(np.isfinite(bounds.a), r, 0.0)
+
+
 def interval_ratios(P, u: np.ndarray, sdot: np.ndarray, bounds: JointBounds,
-                    samples: int = SAMPLES_PER_INTERVAL):
+                    samples: int = SAMPLES_PER_INTERVAL, zooms: int = 2):
     r"""Largest peak/bound of velocity and acceleration inside each grid interval of the
     constant-:math:`\ddot u` profile (:math:`b` linear in :math:`u`), sampled just inside
-    both ends (so the one-sided path derivatives at breakpoints are used) and refined
-    by a parabola through the best samples."""
-    h = np.diff(u)
+    both ends (so the one-sided path derivatives at breakpoints are used); on intervals
+    within 1 % of a bound the best sample is zoomed into ``zooms`` times (9 points over
+    its two neighbours' span) and refined by a parabola through the best samples."""
+    n = u.size - 1
     t = np.linspace(0.0, 1.0, samples)
     t[0], t[-1] = 1e-9, 1 - 1e-9
-    pts = u[:-1, None] + h[:, None] * t[None]
     b = sdot ** 2
-    bb = b[:-1, None] + (b[1:] - b[:-1])[:, None] * t[None]
-    acc = ((b[1:] - b[:-1]) / (2 * h))[:, None]
-    d1 = P(pts.ravel(), 1).reshape(pts.shape + (P.dof,))
-    qd = np.abs(d1) * np.sqrt(np.maximum(bb, 0.0))[..., None]
-    rv = _peak(qd / bounds.v)
-    ra = np.zeros_like(rv)
-    if bounds.has_acceleration:
-        d2 = P(pts.ravel(), 2).reshape(pts.shape + (P.dof,))
-        qdd = np.abs(d2 * bb[..., None] + d1 * acc[..., None])
-        ra = _peak(qdd / bounds.a)
-    return rv, ra
+    allk = np.arange(n)
+    out = []
+    for kind in ("v", "a"):
+        if kind == "a" and not bounds.has_acceleration:
+            out.append(np.zeros(n))
+            continue
+        R = _profile_ratios(P, u, b, bounds, allk, np.broadcast_to(t, (n, samples)), kind)
+        r = _peak(R)
+        near = np.flatnonzero(r > 0.99)
+        if near.size:
+            tt = np.broadcast_to(t, (near.size, samples))
+            Rn = R[near]
+            for _ in range(zooms):
+                flat = np.max(Rn, axis=2)
+                j = np.argmax(flat, axis=1)
+                rows = np.arange(near.size)
+                lo = tt[rows, np.maximum(j - 1, 0)]
+                hi = tt[rows, np.minimum(j + 1, tt.shape[1] - 1)]
+                tt = lo[:, None] + (hi - lo)[:, None] * np.linspace(0, 1, 9)[None]
+                Rn = _profile_ratios(P, u, b, bounds, near, tt, kind)
+                r[near] = np.maximum(r[near], _peak(Rn))
+        out.append(r)
+    return out[0], out[1]
 
 
 def tighten(fv: np.ndarray, fa: np.ndarray, rv: np.ndarray, ra: np.ndarray) -> bool:
@@ -393,3 +422,63 @@ def node_factors(f: np.ndarray) -> np.ndarray:
 CALLABLE_NOTE = ("path given as a function (no polynomial pieces): the solver works from "
                  "samples at the gridpoints, its accuracy is the grid's and the bounds "
                  "are checked only on samples between gridpoints")
+
+
+def worst_rows(P, u: np.ndarray, sdot: np.ndarray, bounds: JointBounds, idx: np.ndarray,
+               kind: str, samples: int = 65):
+    r"""The constraint row at the worst point of each interval in ``idx`` (cutting planes).
+
+    On interval k the constant-:math:`\ddot u` profile has :math:`b(t) = (1-t)b_k + t b_{k+1}`,
+    :math:`t \in [0, 1]`, so each bound at a fixed point is linear in
+    :math:`(a_k, b_k, b_{k+1})`, :math:`a_k = (b_{k+1} - b_k)/(2h_k)`:
+
+    * ``kind="v"``: :math:`((1-t)b_k + t b_{k+1})\max_i(q_i'(u_t)/V_i)^2 \le 1`,
+    * ``kind="a"``: :math:`|q_i'(u_t)a_k + q_i''(u_t)((1-t)b_k + t b_{k+1})|/A_i \le 1`
+      for the worst joint i.
+
+    The worst point is found on ``samples`` points (one-sided at the ends) and refined by
+    the vertex of a parabola.  Returns ``(alpha, beta, gamma)`` (arrays over ``idx``, in
+    the units of :math:`u`): the row is :math:`\alpha a_k + \beta b_k + \gamma b_{k+1}`.
+    """
+    idx = np.asarray(idx, int)
+    h = (u[1:] - u[:-1])[idx]
+    t = np.linspace(0.0, 1.0, samples)
+    t[0], t[-1] = 1e-9, 1 - 1e-9
+    b = sdot ** 2
+    b0, b1 = b[idx], b[idx + 1]
+    acc = (b1 - b0) / (2 * h)
+
+    def ratios(tt):                                    # tt: (m, s) -> (m, s, dof)
+        pts = u[idx][:, None] + h[:, None] * tt
+        d1 = P(pts.ravel(), 1).reshape(pts.shape + (P.dof,))
+        bb = np.maximum(b0[:, None] + (b1 - b0)[:, None] * tt, 0.0)
+        if kind == "v":
+            return np.abs(d1) * np.sqrt(bb)[..., None] / bounds.v, d1, None
+        d2 = P(pts.ravel(), 2).reshape(pts.shape + (P.dof,))
+        with np.errstate(invalid="ignore"):
+            r = np.abs(d2 * bb[..., None] + d1 * acc[:, None, None]) / bounds.a
+        return np.where(np.isfinite(bounds.a), r, 0.0), d1, d2
+
+    R, _, _ = ratios(np.broadcast_to(t, (idx.size, samples)))
+    flat = R.reshape(idx.size, -1)
+    j = np.argmax(flat, axis=1)
+    js, ji = np.divmod(j, P.dof)
+    rows = np.arange(idx.size)
+    tbest = t[js]
+    inner = (js > 0) & (js < samples - 1)
+    jc = np.clip(js, 1, samples - 2)
+    y0, y1, y2 = R[rows, jc - 1, ji], R[rows, jc, ji], R[rows, jc + 1, ji]
+    den = y0 - 2 * y1 + y2
+    with np.errstate(divide="ignore", invalid="ignore"):
+        off = 0.5 * (y0 - y2) / den
+    ok = inner & (den < 0) & np.isfinite(off) & (np.abs(off) <= 1.0)
+    tbest = np.where(ok, t[jc] + np.where(ok, off, 0.0) * (t[1] - t[0]), tbest)
+    tbest = np.clip(tbest, 1e-9, 1 - 1e-9)
+    _, d1, d2 = ratios(tbest[:, None])
+    d1 = d1[:, 0][rows, ji]
+    if kind == "v":
+        w = (d1 / bounds.v[ji]) ** 2
+        return np.zeros(idx.size), (1 - tbest) * w, tbest * w
+    d2 = d2[:, 0][rows, ji]
+    A = bounds.a[ji]
+    return d1 / A, (1 - tbest) * d2 / A, tbest * d2 / A

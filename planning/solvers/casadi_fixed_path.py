@@ -43,6 +43,7 @@ from ..trajectory import ProfileTrajectory
 from ._casadi_common import IPOPT_DEFAULTS, _casadi, _stats
 from ._common import (
     CALLABLE_NOTE,
+    REPAIR_MARGIN,
     REPAIR_TRIGGER,
     RESIDUAL_TOL,
     check_inputs,
@@ -51,18 +52,23 @@ from ._common import (
     solver_path,
     tighten,
     time_scale,
+    worst_rows,
 )
 
 _SOLVER_CACHE: dict = {}
 #: Where the acceleration constraints are imposed in each interval.
 ACC_AT = ("midpoint", "ends", "ends+midpoint")
+#: Cutting-plane rows per interval that repair may add (then it tightens the bounds).
+CUTS = 3
 
 
-def _fixed_path_solver(n: int, d: int, acc: bool, ipopt: dict):
+def _fixed_path_solver(n: int, d: int, acc: bool, ipopt: dict, cuts: int = 0):
     r"""The NLP for ``n`` intervals and ``d`` acceleration-bounded joints; the grid
-    steps and the scaled path derivatives are parameters."""
+    steps and the scaled path derivatives are parameters.  ``cuts`` rows per interval
+    :math:`\alpha a_k + \beta b_k + \gamma b_{k+1}` with parameter coefficients (the
+    repair's cutting planes; unused ones have infinite bounds)."""
     ca = _casadi()
-    key = (n, d, acc, tuple(sorted(ipopt.items())))
+    key = (n, d, acc, cuts, tuple(sorted(ipopt.items())))
     if key in _SOLVER_CACHE:
         return _SOLVER_CACHE[key]
     ds = ca.SX.sym("ds", n)
@@ -82,6 +88,10 @@ def _fixed_path_solver(n: int, d: int, acc: bool, ipopt: dict):
             for i in range(d):
                 g.append(p1[:, i] * a + p2[:, i] * bb)
     g.append(0.5 * (b[:-1] + b[1:]))       # velocity bounds at the interval midpoints too
+    for k in range(cuts):
+        al, be, ga = (ca.SX.sym(f"c{k}_{x}", n) for x in "abc")
+        p += [al, be, ga] if acc else [be, ga]
+        g.append((al * a if acc else 0) + be * b[:-1] + ga * b[1:])
     nlp = {"x": x, "p": ca.vertcat(*p), "f": J, "g": ca.vertcat(*g)}
     opts = {**IPOPT_DEFAULTS, "ipopt.bound_relax_factor": 0.0, **ipopt}
     solver = ca.nlpsol("verscheure", "ipopt", nlp, opts)
@@ -171,7 +181,12 @@ def fixed_path_min_time(path, bounds: JointBounds, *, n: int = 400, grid: str = 
             "stop_points": tuple(st.s for st in P.stops), "s_of_u": P.s_of_u}
     if not P.exact:
         base["note"] = CALLABLE_NOTE
-    solver = _fixed_path_solver(ni, d, acc, dict(ipopt or {}))
+    solver = _fixed_path_solver(ni, d, acc, dict(ipopt or {}), CUTS if repair else 0)
+    ncut = (3 if acc else 2) * ni * (CUTS if repair else 0)
+    cut_p = np.zeros(ncut)                       # the cut rows' coefficients, slot by slot
+    cut_ub = np.full((CUTS if repair else 0, ni), np.inf)
+    used = np.zeros(ni, int)                     # cut slots filled per interval
+    cut_kind = np.zeros_like(cut_ub, bool)       # True: a velocity cut
     # which rows are imposed: midpoint, interval ends (repair switches the ends on where
     # the profile overshoots)
     on_mid = np.full(ni, acc_at != "ends")
@@ -203,7 +218,11 @@ def fixed_path_min_time(path, bounds: JointBounds, *, n: int = 400, grid: str = 
                 ubg += list(np.tile(lim, d))
         lbg += [0.0] * ni
         ubg += list(np.minimum(xv_mid * fv ** 2, 1e20))
-        sol = solver(x0=x0, p=pvec, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg)
+        cu = np.where(np.isfinite(cut_ub), cut_ub * np.where(cut_kind, fv ** 2, fa), np.inf)
+        lbg += list(np.where(cut_kind, -np.inf, -cu).ravel())
+        ubg += list(cu.ravel())
+        sol = solver(x0=x0, p=np.concatenate([pvec, cut_p]), lbx=lbx, ubx=ubx, lbg=lbg,
+                     ubg=ubg)
         ok, status, iters = _stats(solver)
         iters_total += max(iters, 0)
         if not ok:
@@ -227,14 +246,28 @@ def fixed_path_min_time(path, bounds: JointBounds, *, n: int = 400, grid: str = 
                                  "overshoot": max(over, 0.0)})
             if not repair:
                 break
-        switch = (ra > 1.0 + REPAIR_TRIGGER) & ~on_end
-        if np.any(switch):                 # first: constraints at the interval ends
-            on_end |= switch
-            ra = np.where(switch, 0.0, ra)
-            tighten(fv, fa, rv, ra)
-            continue
-        if not tighten(fv, fa, rv, ra):
+        # cutting planes: the exact constraint at the worst point of every interval that
+        # overshoots; intervals without a free slot get their bounds tightened instead
+        bad_v, bad_a = rv > 1.0 + REPAIR_TRIGGER, ra > 1.0 + REPAIR_TRIGGER
+        if not np.any(bad_v | bad_a):
             break
+        full = used >= CUTS
+        again = used > 0                   # overshoots despite a cut: tighten it too
+        for kind, bad in (("v", bad_v & ~full), ("a", bad_a & ~full & ~bad_v)):
+            idx = np.flatnonzero(bad)
+            if idx.size == 0:
+                continue
+            al, be, ga = worst_rows(P, u, sdot, bounds, idx, kind)
+            sc = (1 / lam, 1 / lam ** 2, 1 / lam ** 2)      # to the units of w
+            slot = used[idx]
+            stride = (3 if acc else 2) * ni
+            for j, (c, f) in enumerate(zip((al, be, ga) if acc else (be, ga),
+                                           sc if acc else sc[1:])):
+                cut_p[slot * stride + j * ni + idx] = c * f
+            cut_ub[slot, idx] = 1.0 - REPAIR_MARGIN
+            cut_kind[slot, idx] = kind == "v"
+            used[idx] += 1
+        tighten(fv, fa, np.where(again, rv, 0.0), np.where(again, ra, 0.0))
     if over > RESIDUAL_TOL:
         return MinTimeResult(name, Status.FAILED, None, solve_time_s=time.perf_counter() - t1,
                              iterations=iters_total,
