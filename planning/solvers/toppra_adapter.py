@@ -152,8 +152,14 @@ def _classes():
             a[:-1, d:] = l1 + 2 * dl * l2
             b[:-1, d:] = l2
             a[-1, d:], b[-1, d:] = a[-1, :d], b[-1, :d]
+            # rows of O(1): toppra's seidel LP returns NaN when a joint's rows are tiny
+            # (a joint whose bound is 1e3x the others' never binds), so each column is
+            # divided by its largest coefficient and its bound scaled alike
+            m = np.maximum(np.max(np.abs(a), axis=0), np.max(np.abs(b), axis=0))
+            m = np.where(m > 0, m, 1.0)
+            a, b = a / m, b / m
             F = np.vstack([np.eye(2 * d), -np.eye(2 * d)])
-            return a, b, np.zeros_like(a), F, np.ones(4 * d), None, None
+            return a, b, np.zeros_like(a), F, np.concatenate([1 / m, 1 / m]), None, None
 
     _CLASSES.update(path=ToolkitPath, vel=VelocityConstraint, acc=AccelerationConstraint)
     return _CLASSES
