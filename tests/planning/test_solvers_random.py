@@ -16,8 +16,7 @@ from planning.solvers.ruckig_adapter import ruckig_path_timing
 from planning.solvers.toppra_adapter import toppra_min_time
 from planning.verify import verify
 from planning.waypoints import waypoint_path
-from tests.oracle.oracle import oracle_time
-from tests.oracle.problems import random_problems
+from tests.oracle.problems import random_problems, reference_time
 
 EXAM = cubic_hermite_path([math.pi / 2, math.pi], [0, 0], [-2.5, 2.5], [-0.3, -0.1])
 T_EXAM = 1.620280260446
@@ -46,7 +45,7 @@ def _reference(pb):
         return line_time(us ** 3 + (L - us) ** 3, Ve, Ae)
     if pb.exact is not None:
         return pb.exact
-    return oracle_time(pb.path, pb.V, pb.A, tol=1e-5, max_nodes=40_000).T
+    return reference_time(pb, tol=1e-5, max_nodes=40_000).T   # cached: shared by both solvers
 
 
 def _run(pb, solver):
@@ -66,6 +65,7 @@ def _check(pb, solver):
     ref = _reference(pb)
     if ref is not None and ref > 0:
         assert r.T >= ref * (1 - 1e-6), (pb.name, r.T, ref)
+        print(f"{pb.name} {solver}: T={r.T:.10g} oracle={ref:.10g} rel={r.T / ref - 1:+.2e}")
         assert r.T <= ref * (1 + TOL[solver]), (pb.name, r.T, ref)
 
 
