@@ -9,6 +9,7 @@ called, never before.
 from __future__ import annotations
 
 import importlib
+import math
 import time
 
 from .bounds import JointBounds
@@ -91,6 +92,11 @@ def reference_min_time(path, bounds: JointBounds, **options) -> MinTimeResult:
                              {"breakpoints": r.breakpoints, "infimum": True})
     from .references.phase_plane import phase_plane
 
+    if not all(math.isfinite(a) for a in bounds.a):
+        # some joints without an acceleration bound: a bad request here, as it always was
+        # (phase_plane itself reports it as InfeasibleBoundsError)
+        raise InvalidInputError("bounds: the phase-plane reference needs finite acceleration "
+                                "bounds for every joint; use min_time_velocity otherwise")
     try:
         r = phase_plane(path, bounds, **options)
     except PlanningError as exc:

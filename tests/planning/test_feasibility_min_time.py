@@ -4,11 +4,11 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.integrate import quad
 
-from kinematics import InvalidInputError
 from planning.bounds import JointBounds
+from planning.errors import InfeasibleBoundsError
 from planning.feasibility import peak, peak_report
 from planning.paths import cubic_hermite_path
-from planning.references.phase_plane import phase_plane, phase_plane_grid
+from planning.references.phase_plane import phase_plane
 from planning.references.uniform_scaling import min_uniform_time
 from planning.references.velocity import min_time_velocity
 from planning.timing import cubic_law, quintic_law, trapezoidal_law
@@ -16,6 +16,7 @@ from planning.trajectory import PathTrajectory
 from planning.verify import BoundaryConditions, verify
 from studies.exam.scaling import exam_uniform_scaling_time
 from studies.exam.tangent import tangent_problem
+from tests.oracle.oracle import oracle_time
 
 PROB = tangent_problem()
 V = JointBounds((2.0, 3.0))
@@ -85,13 +86,11 @@ def test_closed_form_velocity_time_against_quadrature():
 
 
 @pytest.mark.parametrize("A", [10.0, 50.0])
-def test_phase_plane_against_brute_force_grid(A):
+def test_phase_plane_against_oracle(A):
     b = JointBounds((2.0, 3.0), (A, A))
     ref = phase_plane(PROB.path, b)
-    g1, g2 = phase_plane_grid(PROB.path, b, 8000), phase_plane_grid(PROB.path, b, 16000)
-    extrapolated = 2 * g2 - g1                # first-order scheme: Richardson
-    assert abs(ref.T - extrapolated) <= 2e-6 * ref.T
-    assert abs(ref.T - g2) <= 5e-4 * ref.T
+    o = oracle_time(PROB.path, b.v, b.a, tol=1e-7)   # independent: meshes + Richardson
+    assert abs(ref.T - o.T) <= max(1e-6 * ref.T, 3 * o.error_estimate)
     # more acceleration: faster, and never below the velocity-only infimum
     assert ref.T > min_time_velocity(PROB.path, b.v).T
 
@@ -104,7 +103,7 @@ def test_phase_plane_converges_to_velocity_infimum():
 
 
 def test_phase_plane_needs_acceleration_bounds():
-    with pytest.raises(InvalidInputError, match="acceleration"):
+    with pytest.raises(InfeasibleBoundsError, match="acceleration"):
         phase_plane(PROB.path, V)
 
 
@@ -146,8 +145,8 @@ def test_phase_plane_on_random_tasks(k):
     rep = verify(r.trajectory(), b)           # its own trajectory meets every bound
     assert rep.feasible, rep.summary()
     assert abs(r.trajectory().duration - r.T) < 1e-9 * r.T
-    g1, g2 = phase_plane_grid(prob.path, b, 4000), phase_plane_grid(prob.path, b, 8000)
-    assert abs(r.T - (2 * g2 - g1)) < 5e-5 * r.T
+    o = oracle_time(prob.path, b.v, b.a, tol=1e-6)
+    assert abs(r.T - o.T) <= max(1e-6 * r.T, 3 * o.error_estimate)
 
 
 def test_phase_plane_small_tangents():
@@ -155,8 +154,8 @@ def test_phase_plane_small_tangents():
     b = JointBounds((2.0, 3.0), (10.0, 10.0))
     r = phase_plane(prob.path, b)
     assert verify(r.trajectory(), b).feasible
-    g1, g2 = phase_plane_grid(prob.path, b, 4000), phase_plane_grid(prob.path, b, 8000)
-    assert abs(r.T - (2 * g2 - g1)) < 5e-5 * r.T
+    o = oracle_time(prob.path, b.v, b.a, tol=1e-6)
+    assert abs(r.T - o.T) <= max(1e-6 * r.T, 3 * o.error_estimate)
 
 
 def test_scale_to_bounds_repairs_a_violating_trajectory():

@@ -1,0 +1,270 @@
+r"""The two passes: controllable upper bound (backward) and optimal profile (forward).
+
+Let :math:`\alpha(s, b) \le \ddot s \le \beta(s, b)` be the admissible accelerations and
+MVC the maximum velocity curve.  The backward pass integrates :math:`U' = 2\alpha(s, U)`
+from the final rest state, clipped at the MVC; the forward pass integrates
+:math:`b' = 2\beta(s, b)` from the initial rest state, clipped at :math:`U` (the
+continuous limit of the reachability analysis of TOPP-RA).  Both are integrated
+exactly: between events the solution is one closed-form curve of :mod:`.arcs`; which
+curve follows an event is decided by comparing Taylor/Laurent series of the candidates
+(lexicographically), so tangencies and 0/0 limits are exact.  The switching points of
+Bobrow / Shin-McKay / Pfeiffer-Johanni (tangent, discontinuity and zero-inertia points)
+are the points where :math:`U` leaves the MVC; no separate switching-point search.
+
+References
+----------
+.. [1] J. E. Bobrow, S. Dubowsky and J. S. Gibson, Int. J. Robotics Research 4(3), 1985.
+.. [2] K. G. Shin and N. D. McKay, IEEE Trans. Automatic Control 30(6), 1985.
+.. [3] F. Pfeiffer and R. Johanni, IEEE J. Robotics and Automation 3(2), 1987.
+.. [4] Z. Shiller and H.-H. Lu, J. Dyn. Sys., Meas., Control 114(1), 1992.
+.. [5] Q.-C. Pham, IEEE Trans. Robotics 30(6), 2014.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ...errors import InfeasibleBoundsError
+from .arcs import (
+    D_ZERO,
+    CandidateSet,
+    Curve,
+    Segment,
+    curve_events,
+    curve_value,
+    curve_w,
+    follow_events,
+    free_curves,
+    free_events,
+    meet_polynomial,
+    mvc_candidates,
+    signs,
+    state_w,
+)
+from .polynomials import compare, earliest_root, laurent, laurent_value, pval
+
+#: Relative agreement of a candidate's value with the current b to count as passing
+#: through the current point (event points are polished to ~1e-12 relative).
+MATCH_REL = 1e-8
+#: A ceiling below the current b by more than this (relative) clips the state down to
+#: it; within it the ceiling is a tie, decided by the series comparison.
+CLIP_REL = 1e-9
+#: A step ending this close (in x) to the piece end ends the piece.
+END_SNAP = 1e-13
+#: Safety cap on the number of events of one pass.
+MAX_EVENTS = 100_000
+
+
+def _free_matches(cands, x0, b0, inf_state):
+    """Free arcs through the current state (their Laurent series are taken later)."""
+    out = []
+    fast = not inf_state and b0 != 0
+    for c in cands:
+        if fast:
+            dv = pval(c.D, x0)
+            if abs(dv) > D_ZERO * np.abs(c.D).max():
+                if abs(pval(c.N, x0) / dv - b0) <= MATCH_REL * abs(b0):
+                    out.append(c)
+                continue
+        L = laurent(c.N, c.D, x0)
+        if L is None:
+            continue
+        v = laurent_value(L)
+        if inf_state:
+            ok = v == math.inf
+        elif b0 != 0:
+            ok = abs(v - b0) <= MATCH_REL * abs(b0)
+        else:
+            ok = v == 0.0
+        if ok:
+            out.append(c)
+    return out
+
+
+def _lowest(curves, x0, d, best=None, ties=False):
+    """The curve lying lowest beyond x0 (ties to the later with ``ties``), as (series,
+    curve); series are computed only when there is a choice to make."""
+    for c in curves:
+        if best is None:
+            best = (None, c)
+            continue
+        if best[0] is None:
+            best = (laurent(best[1].N, best[1].D, x0), best[1])
+        L = laurent(c.N, c.D, x0)
+        r = compare(L, best[0], d)
+        if r < 0 or (ties and r == 0):
+            best = (L, c)
+    return best
+
+
+class Solver:
+    """Both passes over the pieces ``pcs`` with boundary types ``bt``."""
+
+    def __init__(self, pieces, btype, A, V):
+        self.pcs, self.bt, self.A, self.V = pieces, btype, A, V
+        self.nevents = 0
+
+    def _ceiling_ties(self, k, x0, b0, w, ceil):
+        """Split the ceiling candidates into (lowest value below b0, ties with b0)."""
+        pc = self.pcs[k]
+        ties = []
+        curves = ceil.curves if isinstance(ceil, CandidateSet) else ceil
+        if not np.isfinite(b0):
+            jd = int(np.argmax(w))
+            for c in curves:
+                L = laurent(c.N, c.D, x0)
+                if L is None or laurent_value(L) != math.inf:
+                    continue
+                wc = curve_w(pc, c, x0)
+                if abs(wc[jd] - w[jd]) <= MATCH_REL * w[jd]:
+                    ties.append(c)
+            return None, ties
+        vals = ceil.values(x0) if isinstance(ceil, CandidateSet) else \
+            np.array([curve_value(c, x0) for c in curves])
+        fin = np.isfinite(vals)
+        below = fin & (vals < b0 * (1 - CLIP_REL) - 1e-300)
+        if below.any():
+            return float(vals[below].min()), []
+        near = fin & (np.abs(vals - b0) <= MATCH_REL * max(abs(b0), 1e-300))
+        for r in np.nonzero(near)[0]:
+            if np.abs(curves[r].D).max() > 0:
+                ties.append(curves[r])
+        return None, ties
+
+    def decide(self, k, x0, b0, w, d, ceil, sg):
+        """The curve followed from (x0, b0) in direction d, and the (possibly clipped) state."""
+        pc = self.pcs[k]
+        for _attempt in range(2):
+            free = _free_matches(free_curves(pc, self.A, x0, w, d, sg), x0, b0,
+                                 not np.isfinite(b0))
+            clip_to, ties = self._ceiling_ties(k, x0, b0, w, ceil)
+            if clip_to is not None:
+                b0 = clip_to
+                w = state_w(pc, x0, b0)
+                continue
+            break
+        choice = _lowest(ties, x0, d, _lowest(free, x0, d), ties=True)
+        if choice is None:
+            raise InfeasibleBoundsError(f"phase plane: no admissible continuation at "
+                                        f"s={pc.s_a + x0 * pc.L!r}")
+        return choice[1], b0, w
+
+    def rest_state(self, k, x0, d):
+        """b at a rest point: the lowest zero-velocity arc (b may be > 0 at a cusp)."""
+        pc = self.pcs[k]
+        w = np.zeros(pc.dof)
+        sg = signs(pc, x0, d)
+        vals = [laurent_value(L) for c in free_curves(pc, self.A, x0, w, d, sg)
+                if (L := laurent(c.N, c.D, x0)) is not None]
+        return (min(vals) if vals else 0.0), w
+
+    def _step_free(self, pc, k, x, d, span, c, useg):
+        """Length of the step along a free arc: first event or meeting the ceiling U."""
+        t = earliest_root(free_events(pc, self.A, self.V, c), x, d, span, True)
+        if useg is None:
+            return t
+        tlim = min(t, span)
+        for us in useg[k]:
+            lo, hi = x, x + tlim
+            if us.xb <= lo + 1e-15 or us.xa >= hi - 1e-15:
+                continue
+            tt = earliest_root(meet_polynomial(c, us.curve)[None, :], x, d,
+                               min(hi, us.xb) - x, False)
+            if tt < math.inf and x + tt >= us.xa - 1e-12:
+                t = min(t, tt)
+        return t
+
+    def run(self, d, k0, k1, useg=None):
+        """d = -1: backward pass over pieces k1..k0 under the MVC; d = +1: forward pass over
+        k0..k1 under the ceiling ``useg`` ({piece: [Segment]}).  Returns the segments."""
+        segs = []
+        k, x = (k0, 0.0) if d > 0 else (k1, 1.0)
+        b0, w = self.rest_state(k, x, d)
+        for _it in range(MAX_EVENTS):
+            pc = self.pcs[k]
+            xe = 1.0 if d > 0 else 0.0
+            sg = signs(pc, x, d)
+            if useg is not None:
+                u = _find_u(useg, k, x)
+                ceil = [u] if u is not None else []
+                cset = None
+            else:
+                ceil = cset = mvc_candidates(pc, self.A, self.V, sg)
+            c, b0, w = self.decide(k, x, b0, w, d, ceil, sg)
+            self.nevents += 1
+            span = abs(xe - x)
+            if c.useg is None and c.kind in ("accel", "decel"):
+                t = self._step_free(pc, k, x, d, span, c, useg)
+            elif useg is not None:
+                span2 = min(span, c.useg.xb - x)
+                if c.useg.curve.kind == "decel":
+                    t = span2
+                else:
+                    t = min(earliest_root(curve_events(pc, self.A, self.V, c), x, d, span2,
+                                          True), span2)
+            else:
+                t = earliest_root(follow_events(pc, self.A, self.V, c, cset), x, d, span, True)
+            t = min(t, span)
+            xn = x + d * t
+            if abs(xn - xe) <= END_SNAP:
+                xn = xe
+            a_, b_ = (x, xn) if d > 0 else (xn, x)
+            if b_ > a_:
+                segs.append(Segment(k, a_, b_, c))
+            at_end = xn == xe
+            bidx = (k + 1) if d > 0 else k
+            if at_end and self.bt[bidx] == "pass":
+                b0, w = math.inf, curve_w(pc, c, xn)
+            else:
+                b0 = curve_value(c, xn)
+                if not np.isfinite(b0):         # only at rest / pass-through points
+                    b0, w = math.inf, curve_w(pc, c, xn)
+                else:
+                    b0 = max(b0, 0.0)
+                    w = state_w(pc, xn, b0)
+            x = xn
+            if at_end:
+                if (d > 0 and k == k1) or (d < 0 and k == k0):
+                    break
+                k += d
+                x = 0.0 if d > 0 else 1.0
+                if np.isfinite(b0):
+                    w = state_w(self.pcs[k], x, b0)
+        else:
+            raise InfeasibleBoundsError("phase plane: too many events")
+        if d < 0:
+            segs.reverse()
+        return segs
+
+
+def _find_u(useg, k, x):
+    """The ceiling segment of U covering x (to the right), as a curve tagged with it."""
+    best = None
+    for us in useg[k]:
+        if us.xa <= x + 1e-13 and us.xb > x + 1e-13 and (best is None or us.xa > best.xa):
+            best = us
+    if best is None:
+        for us in useg[k]:
+            if abs(us.xb - x) <= 1e-12:
+                best = us
+    if best is None:
+        return None
+    c = best.curve
+    return Curve(c.N, c.D, c.kind, c.joint, c.sigma, c.pair, best, c.cst)
+
+
+def solve_segments(pieces, btype, A, V):
+    """Backward then forward pass on every rest-to-rest sub-problem; all forward segments."""
+    solver = Solver(pieces, btype, A, V)
+    rest = [k for k in range(len(pieces) + 1) if btype[k] == "rest"]
+    out = []
+    for a_, b_ in zip(rest[:-1], rest[1:]):
+        k0, k1 = a_, b_ - 1
+        U = solver.run(-1, k0, k1)
+        useg = {k: [] for k in range(k0, k1 + 1)}
+        for us in U:
+            useg[us.k].append(us)
+        out.extend(solver.run(+1, k0, k1, useg))
+    return out, solver.nevents, len(rest) - 1

@@ -1,0 +1,340 @@
+r"""Polynomial kernels of the phase-plane solver: shifts, Taylor/Laurent series, roots.
+
+Every polynomial is a 1-D float array of ascending coefficients in the piece-local
+variable :math:`x = (s - s_a)/L \in [0, 1]`; batches are 2-D arrays, one row each.
+The event search (:func:`earliest_root`) finds the first real root of many
+polynomials at once: it shifts them to the current point, removes exact leading
+zeros, screens out rows that provably have no root on the search interval, and
+takes the companion-matrix eigenvalues of the rest in one batched call, polished by
+Newton steps.
+
+References
+----------
+.. [1] Z. Shiller and H.-H. Lu, "Computation of path constrained time optimal motions
+   with dynamic singularities", J. Dyn. Sys., Meas., Control 114(1), 1992 (exact
+   treatment of 0/0 limits at singular points, used here through Laurent series).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+#: Largest polynomial length handled by the binomial table (degree 63: products of
+#: four cubic factors have degree 12, so this is never reached in practice).
+NB = 64
+_BIN = np.zeros((NB, NB))
+for _m in range(NB):
+    for _k in range(_m + 1):
+        _BIN[_k, _m] = math.comb(_m, _k)
+_EXP = np.arange(NB)
+_POW2 = 2.0 ** _EXP
+#: Relative size under which a Taylor coefficient counts as an exact zero: products
+#: of cubics evaluated in double precision carry ~1e-15 relative round-off; 1e-13
+#: leaves two digits of margin (prototype value, checked on the closed-form tests).
+TAYLOR_ZERO = 1e-13
+#: Number of Laurent coefficients compared when two curves meet: enough to separate
+#: curves that touch to 4th order (tangencies of cubic-path curves are at most cubic).
+N_LAURENT = 5
+#: Relative tolerance of a sign test (leading Taylor coefficient vs. the largest one):
+#: looser than TAYLOR_ZERO because the tested polynomials are products of three
+#: factors (derivative cross terms), each rounded.
+SIGN_ZERO = 1e-11
+#: Relative tolerance of a coefficient comparison in :func:`compare`: two Laurent
+#: coefficients within 1e-9 are the same curve to the accuracy of the event points
+#: (roots are polished to ~1e-12, the series coefficients lose ~3 digits).
+CMP_REL = 1e-9
+#: Absolute part of the comparison tolerance, relative to the largest coefficient.
+CMP_ABS = 1e-13
+#: Imaginary part (relative) below which an eigenvalue is a real root before polishing.
+IMAG_TOL = 1e-6
+#: Smallest step t accepted as an event: smaller roots are the current point itself.
+T_MIN = 1e-13
+
+
+_SHIFT_CACHE: dict = {}
+
+
+def _shift_matrix(x0: float, n: int) -> np.ndarray:
+    """Matrix M with shift(a, x0) = M @ a (memoised: many series are taken at one point)."""
+    key = (x0, n)
+    M = _SHIFT_CACHE.get(key)
+    if M is None:
+        if len(_SHIFT_CACHE) > 512:
+            _SHIFT_CACHE.clear()
+        pw = np.maximum(_EXP[None, :n] - _EXP[:n, None], 0)
+        M = _SHIFT_CACHE[key] = _BIN[:n, :n] * (x0 ** pw)
+    return M
+
+
+def shift(a: np.ndarray, x0: float) -> np.ndarray:
+    r"""Coefficients of :math:`a(x_0 + v)` in :math:`v`."""
+    n = a.shape[-1]
+    if n == 1 or x0 == 0.0:
+        return a.copy()
+    return _shift_matrix(float(x0), n) @ a
+
+
+def shift_rows(C: np.ndarray, x0: float) -> np.ndarray:
+    r"""Row-wise :func:`shift` of a batch ``C`` of shape ``(m, n)``."""
+    n = C.shape[1]
+    if n == 1 or x0 == 0.0:
+        return C.copy()
+    return C @ _shift_matrix(float(x0), n).T
+
+
+def padd(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Sum of two coefficient arrays of any lengths."""
+    if len(a) < len(b):
+        a, b = b, a
+    r = a.copy()
+    r[:len(b)] += b
+    return r
+
+
+def psub(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Difference of two coefficient arrays of any lengths."""
+    return padd(a, -b)
+
+
+def pder(a: np.ndarray) -> np.ndarray:
+    """Derivative (in x) of a coefficient array."""
+    if len(a) == 1:
+        return np.zeros(1)
+    return a[1:] * _EXP[1:len(a)]
+
+
+def pval(a: np.ndarray, x: float) -> float:
+    """Value at a scalar ``x`` (Horner in Python floats: faster than numpy for n <= 13)."""
+    r = 0.0
+    for c in a[::-1].tolist():
+        r = r * x + c
+    return r
+
+
+def pvals(a: np.ndarray, x) -> np.ndarray:
+    """Value at an array ``x``."""
+    return np.polynomial.polynomial.polyval(x, a)
+
+
+def first_significant(c: np.ndarray, tol: float = TAYLOR_ZERO) -> int:
+    """Index of the first coefficient above ``tol`` times the largest (len(c) if none)."""
+    ac = np.abs(c)
+    m = ac.max()
+    if m == 0.0:
+        return len(c)
+    return int(np.argmax(ac > tol * m))
+
+
+def laurent(N: np.ndarray, D: np.ndarray, x0: float, K: int = N_LAURENT):
+    r"""Laurent expansion of :math:`N/D` at :math:`x_0`.
+
+    Returns ``(p, c)`` with :math:`N/D = v^p \sum_k c_k v^k`, or ``None`` if
+    :math:`D \equiv 0`.  An identically zero numerator gives ``p = 10**6``.
+    """
+    n = shift(N, x0)
+    d = shift(D, x0)
+    i_d = first_significant(d)
+    if i_d >= len(d):
+        return None
+    i_n = first_significant(n)
+    if i_n >= len(n):
+        return (10 ** 6, np.zeros(K))
+    nn = n[i_n:].tolist()
+    dd = d[i_d:].tolist()
+    c = [0.0] * K
+    d0 = dd[0]
+    for k in range(K):
+        acc = nn[k] if k < len(nn) else 0.0
+        for m in range(1, min(k, len(dd) - 1) + 1):
+            acc -= c[k - m] * dd[m]
+        c[k] = acc / d0
+    return (i_n - i_d, np.array(c))
+
+
+def laurent_value(L) -> float:
+    """Limit of a Laurent series at its point (``inf`` for a pole, 0 for a zero)."""
+    p, c = L
+    if p < 0:
+        return math.inf if c[0] > 0 else -math.inf
+    if p == 0:
+        return float(c[0])
+    return 0.0
+
+
+def compare(La, Lb, d: int) -> int:
+    """-1 if curve a lies below curve b just beyond the point in direction d, 0 if tied."""
+    pa, ca = La
+    pb, cb = Lb
+    p0 = min(pa, pb)
+    sc = max(np.abs(ca).max(), np.abs(cb).max())
+    for p in range(p0, p0 + N_LAURENT):
+        a = ca[p - pa] if 0 <= p - pa < N_LAURENT else 0.0
+        b = cb[p - pb] if 0 <= p - pb < N_LAURENT else 0.0
+        sg = 1.0 if (d > 0 or p % 2 == 0) else -1.0
+        diff = (a - b) * sg
+        tol = CMP_REL * (abs(a) + abs(b)) + CMP_ABS * sc
+        if diff < -tol:
+            return -1
+        if diff > tol:
+            return 1
+    return 0
+
+
+def side_sign(P: np.ndarray, x0: float, d: int) -> float:
+    """Sign of ``P`` just beyond ``x0`` in direction ``d`` (0 if identically zero)."""
+    v = pval(P, x0)
+    if abs(v) > SIGN_ZERO * float(np.abs(P) @ _POW2[:len(P)]):
+        # |shifted coefficients| <= sum |a_k| 2^k on [0, 1]: v is the leading term
+        return math.copysign(1.0, v)
+    c = shift(P, x0)
+    m = first_significant(c, SIGN_ZERO)
+    if m >= len(c):
+        return 0.0
+    s = math.copysign(1.0, c[m])
+    return s if (d > 0 or m % 2 == 0) else -s
+
+
+def side_signs(C: np.ndarray, bound: np.ndarray, x0: float, d: int) -> np.ndarray:
+    """:func:`side_sign` of every row of ``C``; ``bound`` = ``|C| @ 2**k`` (precomputed)."""
+    v = C @ (x0 ** _EXP[:C.shape[1]])
+    out = np.sign(v)
+    near = np.abs(v) <= SIGN_ZERO * bound
+    for r in np.nonzero(near)[0]:
+        out[r] = side_sign(C[r], x0, d)
+    return out
+
+
+def _lead_index(C: np.ndarray, tol: float) -> np.ndarray:
+    A_ = np.abs(C)
+    sig = A_ > tol * A_.max(axis=1, keepdims=True)
+    idx = np.argmax(sig, axis=1)
+    idx[~sig.any(axis=1)] = C.shape[1]
+    return idx
+
+
+def _roots_rows(C: np.ndarray) -> np.ndarray:
+    """Complex roots of each row (nonzero top coefficient), shape ``(rows, deg)``."""
+    m, n = C.shape
+    deg = n - 1
+    if deg == 1:
+        return (-C[:, 0] / C[:, 1])[:, None].astype(complex)
+    comp = np.zeros((m, deg, deg))
+    comp[:, 0, :] = -C[:, -2::-1] / C[:, -1:]
+    idx = np.arange(deg - 1)
+    comp[:, idx + 1, idx] = 1.0
+    with np.errstate(all="ignore"):
+        return np.linalg.eigvals(comp)
+
+
+def _newton(Cr: np.ndarray, t: np.ndarray, steps: int = 2) -> np.ndarray:
+    """Polish roots ``t`` of rows ``Cr`` by Newton steps (limited to small corrections)."""
+    tp = Cr.shape[1]
+    dC = Cr[:, 1:] * _EXP[1:tp]
+    for _ in range(steps):
+        pw = t[:, None] ** _EXP[:tp]
+        f = np.einsum("ij,ij->i", Cr, pw)
+        g = np.einsum("ij,ij->i", dC, pw[:, :tp - 1])
+        with np.errstate(all="ignore"):
+            step = np.where(g != 0, f / g, 0.0)
+        t = t - np.where(np.abs(step) <= 1e-3 * (1 + np.abs(t)), step, 0.0)
+    return t
+
+
+def _first_root_batch(C: np.ndarray, off: float, hi_t: float) -> float:
+    """Smallest real root in (T_MIN, hi_t] of rows of ``C`` (variable t - off)."""
+    A_ = np.abs(C)
+    sig = A_ > 1e-14 * A_.max(axis=1, keepdims=True)
+    top = C.shape[1] - np.argmax(sig[:, ::-1], axis=1)
+    best = math.inf
+    for tp in np.unique(top):
+        if tp < 2:
+            continue
+        Ct = C[top == tp, :tp]
+        r = _roots_rows(Ct)
+        ok = np.isfinite(r) & (np.abs(r.imag) <= IMAG_TOL * (1 + np.abs(r.real)))
+        ok &= (r.real + off > T_MIN - 1e-6) & (r.real + off <= hi_t + 1e-6)
+        if not ok.any():
+            continue
+        rows, cols = np.nonzero(ok)
+        tt = _newton(Ct[rows], r.real[rows, cols]) + off
+        tt = tt[(tt > T_MIN) & (tt <= hi_t)]
+        if tt.size:
+            best = min(best, float(tt.min()))
+    return best
+
+
+def _bernstein_matrix(n: int) -> np.ndarray:
+    """Power-to-Bernstein conversion on [0, 1] for polynomials of length n (cached)."""
+    M = _BERN.get(n)
+    if M is None:
+        deg = n - 1
+        M = np.zeros((n, n))
+        for i in range(n):
+            for k in range(i + 1):
+                M[i, k] = math.comb(i, k) / math.comb(deg, k)
+        M = _BERN[n] = M.T.copy()
+    return M
+
+
+_BERN: dict = {}
+
+
+def _no_root_screen(C: np.ndarray, span: float) -> np.ndarray:
+    r"""Rows with provably no root on :math:`t \in [0, span]`: every Bernstein coefficient
+    on that interval has the same strict sign (exact and conservative; the convex hull
+    property of the Bernstein form)."""
+    n = C.shape[1]
+    B = (C * span ** _EXP[:n]) @ _bernstein_matrix(n)
+    tol = 1e-14 * np.abs(B).max(axis=1)
+    return np.all(B > tol[:, None], axis=1) | np.all(B < -tol[:, None], axis=1)
+
+
+def earliest_root(C: np.ndarray, x0: float, d: int, span: float,
+                  deflate_far: bool = True) -> float:
+    r"""Smallest :math:`t \in (0, span]`, :math:`t = d (x - x_0)`, at which some row of the
+    batch ``C`` (shape ``(m, n)``) vanishes; ``inf`` if none.
+
+    Rows are shifted to :math:`x_0` (and reflected for ``d < 0``); exact zeros at the
+    current point (leading zero coefficients) are divided out, rows without a root on
+    the interval are screened out, the rest go to :func:`_roots_rows`.  With
+    ``deflate_far`` a root at the far end (span) is divided out as well, so that a
+    multiple root there is found accurately.
+    """
+    if span <= 0.0 or C.shape[0] == 0 or C.shape[1] < 2:
+        return math.inf
+    n = C.shape[1]
+    C = shift_rows(C, x0)
+    if d < 0:
+        C = C * (-1.0) ** _EXP[:n]
+    i0 = _lead_index(C, SIGN_ZERO)
+    hi_t = span * (1 + 1e-12) + 1e-14
+    best = math.inf
+    for m in np.unique(i0):
+        if m >= n - 1:
+            continue
+        Cm = C[i0 == m, m:]
+        Cm = Cm[~_no_root_screen(Cm, hi_t)]
+        if Cm.shape[0] == 0:
+            continue
+        if not deflate_far:
+            best = min(best, _first_root_batch(Cm, 0.0, hi_t))
+            continue
+        Cf = shift_rows(Cm, span)
+        j0 = _lead_index(Cf, SIGN_ZERO)
+        for jj in np.unique(j0):
+            if jj == 0:
+                best = min(best, _first_root_batch(Cm[j0 == 0], 0.0, hi_t))
+            elif jj < Cm.shape[1] - 1:
+                best = min(best, _first_root_batch(Cf[j0 == jj, jj:], span, hi_t))
+    return min(best, span) if best < math.inf else math.inf
+
+
+def stack(polys) -> np.ndarray:
+    """Rows of a batch from coefficient arrays of different lengths (zero-padded)."""
+    n = max(len(p) for p in polys)
+    out = np.zeros((len(polys), n))
+    for r, p in enumerate(polys):
+        out[r, :len(p)] = p
+    return out

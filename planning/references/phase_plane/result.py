@@ -1,0 +1,316 @@
+r"""Closed-form arcs of the optimal profile and the result object."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ...results import Status
+from .polynomials import first_significant, laurent, laurent_value, pder, pval, pvals, shift
+
+#: |D| below this fraction of max|D| at an evaluation point: b and b' are replaced by
+#: their exact Laurent limits (zero-inertia and rest points, 0/0).
+EVAL_D_ZERO = 1e-12
+#: Gauss-Legendre nodes for the time along a maximum-velocity-curve arc (b smooth and
+#: bounded away from 0 there: 60 nodes integrate it to rounding).
+GL_NODES = 60
+# Arc ends where D or N vanish (zero-inertia, rest and pass-through points) are
+# recognised as the solver recognises them: the leading Taylor coefficient about the end
+# is below polynomials.TAYLOR_ZERO of the largest.  There b, b' and N are evaluated from
+# the series about that end with the vanishing terms removed (:func:`_deflated`): a
+# ~1e-17 round-off in N would otherwise be amplified to 1e-9 by the square root, and
+# divided by q_j'^3 in the accelerations.
+
+
+class Arc:
+    r"""One closed-form piece of the optimal profile on :math:`[s_a, s_b]`.
+
+    ``kind`` is ``"accel"`` (maximum acceleration: joint ``joint`` saturates with
+    :math:`\ddot q = \text{sign}\, A`), ``"decel"`` (braking arc), ``"velocity"`` (joint
+    ``joint`` at :math:`\pm V`) or ``"mvc"`` (sliding along the acceleration limit curve
+    of the joint pair ``pair``).  ``b(s)`` and ``db(s)`` evaluate :math:`b = \dot s^2` and
+    :math:`b'` exactly (rational function, Laurent limits at 0/0 points).
+    """
+
+    def __init__(self, pc, seg, A, V):
+        c = seg.curve
+        self.pc = pc
+        self.s_a = pc.s_a + seg.xa * pc.L
+        self.s_b = pc.s_a + seg.xb * pc.L if seg.xb < 1.0 else pc.s_b
+        self.xa, self.xb = seg.xa, seg.xb
+        self.kind = c.kind
+        self.joint = c.joint if c.kind in ("accel", "decel", "velocity") else None
+        self.sign = int(c.sigma) if c.kind in ("accel", "decel") else 0
+        self.pair = c.pair
+        self.N, self.D = c.N, c.D
+        self.Nx, self.Dx = pder(c.N), pder(c.D)
+        self.A, self.V = A, V
+        self.cross = None
+        self.ends = [_deflated(c.N, c.D, x0) for x0 in (self.xa, self.xb)
+                     if first_significant(shift(c.D, x0)) > 0]
+        self.n_ends = []
+        for x0 in (self.xa, self.xb):
+            n = shift(c.N, x0)
+            i0 = first_significant(n)
+            if 0 < i0 < len(n):              # a rest or zero-inertia end: N vanishes there
+                n[:i0] = 0.0
+                self.n_ends.append((x0, n))
+        self.v0 = float(self.joint_speed(np.array([self.xa]), +1)[0]) \
+            if self.kind in ("accel", "decel") else 0.0
+        self.duration = float(self.t_local(np.array([self.xb]))[0])
+
+    def __repr__(self):
+        j = "" if self.joint is None else f" joint={self.joint}"
+        sg = "" if not self.sign else f" sign={self.sign:+d}"
+        return (f"Arc({self.kind}{j}{sg}, s=[{self.s_a:.6g}, {self.s_b:.6g}], "
+                f"dt={self.duration:.6g})")
+
+    def x_of(self, s):
+        """Piece-local coordinate of s."""
+        return (np.asarray(s, float) - self.pc.s_a) / self.pc.L
+
+    def _limits(self, x, out, order, which):
+        """Replace 0/0 values (zero-inertia / rest points) by the exact Laurent limit
+        (points next to a deflated end are accurate already)."""
+        bad = ~np.isfinite(out) | (np.abs(pvals(self.D, x)) <= EVAL_D_ZERO * np.abs(self.D).max())
+        bad &= which < 0
+        if not np.any(bad):
+            return out
+        out = np.array(out, float, copy=True)
+        for n in np.nonzero(bad)[0]:
+            L = laurent(self.N, self.D, float(x[n]))
+            if L is None:
+                continue
+            p, c = L
+            if order == 0:
+                out[n] = laurent_value(L)
+            else:
+                out[n] = (c[1] if p == 0 else (c[0] if p == 1 else (0.0 if p > 1 else math.inf))
+                          ) / self.pc.L
+        return out
+
+    def _near_end(self, x):
+        """Index of the deflated end form to use at each x (-1: the direct N/D)."""
+        which = np.full(x.shape, -1)
+        half = 0.5 * (self.xb - self.xa)
+        for k, e in enumerate(self.ends):
+            which[np.abs(x - e[0]) <= half] = k
+        return which
+
+    def b(self, s):
+        """b = sdot^2 at s (vectorised)."""
+        x = np.atleast_1d(self.x_of(s))
+        with np.errstate(all="ignore"):
+            out = pvals(self.N, x) / pvals(self.D, x)
+        which = self._near_end(x)
+        for k, (x0, p, nn, dd, _, _) in enumerate(self.ends):
+            m = which == k
+            v = x[m] - x0
+            with np.errstate(all="ignore"):
+                out[m] = np.abs(v) ** p * pvals(nn, v) / pvals(dd, v) if p >= 0 else \
+                    pvals(nn, v) / (pvals(dd, v) * v ** (-p))
+        return self._limits(x, out, 0, which).reshape(np.shape(s))
+
+    def db(self, s):
+        """db/ds at s (vectorised)."""
+        x = np.atleast_1d(self.x_of(s))
+        with np.errstate(all="ignore"):
+            D = pvals(self.D, x)
+            out = (pvals(self.Nx, x) * D - pvals(self.N, x) * pvals(self.Dx, x)) / (D * D)
+        which = self._near_end(x)
+        for k, (x0, p, nn, dd, nnx, ddx) in enumerate(self.ends):
+            m = which == k
+            v = x[m] - x0
+            n_, d_ = pvals(nn, v), pvals(dd, v)
+            with np.errstate(all="ignore"):
+                r = (pvals(nnx, v) * d_ - n_ * pvals(ddx, v)) / (d_ * d_)
+                if p == 0:
+                    out[m] = r
+                else:
+                    vp = v ** p if p > 0 else 1.0 / v ** (-p)
+                    out[m] = p * vp / v * n_ / d_ + vp * r
+        return self._limits(x, out / self.pc.L, 1, which).reshape(np.shape(s))
+
+    def n_of(self, x):
+        """N at x, with the exact zero of N at a rest end (no sqrt-amplified round-off)."""
+        N = pvals(self.N, x)
+        half = 0.5 * (self.xb - self.xa)
+        for x0, n in self.n_ends:
+            m = np.abs(x - x0) <= half
+            N = np.where(m, pvals(n, x - x0), N)
+        return np.maximum(N, 0.0)
+
+    def joint_speed(self, x, side):
+        """Signed speed of the saturating joint on an acceleration arc: sign(q') sqrt(N)."""
+        pc, j = self.pc, self.joint
+        N = self.n_of(x)
+        p = pvals(pc.P[j], x)
+        sg = np.sign(p)
+        bad = np.abs(p) <= EVAL_D_ZERO * np.abs(pc.P[j]).max()
+        if np.any(bad):
+            xm = np.clip(x + side * 1e-7, self.xa, self.xb)
+            sg = np.where(bad, np.sign(pvals(pc.P[j], xm)), sg)
+        return sg * np.sqrt(N)
+
+    def t_local(self, x):
+        """Time from the start of the arc to local coordinate x (vectorised)."""
+        x = np.asarray(x, float)
+        pc = self.pc
+        if self.kind in ("accel", "decel"):
+            return np.abs(self.joint_speed(x, -1) - self.v0) / self.A[self.joint]
+        if self.kind == "velocity":
+            j = self.joint
+            return np.abs(pvals(pc.Q[j], x) - pval(pc.Q[j], self.xa)) / self.V[j]
+        gx, gw = np.polynomial.legendre.leggauss(GL_NODES)
+        h = (x.reshape(-1, 1) - self.xa) / 2
+        xs = self.xa + h * (gx + 1)
+        bb = pvals(self.N, xs) / pvals(self.D, xs)
+        return (np.sum(gw * pc.L / np.sqrt(bb), axis=1) * h[:, 0]).reshape(x.shape)
+
+
+    def x_of_t(self, tl, steps: int = 60):
+        r"""Local coordinate reached at time tl after the start of the arc (vectorised):
+        bisection on t(x), or on the saturating joint's position on a velocity arc.  On
+        acceleration arcs t(x) = |v_j(x) - v_0|/A_j with the joint speed from the deflated
+        N (:meth:`n_of`): accurate at rest ends and linear at zero-inertia ends."""
+        tl = np.clip(np.asarray(tl, float), 0.0, self.duration)
+        lo = np.full(tl.shape, self.xa)
+        hi = np.full(tl.shape, self.xb)
+        if self.kind in ("mvc", "accel", "decel"):
+            def g(x):
+                return self.t_local(x) - tl
+        else:
+            Qj = self.pc.Q[self.joint]
+            q0 = pval(Qj, self.xa)
+            dq = self.V[self.joint] * tl
+            orient = 1.0 if pval(Qj, self.xb) >= q0 else -1.0
+
+            def g(x):
+                return orient * (pvals(Qj, x) - q0) - dq
+        for _ in range(steps):
+            mid = 0.5 * (lo + hi)
+            up = g(mid) < 0
+            lo = np.where(up, mid, lo)
+            hi = np.where(up, hi, mid)
+            if np.all(hi - lo <= 4e-16 * max(1.0, abs(self.xb))):
+                break
+        x = 0.5 * (lo + hi)
+        return np.where(tl >= self.duration, self.xb, np.where(tl <= 0, self.xa, x))
+
+
+def _deflated(N, D, x0):
+    """N/D about a zero x0 of D as v^p nn(v)/dd(v), v = x - x0, with the common (and the
+    rounding-level) leading zeros divided out: b stays accurate next to x0."""
+    n, d = shift(N, x0), shift(D, x0)
+    i_n, i_d = first_significant(n), first_significant(d)
+    nn = n[i_n:] if i_n < len(n) else np.zeros(1)
+    dd = d[i_d:]
+    return (x0, i_n - i_d, nn, dd, pder(nn), pder(dd))
+
+
+def _mvc_piece(pc, A, V, x):
+    """Maximum velocity curve (b) on one piece at local coordinates x."""
+    P = np.array([pvals(pc.P[j], x) for j in range(pc.dof)])
+    R = np.array([pvals(pc.R[j], x) for j in range(pc.dof)])
+    out = np.full(x.shape, np.inf)
+    with np.errstate(all="ignore"):
+        for j in pc.vfin:
+            out = np.minimum(out, np.where(P[j] != 0, V[j] ** 2 / P[j] ** 2, np.inf))
+        for j in pc.act:
+            zero = np.abs(P[j]) <= 1e-12 * np.abs(pc.P[j]).max()
+            out = np.minimum(out, np.where(zero & (R[j] != 0), A[j] / np.abs(R[j]), np.inf))
+        for (i, j, _) in pc.pairs:
+            den = np.abs(R[i] * P[j] - R[j] * P[i])
+            lim = (A[i] * np.abs(P[j]) + A[j] * np.abs(P[i])) / den
+            out = np.minimum(out, np.where(den > 0, lim, np.inf))
+    return out
+
+
+@dataclass(frozen=True)
+class PhasePlaneResult:
+    r"""Exact time-optimal :math:`\dot s(s)` along a fixed path.
+
+    ``T`` [s], ``status`` (``Status.OPTIMAL``), ``message``, ``switching_points`` (the
+    parameters s where the profile changes arc), ``arcs`` (:class:`Arc`),
+    ``breakpoints`` (the path's) and ``path``.  ``profile(s)`` = ``sdot(s)``,
+    ``sddot(s)``, ``b(s)``, ``t_of_s(s)`` and ``mvc(s)`` (sdot on the maximum velocity
+    curve) are vectorised; ``trajectory()`` is the motion :math:`q(t)`.
+    """
+
+    T: float
+    status: Status
+    message: str
+    switching_points: tuple
+    arcs: tuple = field(repr=False)
+    breakpoints: tuple = field(repr=False)
+    path: object = field(repr=False)
+    pieces: tuple = field(repr=False, default=())
+    bounds_va: tuple = field(repr=False, default=())
+
+    @property
+    def _t0(self) -> np.ndarray:
+        durs = np.array([a.duration for a in self.arcs])
+        return np.concatenate([[0.0], np.cumsum(durs)[:-1]]) if self.arcs else np.zeros(0)
+
+    def _arc_index(self, s):
+        sa = np.array([a.s_a for a in self.arcs])
+        return np.clip(np.searchsorted(sa, s, side="right") - 1, 0, len(self.arcs) - 1)
+
+    def _per_arc(self, s, what):
+        s = np.asarray(s, float)
+        flat = s.ravel()
+        out = np.zeros(flat.shape)
+        if not self.arcs:
+            return out.reshape(s.shape)
+        idx = self._arc_index(flat)
+        t0 = self._t0
+        for i in np.unique(idx):
+            m = idx == i
+            a = self.arcs[i]
+            if what == "b":
+                out[m] = a.b(flat[m])
+            elif what == "db":
+                out[m] = a.db(flat[m])
+            else:
+                out[m] = t0[i] + a.t_local(a.x_of(np.clip(flat[m], a.s_a, a.s_b)))
+        return out.reshape(s.shape)
+
+    def b(self, s):
+        r""":math:`b = \dot s^2` at s."""
+        return self._per_arc(s, "b")
+
+    def sdot(self, s):
+        r""":math:`\dot s` at s."""
+        return np.sqrt(np.maximum(self.b(s), 0.0))
+
+    def profile(self, s):
+        r"""The optimal profile :math:`\dot s(s)` (same as :meth:`sdot`)."""
+        return self.sdot(s)
+
+    def sddot(self, s):
+        r""":math:`\ddot s = b'/2` at s."""
+        return 0.5 * self._per_arc(s, "db")
+
+    def t_of_s(self, s):
+        """Time at which the motion passes s."""
+        return self._per_arc(s, "t")
+
+    def mvc(self, s):
+        r""":math:`\dot s` on the maximum velocity curve at s (inf where unbounded)."""
+        s = np.asarray(s, float)
+        flat = s.ravel()
+        out = np.full(flat.shape, np.inf)
+        A, V = self.bounds_va
+        for pc in self.pieces:
+            m = (flat >= pc.s_a) & (flat <= pc.s_b)
+            if np.any(m):
+                out[m] = np.minimum(out[m], _mvc_piece(pc, A, V, (flat[m] - pc.s_a) / pc.L))
+        return np.sqrt(out).reshape(s.shape)
+
+    def trajectory(self):
+        """The optimal motion q(t) (:class:`PhasePlaneTrajectory`)."""
+        from .trajectory import PhasePlaneTrajectory
+
+        return PhasePlaneTrajectory(self)

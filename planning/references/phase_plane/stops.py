@@ -1,0 +1,240 @@
+r"""Path pre-processing: pieces in the local variable, stop points, breakpoint types.
+
+A *stop point* is a parameter where every moving joint has :math:`q_i' = 0`.  Interior
+stop points are found as clustered real roots of one joint's :math:`q_i'` (the one
+of highest degree), refined as a simple root of the :math:`(m-1)`-th derivative
+(least squares over the joints) and accepted if every moving joint vanishes there to
+the cluster's multiplicity.  The path is split at each of them, so that every stop
+point is a piece boundary, and each boundary gets a type:
+
+* ``"rest"``: the motion comes to rest (reversal, cusp, curved stop, a joint that
+  moves on one side only, and with ``corner="stop"`` every :math:`q'` jump);
+* ``"pass"``: a locally straight stop where the direction continues: :math:`b \to
+  \infty` and the squared joint velocities are carried across;
+* ``"regular"``: an ordinary breakpoint (:math:`b` continuous).
+
+References
+----------
+.. [1] Z. Shiller and H.-H. Lu, 1992 (singular points);
+   Q.-C. Pham, "A general, fast, and robust implementation of the time-optimal path
+   parameterization algorithm", IEEE Trans. Robotics 30(6), 2014 (zero-inertia points).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .polynomials import _POW2, pder, pval, shift, stack
+
+#: A joint moves on a piece if some non-constant coefficient exceeds this fraction of
+#: its largest coefficient (rounding of a constant joint in shifted pieces is ~1e-16).
+MOVE_TOL = 1e-13
+#: A pair's cross term q_i'' q_j' - q_j'' q_i' is identically zero (straight segment)
+#: below this fraction of the products of the factors' sizes.
+PAIR_ZERO = 1e-11
+#: Roots of q_i' whose imaginary part or distance outside [0, 1] is below this are
+#: candidate stop points; roots closer than this are one multiple root (a double root
+#: of a cubic's derivative splits to ~sqrt(eps) = 1e-8, far below 1e-4).
+ROOT_CLUSTER = 1e-4
+#: A candidate stop point is accepted if every moving joint's q' (and its derivatives
+#: up to the multiplicity) vanishes to this relative size, 10^(2o) looser per order o
+#: (a root refined to ~1e-12 leaves derivative residues of that order times the scale).
+STOP_TOL = 1e-8
+#: Relative size below which q' at a piece end counts as zero (a stop at a breakpoint).
+END_ZERO = 1e-10
+#: Taylor-order tolerances of the stop classification (multiplicity / straightness).
+ORDER_TOL_P, ORDER_TOL_PAIR = 1e-10, 1e-9
+#: Unit directions of arrival and departure agree at a pass-through stop to this.
+DIRECTION_TOL = 1e-7
+#: Two path tangents at a breakpoint are equal (no corner) to this relative size.
+CORNER_TOL = 1e-9
+
+
+class Piece:
+    r"""One path piece in :math:`x = (s - s_a)/L`: ``Q``, ``P = dq/ds``, ``R = d^2q/ds^2``
+    per joint, the moving joints ``act`` and the curved joint pairs with their cross
+    term :math:`q_i'' q_j' - q_j'' q_i'` (``pairs``), plus caches used by the passes."""
+
+    def __init__(self, s_a, s_b, coef_u, A, V):
+        self.cache = {}
+        self.s_a, self.s_b = float(s_a), float(s_b)
+        L = self.s_b - self.s_a
+        self.L = L
+        coef_u = np.asarray(coef_u, float)
+        sc = L ** np.arange(coef_u.shape[0])
+        self.Q = [coef_u[:, j] * sc for j in range(coef_u.shape[1])]
+        self.P = [pder(q) / L for q in self.Q]
+        self.R = [pder(p) / L for p in self.P]
+        self.dof = len(self.Q)
+        self.act = [j for j, q in enumerate(self.Q)
+                    if len(q) > 1 and np.abs(q[1:]).max() > MOVE_TOL * max(np.abs(q).max(), 1e-300)]
+        self.D = [np.convolve(p, p) for p in self.P]
+        self.A, self.V = A, V
+        self.vfin = [j for j in self.act if np.isfinite(V[j])]
+        self.pairs = []
+        for a_ in range(len(self.act)):
+            for b_ in range(a_ + 1, len(self.act)):
+                i, j = self.act[a_], self.act[b_]
+                den = self.cross(i, j)
+                sc1 = (np.abs(self.R[i]).max() * np.abs(self.P[j]).max()
+                       + np.abs(self.R[j]).max() * np.abs(self.P[i]).max())
+                if np.abs(den).max() > PAIR_ZERO * sc1:
+                    self.pairs.append((i, j, den))
+        # batches for the vectorised sign tests: moving joints' q', then pair cross terms
+        polys = [self.P[j] for j in self.act] + [den for (_, _, den) in self.pairs]
+        self.sign_batch = stack(polys)
+        self.sign_bound = np.abs(self.sign_batch) @ _POW2[:self.sign_batch.shape[1]]
+
+    def cross(self, i: int, j: int) -> np.ndarray:
+        r""":math:`q_i'' q_j' - q_j'' q_i'` (cached)."""
+        key = ("cross", i, j)
+        c = self.cache.get(key)
+        if c is None:
+            a, b = np.convolve(self.R[i], self.P[j]), np.convolve(self.R[j], self.P[i])
+            n = max(len(a), len(b))
+            c = np.zeros(n)
+            c[:len(a)] += a
+            c[:len(b)] -= b
+            self.cache[key] = c
+        return c
+
+    def p_cubed(self, j: int) -> np.ndarray:
+        """:math:`q_j'^3` (cached)."""
+        key = ("p3", j)
+        c = self.cache.get(key)
+        if c is None:
+            c = self.cache[key] = np.convolve(self.D[j], self.P[j])
+        return c
+
+
+def _taylor_order(c: np.ndarray, tol: float) -> int:
+    m = np.abs(c).max()
+    if m == 0:
+        return 10 ** 6
+    return int(np.argmax(np.abs(c) > tol * m))
+
+
+def stop_info(pc: Piece, x0: float):
+    """Multiplicity k of a stop at ``x0`` (min over moving joints of the order of the zero
+    of q_i'), leading direction of q - q(x0) and straightness; None if not a stop."""
+    if not pc.act:
+        return None
+    ks = []
+    for j in pc.act:
+        o = _taylor_order(shift(pc.P[j], x0), ORDER_TOL_P)
+        if o == 0:
+            return None
+        ks.append(o)
+    k = min(ks)
+    lead = np.array([shift(pc.Q[j], x0)[k + 1] if j in pc.act and len(pc.Q[j]) > k + 1 else 0.0
+                     for j in range(pc.dof)])
+    straight = all(_taylor_order(shift(den, x0), ORDER_TOL_PAIR) > 3 * k
+                   for (_, _, den) in pc.pairs)
+    return k, lead, straight
+
+
+def _refine_stop(pc: Piece, z: float, kk: int) -> float:
+    """Refine a stop of multiplicity kk as a simple root of the (kk-1)-th derivative of q'
+    (Gauss-Newton over the moving joints)."""
+    ders = []
+    for m in pc.act:
+        dpol = pc.P[m]
+        for _ in range(kk - 1):
+            dpol = pder(dpol)
+        sc_ = np.abs(dpol).max()
+        if sc_ > 0:
+            ders.append((dpol / sc_, pder(dpol) / sc_))
+    for _ in range(6):
+        num = sum(pval(f, z) * pval(g, z) for f, g in ders)
+        den = sum(pval(g, z) ** 2 for f, g in ders)
+        if den <= 0:
+            break
+        z -= num / den
+    return z
+
+
+def _is_stop(pc: Piece, z: float, kk: int) -> bool:
+    for m in pc.act:
+        dpol = pc.P[m]
+        sc_ = np.abs(dpol).max()
+        for o in range(kk):
+            if abs(pval(dpol, z)) > STOP_TOL * sc_ * max(1, 10 ** (2 * o)):
+                return False
+            dpol = pder(dpol)
+    return True
+
+
+def interior_stops(pc: Piece) -> list[float]:
+    """Local coordinates of the interior stop points of a piece."""
+    j0 = max(pc.act, key=lambda j: len(np.trim_zeros(pc.P[j], "b")))
+    pj = np.trim_zeros(pc.P[j0], "b")
+    if len(pj) <= 1:
+        return []
+    rts = sorted(r.real for r in np.roots(pj[::-1])
+                 if abs(r.imag) < ROOT_CLUSTER and -ROOT_CLUSTER < r.real < 1 + ROOT_CLUSTER)
+    clusters = []
+    for r in rts:
+        if clusters and r - clusters[-1][-1] < ROOT_CLUSTER:
+            clusters[-1].append(r)
+        else:
+            clusters.append([r])
+    cuts = []
+    for cl in clusters:
+        z = _refine_stop(pc, float(np.mean(cl)), len(cl))
+        if 1e-9 < z < 1 - 1e-9 and _is_stop(pc, z, len(cl)):
+            cuts.append(z)
+    return sorted(set(round(c, 14) for c in cuts))
+
+
+def _boundary_type(L_: Piece, R_: Piece, corner: str) -> str:
+    zl = all(abs(pval(L_.P[j], 1.0)) <= END_ZERO * np.abs(L_.P[j]).max() for j in L_.act)
+    zr = all(abs(pval(R_.P[j], 0.0)) <= END_ZERO * np.abs(R_.P[j]).max() for j in R_.act)
+    if zl and zr:
+        il, ir = stop_info(L_, 1.0), stop_info(R_, 0.0)
+        if il is None or ir is None:
+            return "rest"
+        (kl, cl, stl), (_, cr, str_) = il, ir
+        dl = cl * (-1.0) ** kl                  # arrival direction
+        nl, nr = np.linalg.norm(dl), np.linalg.norm(cr)
+        same = nl > 0 and nr > 0 and np.linalg.norm(dl / nl - cr / nr) < DIRECTION_TOL
+        return "pass" if (same and stl and str_) else "rest"
+    if zl or zr:
+        return "rest"
+    if corner == "stop":
+        pl = np.array([pval(L_.P[j], 1.0) for j in range(L_.dof)])
+        pr = np.array([pval(R_.P[j], 0.0) for j in range(R_.dof)])
+        if np.linalg.norm(pl - pr) > CORNER_TOL * max(np.linalg.norm(pl), np.linalg.norm(pr)):
+            return "rest"
+    return "regular"
+
+
+def preprocess(pieces, A, V, corner: str):
+    """Split at interior stop points, drop pieces where nothing moves, type the boundaries.
+
+    Returns ``(pieces, btype)`` with ``btype[k]`` the type of the boundary before piece
+    ``k`` (``btype[0]`` and ``btype[n]`` are ``"rest"``)."""
+    split = []
+    for p in pieces:
+        sa, sb = float(p.s_a), float(p.s_b)
+        coef = np.asarray(p.coef, float)
+        if coef.ndim == 1:
+            coef = coef[:, None]
+        if not sb > sa:
+            continue
+        pc = Piece(sa, sb, coef, A, V)
+        if not pc.act:
+            continue
+        cuts = interior_stops(pc)
+        if not cuts:
+            split.append(pc)
+            continue
+        u_cuts = [0.0] + [c * pc.L for c in cuts] + [pc.L]
+        for a_, b_ in zip(u_cuts[:-1], u_cuts[1:]):
+            if b_ - a_ <= 1e-14 * pc.L:
+                continue
+            cs = np.array([shift(coef[:, j], a_) for j in range(coef.shape[1])]).T
+            split.append(Piece(sa + a_, sa + b_ if b_ < pc.L else sb, cs, A, V))
+    split = [p for p in split if p.act]
+    n = len(split)
+    btype = ["rest"] + [_boundary_type(split[k - 1], split[k], corner) for k in range(1, n)]
+    return split, btype + ["rest"]

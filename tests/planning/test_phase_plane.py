@@ -1,0 +1,322 @@
+"""The exact phase-plane reference against independent routes.
+
+Routes: closed forms (1-DoF paths, straight lines, reversals, monotone stops; 1e-10
+relative), the toolkit's TOPP oracle (tests/oracle, fine meshes + Richardson;
+within max(1e-6 T, 3 x its error estimate)), and toppra on fine grids.  Every
+trajectory is checked by ``planning.verify.verify`` with its default tolerances.
+"""
+
+import math
+
+import numpy as np
+import pytest
+from scipy.interpolate import CubicSpline, PPoly
+
+from planning.bounds import JointBounds
+from planning.errors import InfeasibleBoundsError, InvalidInputError
+from planning.paths import CallablePath, PiecewisePolynomialPath, PolynomialPath, cubic_hermite_path
+from planning.references.phase_plane import PhasePlaneResult, phase_plane
+from planning.results import Status
+from planning.verify import verify
+from planning.waypoints import hermite_path, waypoint_path
+from tests.oracle.oracle import oracle_time
+from tests.oracle.problems import line_time, random_problems
+
+REL = 1e-10
+
+
+def trap(d, V, A):
+    """Rest-to-rest time over distance |d| with speed <= V, acceleration <= A."""
+    d = abs(d)
+    if d >= V * V / A:
+        return d / V + V / A
+    return 2.0 * math.sqrt(d / A)
+
+
+def closed_form_1d(f: PPoly, V, A):
+    """Time-optimal rest-to-rest along f: trapezoids between reversals of f (monotone
+    stationary points are passed through)."""
+    x0, x1 = f.x[0], f.x[-1]
+    r = f.derivative().roots(discontinuity=False, extrapolate=False)
+    r = np.unique(np.concatenate([[x0, x1], r[np.isfinite(r)]]))
+    vals = f(r)
+    T, start = 0.0, vals[0]
+    for k in range(1, len(r)):
+        if k < len(r) - 1 and (vals[k] - vals[k - 1]) * (vals[k + 1] - vals[k]) > 0:
+            continue
+        T += trap(vals[k] - start, V, A)
+        start = vals[k]
+    return T
+
+
+def line(d, fcoef, q0, s_range=(0.0, 1.0)):
+    """q = q0 + d f(s - s0): a straight joint-space path."""
+    c = np.outer(fcoef, np.asarray(d, float))
+    c[0] += q0
+    return PiecewisePolynomialPath.from_segments([(s_range[0], s_range[1], c)])
+
+
+def check(r, b, tol_ratio=1e-9):
+    """verify() with default tolerances, plus a tighter sampled bound check."""
+    assert r.status == Status.OPTIMAL
+    tr = r.trajectory()
+    assert abs(tr.duration - r.T) <= 1e-12 * r.T
+    rep = verify(tr, b)
+    assert rep.feasible, rep.summary()
+    t = np.unique(np.concatenate([np.linspace(0, tr.duration, 3001), tr.breakpoints]))
+    for order, lim in ((1, b.v), (2, b.a)):
+        ratio = np.max(np.abs(tr(t, order)) / lim)
+        assert ratio <= 1 + tol_ratio, (order, ratio - 1)
+    return rep
+
+
+# ------------------------------------------------------------------ closed forms
+def test_reversal_quadratic():
+    p = PolynomialPath(np.array([[0., 0], [-1, -2], [1, 2]]))
+    b = JointBounds((1, 1), (1, 1))
+    r = phase_plane(p, b)
+    assert abs(r.T - 2 * math.sqrt(2)) <= REL * r.T
+    assert abs(r.b(np.array([0.5]))[0] - 0.25) < 1e-12      # rest at the cusp, b = A/|q''|
+    check(r, b)
+
+
+def test_reference_cubic():
+    p = PolynomialPath(np.array([[0, 0], [-.5, -.5], [.5, -.25], [0, 1.]]))
+    b = JointBounds((1, 1), (1, 1))
+    r = phase_plane(p, b)
+    assert abs(r.T - 2.18897) < 1e-5            # toppra and casadi agree on 2.18897
+    o = oracle_time(p, b.v, b.a, tol=1e-7)
+    assert abs(r.T - o.T) <= max(1e-6 * r.T, 3 * o.error_estimate)
+    check(r, b)
+
+
+def test_exam_cubic():
+    p = cubic_hermite_path([np.pi / 2, np.pi], [0, 0], [-2.5, 2.5], [-0.3, -0.1])
+    b = JointBounds((2, 3), (10, 10))
+    r = phase_plane(p, b)
+    assert abs(r.T - 1.620280260446) < 1e-11
+    check(r, b)
+
+
+def test_monotone_stop_passes_through():
+    # q = (s - .4)^3 + .064: q' = q'' = 0 at s = .4, the direction continues: no stop
+    p = PolynomialPath(np.array([[0.0], [0.48], [-1.2], [1.0]]))
+    b = JointBounds((1e3,), (1.0,))
+    r = phase_plane(p, b)
+    assert abs(r.T - 2 * math.sqrt(0.28)) <= REL * r.T
+    check(r, b)
+
+
+@pytest.mark.parametrize("seed", range(8))
+def test_1dof_closed_form(seed):
+    rng = np.random.default_rng(100 + seed)
+    kind = seed % 4
+    s_range = (0.0, 1.0)
+    if kind == 0:
+        c = rng.normal(size=(4, 1))
+    elif kind == 1:                       # monotone stop at a random interior z
+        z = rng.uniform(0.2, 0.8)
+        c = np.array([[-z ** 3], [3 * z * z], [-3 * z], [1.0]]) * rng.choice([-1, 1]) \
+            * rng.uniform(0.5, 3)
+    elif kind == 2:                       # spline, every boundary condition
+        w = rng.normal(size=(int(rng.integers(3, 7)), 1))
+        x = np.sort(rng.uniform(0, 3, len(w))) + np.arange(len(w))
+        cs = CubicSpline(x, w, bc_type=["not-a-knot", "natural", "clamped"][seed % 3])
+        p = PiecewisePolynomialPath(cs)
+        f = PPoly(cs.c[:, :, 0], cs.x)
+    else:                                 # reversal on a shifted range
+        c = np.array([[0.3], [-1.0], [1.2]])
+        s_range = (2.0, 3.5)
+    if kind != 2:
+        p = PiecewisePolynomialPath.from_segments([(s_range[0], s_range[1], c)])
+        f = PPoly(c[::-1, :1], list(s_range))
+    V, A = rng.uniform(0.2, 3, 1), rng.uniform(0.2, 3, 1)
+    b = JointBounds(V, A)
+    r = phase_plane(p, b)
+    T = closed_form_1d(f, V[0], A[0])
+    assert abs(r.T - T) <= REL * T, (r.T, T)
+    check(r, b)
+
+
+@pytest.mark.parametrize("seed", range(8))
+def test_straight_line_closed_form(seed):
+    rng = np.random.default_rng(200 + seed)
+    dof = [2, 3, 6, 7][seed % 4]
+    d = rng.normal(size=dof)
+    if seed % 2:
+        z = rng.uniform(0.2, 0.8)
+        fc = np.array([-z ** 3, 3 * z * z, -3 * z, 1.0])       # monotone stop
+    else:
+        fc = np.array([0.0, 1.0, rng.uniform(-0.4, 0.4), rng.uniform(-0.3, 0.3)])
+    scale = [1e-3, 1.0, 1e3][seed % 3]
+    V = rng.uniform(0.3, 2, dof) * scale
+    A = rng.uniform(0.3, 2, dof) * scale
+    if seed % 4 == 3:
+        V[0] = np.inf
+    if seed % 4 == 2:                      # bounds 1e3 apart
+        V[1] *= 1e3
+        A[0] *= 1e-3
+    b = JointBounds(V, A)
+    s_range = (0.0, 1.0) if seed < 4 else (-1.5, 0.5)
+    fcu = fc / (s_range[1] - s_range[0]) ** np.arange(4)      # f(u / L), u = s - s0
+    p = line(d, fcu, rng.normal(size=dof), s_range)
+    r = phase_plane(p, b)
+    f = PPoly(fcu[::-1, None], list(s_range))
+    T = closed_form_1d(f, np.min(V / np.abs(d)), np.min(A / np.abs(d)))
+    assert abs(r.T - T) <= REL * T, (r.T, T)
+    check(r, b)
+
+
+def test_straight_reversal_cusp():
+    d = np.array([1.0, -2.0, 0.5])
+    p = line(d, [0.0, 1.0, -1.0], np.zeros(3))
+    V, A = np.array([0.3, 1.0, 1.0]), np.array([1.0, 1.0, 0.2])
+    b = JointBounds(V, A)
+    r = phase_plane(p, b)
+    T = 2 * trap(0.25, np.min(V / np.abs(d)), np.min(A / np.abs(d)))
+    assert abs(r.T - T) <= REL * T
+    check(r, b)
+
+
+@pytest.mark.parametrize("scale", [1e-3, 1e3])
+def test_scaled_bounds(scale):
+    p = PolynomialPath(np.array([[0, 0], [-.5, -.5], [.5, -.25], [0, 1.]]))
+    r1 = phase_plane(p, JointBounds((1, 1), (1, 1)))
+    b = JointBounds((scale, scale), (scale ** 2, scale ** 2))
+    r = phase_plane(p, b)
+    assert abs(r.T - r1.T / scale) <= REL * r.T        # T scales as 1/scale
+    check(r, b)
+
+
+# ------------------------------------------------------------------ the oracle
+def _oracle_check(p, b, tol=1e-6):
+    r = phase_plane(p, b)
+    o = oracle_time(p, b.v, b.a, tol=tol, max_nodes=100_000)
+    assert abs(r.T - o.T) <= max(1e-6 * r.T, 3 * o.error_estimate), (r.T, o.T, o.error_estimate)
+    check(r, b)
+    return abs(r.T - o.T) / r.T
+
+
+@pytest.mark.parametrize("bc", ["not-a-knot", "natural", "clamped"])
+def test_splines_vs_oracle(bc):
+    rng = np.random.default_rng({"not-a-knot": 1, "natural": 2, "clamped": 3}[bc])
+    w = rng.normal(size=(4, 3))
+    p = waypoint_path(w, bc=bc)
+    _oracle_check(p, JointBounds(rng.uniform(0.5, 2, 3), rng.uniform(0.5, 2, 3)))
+
+
+def test_hermite_vs_oracle():
+    rng = np.random.default_rng(5)
+    p = hermite_path(rng.normal(size=(3, 2)), rng.normal(size=(3, 2)))
+    _oracle_check(p, JointBounds(rng.uniform(0.5, 2, 2), rng.uniform(0.5, 2, 2)))
+
+
+def _monotone_pass_time(pb):
+    """Closed form of a stop_monotone problem when the stop is passed (b -> inf)."""
+    path = pb.path
+    c = path.pieces[0].coef
+    d = c[3]
+    us = -c[2][np.argmax(np.abs(d))] / (3 * d[np.argmax(np.abs(d))])
+    L = path.s_range[1] - path.s_range[0]
+    nz = d != 0
+    Ve = np.min(pb.V[nz] / np.abs(d[nz]))
+    Ae = np.min(pb.A[nz] / np.abs(d[nz]))
+    return line_time(us ** 3 + (L - us) ** 3, Ve, Ae)
+
+
+def _random_set(seed, n, max_cost=None):
+    out = []
+    for pb in random_problems(seed, n):
+        if pb.A is None:                   # velocity only: min_time_velocity's business
+            continue
+        out.append(pb)
+    return out
+
+
+def _check_problem(pb):
+    b = JointBounds(pb.V, pb.A)
+    r = phase_plane(pb.path, b)
+    check(r, b)
+    if "stop_monotone" in pb.kinds:
+        # the oracle (on this branch) forces a stop at monotone stops: closed form instead
+        T = _monotone_pass_time(pb)
+        assert abs(r.T - T) <= REL * T, (pb.name, r.T, T)
+        return 0.0
+    if pb.exact is not None:
+        assert abs(r.T - pb.exact) <= REL * pb.exact, (pb.name, r.T, pb.exact)
+    o = oracle_time(pb.path, pb.V, pb.A, tol=1e-6, max_nodes=70_000)
+    assert abs(r.T - o.T) <= max(1e-6 * r.T, 3 * o.error_estimate), \
+        (pb.name, r.T, o.T, o.error_estimate)
+    return abs(r.T - o.T) / r.T
+
+
+@pytest.mark.parametrize("pb", _random_set(11, 8), ids=lambda pb: pb.name)
+def test_random_problems_vs_oracle(pb):
+    _check_problem(pb)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("pb", _random_set(23, 24), ids=lambda pb: pb.name)
+def test_random_problems_vs_oracle_slow(pb):
+    _check_problem(pb)
+
+
+# ------------------------------------------------------------------ toppra
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_toppra_fine_grid(seed):
+    from tests.oracle.toppra_ref import toppra_time
+    rng = np.random.default_rng(300 + seed)
+    dof = [1, 2, 3][seed]
+    p = PiecewisePolynomialPath.from_segments([(0.0, 1.0, rng.normal(size=(4, dof)))])
+    V, A = rng.uniform(0.5, 2, dof), rng.uniform(0.5, 2, dof)
+    r = phase_plane(p, JointBounds(V, A))
+    Ts = [toppra_time(p, V, A, n) for n in (1000, 4000)]
+    # toppra converges from above at order ~2: the gap shrinks and is small at 4000
+    assert Ts[1] >= r.T * (1 - 1e-6)
+    assert abs(Ts[1] - r.T) <= abs(Ts[0] - r.T) + 1e-9 * r.T
+    assert abs(Ts[1] - r.T) <= 2e-4 * r.T
+
+
+# ------------------------------------------------------------------ API
+def test_api():
+    p = waypoint_path(np.random.default_rng(7).normal(size=(4, 2)))
+    b = JointBounds((1.0, 2.0), (1.5, 1.0))
+    r = phase_plane(p, b)
+    assert isinstance(r, PhasePlaneResult) and r.status == "optimal"
+    s = np.linspace(*p.s_range, 101)
+    for f in (r.profile, r.sdot, r.sddot, r.b, r.t_of_s, r.mvc):
+        assert f(s).shape == s.shape
+    assert np.allclose(r.profile(s), r.sdot(s))
+    assert np.all(r.sdot(s) <= r.mvc(s) * (1 + 1e-9))
+    t = r.t_of_s(s)
+    assert np.all(np.diff(t) >= -1e-12) and abs(t[-1] - r.T) < 1e-12 * r.T
+    tr = r.trajectory()
+    assert np.max(np.abs(tr.s_of_t(t) - s)) < 1e-9
+    assert tr.breakpoints[0] == 0.0 and abs(tr.breakpoints[-1] - r.T) < 1e-12
+    tt, q, qd, qdd = tr.sample(11)
+    assert q.shape == (11, 2) and qdd.shape == (11, 2)
+    assert all(a.kind in ("accel", "decel", "velocity", "mvc") for a in r.arcs)
+    assert all(p.s_range[0] < x < p.s_range[1] for x in r.switching_points)
+    with pytest.raises(Exception):  # noqa: B017 - frozen dataclass
+        r.T = 1.0
+
+
+def test_errors():
+    p = PolynomialPath(np.array([[0.0, 0], [1, 1]]))
+    with pytest.raises(InvalidInputError, match="^bounds:"):
+        phase_plane(p, JointBounds((1.0,), (1.0,)))
+    with pytest.raises(InfeasibleBoundsError, match="finite acceleration"):
+        phase_plane(p, JointBounds((1.0, 1.0), (1.0, np.inf)))
+    with pytest.raises(InfeasibleBoundsError, match="finite acceleration"):
+        phase_plane(p, JointBounds((1.0, 1.0)))
+    cp = CallablePath(lambda s, order=0: np.zeros(np.shape(s) + (2,)), 2, (0.0, 1.0))
+    with pytest.raises(InvalidInputError, match="piecewise-polynomial"):
+        phase_plane(cp, JointBounds((1.0, 1.0), (1.0, 1.0)))
+    with pytest.raises(InvalidInputError, match="corner"):
+        phase_plane(p, JointBounds((1.0, 1.0), (1.0, 1.0)), corner="round")
+
+
+def test_velocity_inf_per_joint():
+    p = PolynomialPath(np.array([[0, 0], [-.5, -.5], [.5, -.25], [0, 1.]]))
+    b = JointBounds((np.inf, 1.0), (1.0, 1.0))
+    _oracle_check(p, b)
