@@ -188,6 +188,14 @@ def test_scaled_bounds(scale):
     check(r, b)
 
 
+@pytest.mark.parametrize("scale", [1e-3, 1e3])
+def test_equal_scaled_bounds_vs_oracle(scale):
+    # V and A scaled alike: everything happens within ~1e-4 of the stop at s = 1/2 for
+    # 1e-3 (root clusters there once broke the event search)
+    p = PolynomialPath(np.array([[0, 0], [-.5, -.5], [.5, -.25], [0, 1.]]))
+    _oracle_check(p, JointBounds((scale, scale), (scale, scale)))
+
+
 # ------------------------------------------------------------------ the oracle
 def _oracle_check(p, b, tol=1e-6):
     r = phase_plane(p, b)

@@ -291,19 +291,46 @@ def _no_root_screen(C: np.ndarray, span: float) -> np.ndarray:
     return np.all(B > tol[:, None], axis=1) | np.all(B < -tol[:, None], axis=1)
 
 
+def _deflate_far(C: np.ndarray, xe: float) -> np.ndarray:
+    """Divide out the zeros of every row at the far end xe of the search (in x).
+
+    Done in the original coordinates, where the zeros at a piece end are exact (x = 0)
+    or one unit shift away (x = 1): dividing out the root at the current point first
+    would perturb a multiple root at the far end into spurious nearby roots."""
+    F = C if xe == 0.0 else shift_rows(C, xe)
+    j = _lead_index(F, SIGN_ZERO)
+    if not j.any():
+        return C
+    n = C.shape[1]
+    keep = j < n - 1                          # rows that keep a non-constant factor
+    out = C[keep].copy()
+    for r, (row, jr) in enumerate(zip(F[keep], j[keep])):
+        if jr:
+            g = np.zeros(n)
+            g[:n - jr] = row[jr:]
+            out[r] = g if xe == 0.0 else shift(g, -xe)
+    return out
+
+
 def earliest_root(C: np.ndarray, x0: float, d: int, span: float,
                   deflate_far: bool = True) -> float:
     r"""Smallest :math:`t \in (0, span]`, :math:`t = d (x - x_0)`, at which some row of the
     batch ``C`` (shape ``(m, n)``) vanishes; ``inf`` if none.
 
-    Rows are shifted to :math:`x_0` (and reflected for ``d < 0``); exact zeros at the
-    current point (leading zero coefficients) are divided out, rows without a root on
-    the interval are screened out, the rest go to :func:`_roots_rows`.  With
-    ``deflate_far`` a root at the far end (span) is divided out as well, so that a
-    multiple root there is found accurately.
+    With ``deflate_far`` the zeros at the far end :math:`x_0 + d\,span` (a piece end) are
+    divided out first (:func:`_deflate_far`): they are not events.  Rows are then shifted
+    to :math:`x_0` (and reflected for ``d < 0``), exact zeros at the current point
+    (leading zero coefficients) are divided out, rows without a root on the interval are
+    screened out (:func:`_no_root_screen`), the rest go to the batched eigenvalues.
     """
     if span <= 0.0 or C.shape[0] == 0 or C.shape[1] < 2:
         return math.inf
+    if deflate_far:
+        xe = x0 + d * span
+        xe = 0.0 if abs(xe) <= 1e-15 else (1.0 if abs(xe - 1.0) <= 1e-15 else xe)
+        C = _deflate_far(C, xe)
+        if C.shape[0] == 0:
+            return math.inf
     n = C.shape[1]
     C = shift_rows(C, x0)
     if d < 0:
@@ -316,18 +343,8 @@ def earliest_root(C: np.ndarray, x0: float, d: int, span: float,
             continue
         Cm = C[i0 == m, m:]
         Cm = Cm[~_no_root_screen(Cm, hi_t)]
-        if Cm.shape[0] == 0:
-            continue
-        if not deflate_far:
+        if Cm.shape[0]:
             best = min(best, _first_root_batch(Cm, 0.0, hi_t))
-            continue
-        Cf = shift_rows(Cm, span)
-        j0 = _lead_index(Cf, SIGN_ZERO)
-        for jj in np.unique(j0):
-            if jj == 0:
-                best = min(best, _first_root_batch(Cm[j0 == 0], 0.0, hi_t))
-            elif jj < Cm.shape[1] - 1:
-                best = min(best, _first_root_batch(Cf[j0 == jj, jj:], span, hi_t))
     return min(best, span) if best < math.inf else math.inf
 
 

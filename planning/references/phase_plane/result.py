@@ -13,6 +13,10 @@ from .polynomials import first_significant, laurent, laurent_value, pder, pval, 
 #: |D| below this fraction of max|D| at an evaluation point: b and b' are replaced by
 #: their exact Laurent limits (zero-inertia and rest points, 0/0).
 EVAL_D_ZERO = 1e-12
+#: Convergence of the inversion s(t): steps below a few ulps of the arc's x range, or a
+#: time residual at rounding level (relative to the times involved).
+X_TOL = 1e-15
+T_TOL = 1e-15
 #: Gauss-Legendre nodes for the time along a maximum-velocity-curve arc (b smooth and
 #: bounded away from 0 there: 60 nodes integrate it to rounding).
 GL_NODES = 60
@@ -171,33 +175,44 @@ class Arc:
 
 
     def x_of_t(self, tl, steps: int = 60):
-        r"""Local coordinate reached at time tl after the start of the arc (vectorised):
-        bisection on t(x), or on the saturating joint's position on a velocity arc.  On
-        acceleration arcs t(x) = |v_j(x) - v_0|/A_j with the joint speed from the deflated
-        N (:meth:`n_of`): accurate at rest ends and linear at zero-inertia ends."""
+        r"""Local coordinate reached at time tl after the start of the arc (vectorised).
+
+        Safeguarded Newton on :math:`t(x) - t_l` (slope :math:`L/\dot s`), bisection when a
+        step leaves the bracket; on a velocity arc on the saturating joint's position
+        (:math:`|\Delta q_j| = V_j t`).  On acceleration arcs :math:`t(x) = |v_j(x) - v_0|/A_j`
+        with the joint speed from the deflated N (:meth:`n_of`): accurate at rest ends and
+        linear at zero-inertia ends."""
         tl = np.clip(np.asarray(tl, float), 0.0, self.duration)
         lo = np.full(tl.shape, self.xa)
         hi = np.full(tl.shape, self.xb)
-        if self.kind in ("mvc", "accel", "decel"):
-            def g(x):
-                return self.t_local(x) - tl
-        else:
-            Qj = self.pc.Q[self.joint]
-            q0 = pval(Qj, self.xa)
-            dq = self.V[self.joint] * tl
-            orient = 1.0 if pval(Qj, self.xb) >= q0 else -1.0
-
-            def g(x):
-                return orient * (pvals(Qj, x) - q0) - dq
+        x = self.xa + (self.xb - self.xa) * tl / max(self.duration, 1e-300)
         for _ in range(steps):
+            gx, slope = self._residual(x, tl)
+            lo = np.where(gx < 0, x, lo)
+            hi = np.where(gx >= 0, x, hi)
+            with np.errstate(all="ignore"):
+                xn = x - gx / slope
             mid = 0.5 * (lo + hi)
-            up = g(mid) < 0
-            lo = np.where(up, mid, lo)
-            hi = np.where(up, hi, mid)
-            if np.all(hi - lo <= 4e-16 * max(1.0, abs(self.xb))):
+            xn = np.where(np.isfinite(xn) & (xn > lo) & (xn < hi), xn, mid)
+            done = (np.abs(xn - x) <= X_TOL * max(1.0, abs(self.xb))) | \
+                (np.abs(gx) <= T_TOL * (self.duration + tl))
+            x = np.where(np.abs(gx) <= T_TOL * (self.duration + tl), x, xn)
+            if np.all(done | (hi - lo <= X_TOL * max(1.0, abs(self.xb)))):
                 break
-        x = 0.5 * (lo + hi)
         return np.where(tl >= self.duration, self.xb, np.where(tl <= 0, self.xa, x))
+
+    def _residual(self, x, tl):
+        """t(x) - tl (or the position form on velocity arcs) and its x-derivative."""
+        pc = self.pc
+        if self.kind == "velocity":
+            Qj, j = pc.Q[self.joint], self.joint
+            q0 = pval(Qj, self.xa)
+            orient = 1.0 if pval(Qj, self.xb) >= q0 else -1.0
+            return (orient * (pvals(Qj, x) - q0) - self.V[j] * tl,
+                    orient * pvals(pc.P[j], x) * pc.L)
+        with np.errstate(all="ignore"):
+            slope = pc.L / np.sqrt(np.maximum(self.b(pc.s_a + x * pc.L), 0.0))
+        return self.t_local(x) - tl, slope
 
 
 def _deflated(N, D, x0):
