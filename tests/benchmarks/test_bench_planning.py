@@ -1,9 +1,13 @@
+import numpy as np
+
 from planning.bounds import JointBounds
 from planning.feasibility import peak
+from planning.paths import PolynomialPath, cubic_hermite_path
 from planning.references.phase_plane import phase_plane
 from planning.references.velocity import min_time_velocity
 from planning.timing import cubic_law
 from planning.trajectory import PathTrajectory
+from planning.waypoints import waypoint_path
 from studies.exam.tangent import tangent_problem
 
 PROB = tangent_problem()
@@ -20,7 +24,29 @@ def test_bench_exact_peak_search(benchmark):
     assert p.value > 3
 
 
-def test_bench_phase_plane(benchmark):
+def test_bench_phase_plane_exam_cubic(benchmark):
+    # the exam's 2-DoF cubic: target < 5 ms
+    path = cubic_hermite_path([np.pi / 2, np.pi], [0, 0], [-2.5, 2.5], [-0.3, -0.1])
     b = JointBounds((2.0, 3.0), (10.0, 10.0))
-    r = benchmark(phase_plane, PROB.path, b)
+    r = benchmark(phase_plane, path, b)
+    assert r.status == "optimal" and abs(r.T - 1.620280260446) < 1e-11
+
+
+def _bounds7(rng):
+    return JointBounds(rng.uniform(0.5, 2, 7), rng.uniform(0.5, 2, 7))
+
+
+def test_bench_phase_plane_7dof_cubic(benchmark):
+    # a random 7-DoF cubic: target < 20 ms
+    rng = np.random.default_rng(0)
+    path = PolynomialPath(rng.normal(size=(4, 7)))
+    r = benchmark(phase_plane, path, _bounds7(rng))
+    assert r.status == "optimal"
+
+
+def test_bench_phase_plane_7dof_spline(benchmark):
+    # a 7-DoF cubic spline through 5 waypoints: target < 20 ms
+    rng = np.random.default_rng(1)
+    path = waypoint_path(rng.normal(size=(5, 7)))
+    r = benchmark(phase_plane, path, _bounds7(rng))
     assert r.status == "optimal"

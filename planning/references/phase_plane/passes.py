@@ -43,7 +43,7 @@ from .arcs import (
     signs,
     state_w,
 )
-from .polynomials import compare, earliest_root, laurent, laurent_value, pval
+from .polynomials import _EXP, compare, earliest_root, laurent, laurent_value, pval
 
 #: Relative agreement of a candidate's value with the current b to count as passing
 #: through the current point (event points are polished to ~1e-12 relative).
@@ -53,6 +53,9 @@ MATCH_REL = 1e-8
 CLIP_REL = 1e-9
 #: A step ending this close (in x) to the piece end ends the piece.
 END_SNAP = 1e-13
+#: Relative slope gap above which the lowest of several curves through one point is
+#: decided by the slopes alone (the series comparison resolves 1e-9).
+SLOPE_GAP = 1e-7
 #: Safety cap on the number of events of one pass.
 MAX_EVENTS = 100_000
 
@@ -81,6 +84,33 @@ def _free_matches(cands, x0, b0, inf_state):
         if ok:
             out.append(c)
     return out
+
+
+def _slope(c, x0):
+    """db/dx of curve c at x0, or None where D(x0) is (nearly) zero."""
+    dv = pval(c.D, x0)
+    if abs(dv) <= D_ZERO * np.abs(c.D).max():
+        return None
+    nx = pval(c.N[1:] * _EXP[1:len(c.N)], x0) if len(c.N) > 1 else 0.0
+    dx = pval(c.D[1:] * _EXP[1:len(c.D)], x0) if len(c.D) > 1 else 0.0
+    return (nx * dv - pval(c.N, x0) * dx) / (dv * dv)
+
+
+def _screen_by_slope(curves, x0, d):
+    """The curve lowest beyond x0 if its slope alone decides (all pass through the same
+    point), else None: a slope gap above SLOPE_GAP is far beyond the series comparison's
+    tolerance, so the result is the one the Laurent comparison would give."""
+    if len(curves) < 2:
+        return curves[0] if curves else None
+    sl = [_slope(c, x0) for c in curves]
+    if any(v is None for v in sl):
+        return None
+    key = np.array(sl) * d
+    order = np.argsort(key)
+    a, b = key[order[0]], key[order[1]]
+    if b - a > SLOPE_GAP * (abs(a) + abs(b)) + 1e-300:
+        return curves[order[0]]
+    return None
 
 
 def _lowest(curves, x0, d, best=None, ties=False):
@@ -145,7 +175,9 @@ class Solver:
                 w = state_w(pc, x0, b0)
                 continue
             break
-        choice = _lowest(ties, x0, d, _lowest(free, x0, d), ties=True)
+        fast = _screen_by_slope(free + ties, x0, d) if np.isfinite(b0) else None
+        choice = (None, fast) if fast is not None else \
+            _lowest(ties, x0, d, _lowest(free, x0, d), ties=True)
         if choice is None:
             raise InfeasibleBoundsError(f"phase plane: no admissible continuation at "
                                         f"s={pc.s_a + x0 * pc.L!r}")

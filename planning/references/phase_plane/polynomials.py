@@ -302,14 +302,16 @@ def _deflate_far(C: np.ndarray, xe: float) -> np.ndarray:
     if not j.any():
         return C
     n = C.shape[1]
-    keep = j < n - 1                          # rows that keep a non-constant factor
-    out = C[keep].copy()
-    for r, (row, jr) in enumerate(zip(F[keep], j[keep])):
-        if jr:
-            g = np.zeros(n)
-            g[:n - jr] = row[jr:]
-            out[r] = g if xe == 0.0 else shift(g, -xe)
-    return out
+    out = C.copy()
+    for jr in np.unique(j):
+        if jr == 0:
+            continue
+        rows = j == jr
+        g = np.zeros((int(rows.sum()), n))
+        if jr < n:
+            g[:, :n - jr] = F[rows, jr:]
+        out[rows] = g if xe == 0.0 else shift_rows(g, -xe)
+    return out[j < n - 1]                     # rows that keep a non-constant factor
 
 
 def earliest_root(C: np.ndarray, x0: float, d: int, span: float,
@@ -336,15 +338,16 @@ def earliest_root(C: np.ndarray, x0: float, d: int, span: float,
     if d < 0:
         C = C * (-1.0) ** _EXP[:n]
     i0 = _lead_index(C, SIGN_ZERO)
+    keep = i0 < n - 1
+    C, i0 = C[keep], i0[keep]
+    if i0.any():                              # divide out the zeros at the current point
+        cols = _EXP[None, :n] + i0[:, None]
+        C = np.where(cols < n, np.take_along_axis(C, np.minimum(cols, n - 1), axis=1), 0.0)
     hi_t = span * (1 + 1e-12) + 1e-14
-    best = math.inf
-    for m in np.unique(i0):
-        if m >= n - 1:
-            continue
-        Cm = C[i0 == m, m:]
-        Cm = Cm[~_no_root_screen(Cm, hi_t)]
-        if Cm.shape[0]:
-            best = min(best, _first_root_batch(Cm, 0.0, hi_t))
+    C = C[~_no_root_screen(C, hi_t)]
+    if C.shape[0] == 0:
+        return math.inf
+    best = _first_root_batch(C, 0.0, hi_t)
     return min(best, span) if best < math.inf else math.inf
 
 
