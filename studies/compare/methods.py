@@ -137,8 +137,20 @@ def phase_plane_reference(c: Context):
     s_fine = gridpoints(2000, "chebyshev")
     yield Entry("fixed-path-phase-plane", EXAM_PATH, "phase-plane optimum", c.pp.T, P_VA,
                 c.VA, solve_time=c.t_pp, traj=c.pp.trajectory(),
-                note="reference (its own trajectory verified: t(s) integrated, s(t) Hermite)",
+                note="reference: exact phase plane (closed-form arcs, exact s(t))",
                 profile=(s_fine, c.pp.profile(s_fine)))
+
+
+def _raw_entry(r: MinTimeResult, entry: Entry):
+    r"""The unrepaired output of a repaired method as its own ``-raw`` row."""
+    raw = (r.details or {}).get("raw")
+    if raw is None:
+        return None
+    return Entry(raw.method if raw.method.endswith("-raw") else r.method + "-raw",
+                 entry.path_kind, entry.timing_kind + ", unrepaired", raw, entry.problem,
+                 entry.bounds, solve_time=entry.solve_time,
+                 note="raw solver output before the repair between grid points",
+                 profile=entry.profile)
 
 
 def toppra(c: Context):
@@ -146,9 +158,13 @@ def toppra(c: Context):
     for b, key in ((c.V, P_V), (c.VA, P_VA)):
         r, t = timed(lambda b=b: toppra_min_time(path, b), c.repeats)
         note = "rest-to-rest with velocity-only bounds: sdot jumps over the first interval" \
-            if b is c.V else ""
-        yield Entry(r.method, EXAM_PATH, "TOPP-RA", r, key, b, solve_time=t, note=note,
-                    profile=(r.trajectory and _toppra_profile(r)))
+            if b is c.V else "repaired between gridpoints (bounds tightened locally)"
+        e = Entry(r.method, EXAM_PATH, "TOPP-RA", r, key, b, solve_time=t, note=note,
+                  profile=(r.trajectory and _toppra_profile(r)))
+        yield e
+        raw = _raw_entry(r, e)
+        if raw is not None:
+            yield raw
         if r.ok:
             rep = verify(r.trajectory, b, c.bc)
             if not rep.feasible:
@@ -171,14 +187,19 @@ def casadi_fixed_path(c: Context):
     path = c.prob.path
     for b, key in ((c.V, P_V), (c.VA, P_VA)):
         r, t = timed(lambda b=b: fixed_path_min_time(path, b), c.repeats)
-        yield Entry(r.method, EXAM_PATH, "Verscheure NLP (IPOPT)", r, key, b, solve_time=t,
-                    profile=(r.trajectory.s, r.trajectory.sdot) if r.ok else None,
-                    note="acceleration constraints at interval midpoints" if b is c.VA else "")
+        e = Entry(r.method, EXAM_PATH, "Verscheure NLP (IPOPT)", r, key, b, solve_time=t,
+                  profile=(r.trajectory.s, r.trajectory.sdot) if r.ok else None,
+                  note="acceleration at interval midpoints, repaired between nodes"
+                  if b is c.VA else "repaired between nodes")
+        yield e
+        raw = _raw_entry(r, e)
+        if raw is not None:
+            yield raw
     r, t = timed(lambda: fixed_path_min_time(path, c.VA, acc_at="ends"), c.repeats)
     r = MinTimeResult(r.method + "-ends", r.status, r.T, r.trajectory, r.solve_time_s,
                       r.iterations, r.message, r.details)
     yield Entry(r.method, EXAM_PATH, "Verscheure NLP (IPOPT)", r, P_VA, c.VA, solve_time=t,
-                note="acceleration constraints at both interval ends (conservative)",
+                note="acceleration constraints at both interval ends from the start",
                 profile=(r.trajectory.s, r.trajectory.sdot) if r.ok else None)
 
 
@@ -235,9 +256,9 @@ METHODS = (
             "uniform-scaling-trapezoidal"), uniform_scaling),
     Method(("fixed-path-velocity-closed-form",), velocity_closed_form),
     Method(("fixed-path-phase-plane",), phase_plane_reference),
-    Method(("toppra-velocity", "toppra-vel-acc", "[...-scaled]"), toppra),
+    Method(("toppra-velocity", "toppra-vel-acc", "[...-raw]", "[...-scaled]"), toppra),
     Method(("toppra-vel-acc-richardson",), toppra_richardson),
-    Method(("casadi-fixed-path-velocity", "casadi-fixed-path-vel-acc",
+    Method(("casadi-fixed-path-velocity", "casadi-fixed-path-vel-acc", "[...-raw]",
             "casadi-fixed-path-vel-acc-ends"), casadi_fixed_path),
     Method(("casadi-free-path", "casadi-free-path[ANGLEdeg,FRACTION%]",
             "casadi-free-path-jerk"), casadi_free_path),

@@ -51,7 +51,10 @@ def test_verdicts(data):
     assert rows["ruckig-joint-space"]["tangents_honoured"] is False
     assert "STRAIGHT" in rows["ruckig-joint-space"]["path"]
     assert "velocity jumps" in rows["fixed-path-velocity-closed-form"]["note"]
-    assert rows["toppra-velocity-scaled"]["verified"] is True
-    for m in ("toppra-velocity", "toppra-vel-acc", "casadi-fixed-path-vel-acc"):
-        assert abs(rows[m]["ratio_to_reference"] - 1) < 2e-4, m
+    for m in ("toppra-velocity", "toppra-vel-acc", "casadi-fixed-path-velocity",
+              "casadi-fixed-path-vel-acc"):
+        assert rows[m]["verified"] is True, m                 # repaired default outputs
+        assert 1 <= rows[m]["ratio_to_reference"] < 1 + 1e-3, m
+        assert m + "-raw" in rows, m                          # the cost of repair is shown
+        assert rows[m]["T"] >= rows[m + "-raw"]["T"] - 1e-12, m
     assert rows["casadi-free-path"]["T"] >= rows["bang-bang-bound"]["T"]
