@@ -1,10 +1,28 @@
-r"""Command line: ``python -m studies {exam,compare,sweep,report} ...``."""
+r"""Command line: ``python -m studies {exam,compare,sweep,report} ...``.
+
+Every bad argument or unusable output path exits with status 2 and one line on stderr
+before any work starts; Ctrl-C exits with 130 and one line; a sweep that loses its
+cluster exits with 1 and one line.
+"""
 
 from __future__ import annotations
 
 import argparse
+import math
+import re
+import signal
 import sys
+import tempfile
 from pathlib import Path
+
+#: the largest bound (|V|, |A|, |J|) the command line accepts
+MAX_BOUND = 1e6
+#: the most timing repeats of ``compare``
+MAX_REPEATS = 1000
+#: the most local worker processes of a sweep
+MAX_WORKERS = 256
+#: seconds to wait for a scheduler to answer before refusing ``--scheduler``
+CONNECT_TIMEOUT = 5.0
 
 
 class _Parser(argparse.ArgumentParser):
@@ -14,52 +32,158 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {message}\n")
 
 
+def _int_in(lo: int, hi: int):
+    def parse(text: str) -> int:
+        try:
+            v = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
+        if not lo <= v <= hi:
+            raise argparse.ArgumentTypeError(f"expected an integer in [{lo}, {hi}], got {v}")
+        return v
+    return parse
+
+
+_positive_int = _int_in(1, 10**9)
+
+
+def _bound(text: str) -> float:
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    if not (math.isfinite(v) and 0 < v <= MAX_BOUND):
+        raise argparse.ArgumentTypeError(f"expected a finite bound in (0, {MAX_BOUND:g}], "
+                                         f"got {text!r}")
+    return v
+
+
+def _out_dir(text: str) -> Path:
+    if not text.strip():
+        raise argparse.ArgumentTypeError("expected a folder, got an empty path")
+    return Path(text)
+
+
+def _address(text: str) -> str:
+    m = re.fullmatch(r"(?:(tcp|tls)://)?(\[[0-9a-fA-F:]+\]|[A-Za-z0-9_.-]+):(\d{1,5})",
+                     text.strip())
+    if not m or not 0 < int(m.group(3)) < 65536:
+        raise argparse.ArgumentTypeError(f"expected a scheduler address tcp://HOST:PORT, got "
+                                         f"{text!r}")
+    return f"{m.group(1) or 'tcp'}://{m.group(2)}:{m.group(3)}"
+
+
 def _parser() -> argparse.ArgumentParser:
     from studies.sweeps.registry import STUDIES
 
     p = _Parser(prog="python -m studies", description="Exam report, comparisons and sweeps.")
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    def out(sp):
+        sp.add_argument("--out", type=_out_dir, default=Path("results"),
+                        help="output folder (default: results)")
+
+    def store(sp):
+        sp.add_argument("--fresh", action="store_true", help="move the sweep's old results "
+                        "aside (NAME.old-STAMP.csv/.sqlite) and start over")
+        sp.add_argument("--retry-errors", action="store_true",
+                        help="recompute the points recorded with an error")
+
     e = sub.add_parser("exam", help="recompute the exam; writes DIR/exam.json and exam.md")
-    e.add_argument("--out", type=Path, default=Path("results"))
+    out(e)
     e.add_argument("--no-figures", action="store_true")
     c = sub.add_parser("compare", help="every minimum-time method on exercise 3; writes "
                        "DIR/compare.json, compare.csv, compare.md")
-    c.add_argument("--out", type=Path, default=Path("results"))
-    c.add_argument("--accel", type=float, nargs=2, metavar=("A1", "A2"), default=(10.0, 10.0))
-    c.add_argument("--jerk", type=float, nargs=2, metavar=("J1", "J2"), default=(100.0, 100.0))
-    c.add_argument("--repeats", type=int, default=5, help="timing repeats (median)")
+    out(c)
+    c.add_argument("--accel", type=_bound, nargs=2, metavar=("A1", "A2"), default=(10.0, 10.0))
+    c.add_argument("--jerk", type=_bound, nargs=2, metavar=("J1", "J2"),
+                   default=(100.0, 100.0))
+    c.add_argument("--repeats", type=_int_in(1, MAX_REPEATS), default=5,
+                   help=f"timing repeats (median; 1 to {MAX_REPEATS})")
     c.add_argument("--no-figures", action="store_true")
     w = sub.add_parser("sweep", help="a parameter sweep; writes DIR/NAME.csv and figures")
     w.add_argument("name", choices=sorted(STUDIES))
-    w.add_argument("--out", type=Path, default=Path("results"))
+    out(w)
     g = w.add_mutually_exclusive_group()
-    g.add_argument("--workers", type=_positive_int, default=None,
+    g.add_argument("--workers", type=_int_in(1, MAX_WORKERS), default=None,
                    help="local worker processes (default: number of cores)")
-    g.add_argument("--scheduler", default=None, help="address of a Dask scheduler")
+    g.add_argument("--scheduler", type=_address, default=None,
+                   help="address of a Dask scheduler, tcp://HOST:PORT")
     w.add_argument("--points", type=_positive_int, default=None,
                    help="grid values per axis, or number of random samples")
+    store(w)
     w.add_argument("--no-progress", action="store_true")
     w.add_argument("--no-figures", action="store_true")
     r = sub.add_parser("report", help="exam, comparison and every sweep in DIR/REPORT.md "
                        "and REPORT.html")
-    r.add_argument("--out", type=Path, default=Path("results"))
-    r.add_argument("--workers", type=_positive_int, default=None)
+    out(r)
+    r.add_argument("--workers", type=_int_in(1, MAX_WORKERS), default=None)
+    store(r)
     r.add_argument("--no-progress", action="store_true")
     return p
 
 
-def _positive_int(text: str) -> int:
+def _usable_dir(path: Path) -> str | None:
+    r"""Why ``path`` cannot take outputs (None if it can); creates it if missing."""
+    if path.exists() and not path.is_dir():
+        return f"--out {path} is not a folder"
     try:
-        v = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a positive integer, got {text!r}") from None
-    if v <= 0:
-        raise argparse.ArgumentTypeError(f"expected a positive integer, got {text!r}")
-    return v
+        path.mkdir(parents=True, exist_ok=True)
+        with tempfile.TemporaryFile(dir=path):
+            pass
+    except OSError as exc:
+        return f"--out {path} is not usable: {exc.strerror or exc}"
+    return None
 
 
-def main(argv=None) -> int:
-    args = _parser().parse_args(argv)
+def _reachable(address: str) -> str | None:
+    import socket
+
+    host, port = address.split("://", 1)[1].rsplit(":", 1)
+    try:
+        socket.create_connection((host.strip("[]"), int(port)), timeout=CONNECT_TIMEOUT).close()
+    except OSError as exc:
+        return f"--scheduler {address}: cannot connect ({exc.strerror or exc})"
+    return None
+
+
+def _quiet_libraries() -> None:
+    r"""Dask's own log lines (reconnecting, worker restarts) stay off the console: the
+    sweep reports lost workers and clusters itself."""
+    import logging
+
+    for name in ("distributed", "tornado", "asyncio"):
+        logging.getLogger(name).setLevel(logging.CRITICAL)
+
+
+def _check(p, args) -> None:
+    r"""Everything that can be refused before work starts (exit 2 via ``p.error``)."""
+    why = _usable_dir(args.out)
+    if why:
+        p.error(why)
+    if args.command == "sweep":
+        from studies.sweeps.run import space_of
+        try:
+            space_of(args.name, args.points)
+        except ValueError as exc:
+            p.error(str(exc))
+        if args.scheduler:
+            why = _reachable(args.scheduler)
+            if why:
+                p.error(why)
+
+
+def _run(args) -> int:
+    from studies.sweeps.store import StoreError
+
+    try:
+        return _command(args)
+    except StoreError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+
+
+def _command(args) -> int:
     if args.command == "exam":
         from studies.exam.run import run
         from studies.summary import print_exam_summary
@@ -75,20 +199,38 @@ def main(argv=None) -> int:
         write_outputs(data, args.out, figures=not args.no_figures)
         print_compare_summary(data.json, args.out)
     elif args.command == "sweep":
+        from studies.summary import print_sweep_summary
         from studies.sweeps.run import run_named
         summary = run_named(args.name, args.out, points=args.points, workers=args.workers,
                             scheduler=args.scheduler, progress=not args.no_progress,
-                            figures=not args.no_figures).summary
-        print(f"{summary.name}: {summary.written} points written, {summary.skipped} already "
-              f"done, {summary.failed} failed, {summary.seconds:.1f} s -> {summary.csv}")
-        if summary.interrupted:
-            print("interrupted: rerun the same command to resume", file=sys.stderr)
-            return 130
+                            figures=not args.no_figures, fresh=args.fresh,
+                            retry_errors=args.retry_errors).summary
+        return print_sweep_summary(summary)
     elif args.command == "report":
-        from studies.report import build_report
-        path = build_report(args.out, workers=args.workers, progress=not args.no_progress)
+        from studies.report import ReportCutShort, build_report
+        try:
+            path = build_report(args.out, workers=args.workers, progress=not args.no_progress,
+                                fresh=args.fresh, retry_errors=args.retry_errors)
+        except ReportCutShort as exc:
+            print(f"{exc.reason}: wrote what finished to {exc.path}; rerun the same command "
+                  "to complete it", file=sys.stderr)
+            return exc.status
         print(f"wrote {path} and {path.with_suffix('.html')}")
     return 0
+
+
+def main(argv=None) -> int:
+    p = _parser()
+    try:
+        args = p.parse_args(argv)
+        _check(p, args)
+        _quiet_libraries()
+        return _run(args)
+    except KeyboardInterrupt:
+        # a second Ctrl-C during the shutdown must not print a traceback either
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+        print("interrupted: rerun the same command to resume", file=sys.stderr)
+        return 130
 
 
 if __name__ == "__main__":

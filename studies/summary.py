@@ -2,6 +2,8 @@ r"""Readable console summaries (studies only print)."""
 
 from __future__ import annotations
 
+import sys
+
 from studies.markdown import fmt
 
 
@@ -28,3 +30,28 @@ def print_compare_summary(data: dict, out_dir) -> None:
         ms = "n/a" if r["solve_time_s"] is None else f"{1e3 * r['solve_time_s']:.2f}"
         print(f"{r['method']:42s} {T:>10s} {ratio:>8s} {ver:>9s} {ms:>10s}")
     print(f"wrote {out_dir}/compare.json, compare.csv, compare.md")
+
+
+def sweep_line(s) -> str:
+    r"""One console line for a sweep: what it did and how long it took."""
+    extra = "".join([f", {s.retried} errors retried" if s.retried else "",
+                     ", CSV rebuilt from NAME.sqlite" if s.repaired else ""])
+    return (f"sweep {s.name}: {s.written} points written, {s.skipped} already done, "
+            f"{s.failed} failed{extra}, {s.seconds:.1f} s -> {s.csv}")
+
+
+def print_sweep_summary(s) -> int:
+    r"""Print the sweep's line (and, on stderr, why it stopped); returns the exit status."""
+    print(sweep_line(s))
+    if s.interrupted:
+        print("interrupted: rerun the same command to resume", file=sys.stderr)
+        return 130
+    if s.lost:
+        print(f"error: {s.name}: lost the cluster ({s.lost}); {s.skipped + s.written} of "
+              f"{s.total} points kept, rerun to resume", file=sys.stderr)
+        return 1
+    if not s.complete:
+        print(f"error: {s.name}: {s.total - s.skipped - s.written} points lost with a worker; "
+              "rerun the same command to complete", file=sys.stderr)
+        return 1
+    return 0

@@ -6,20 +6,24 @@ r"""The sweep engine: declarative parameter spaces evaluated on Dask, streamed t
   ``dask.distributed`` cluster: an embedded :class:`~dask.distributed.LocalCluster`
   of worker processes by default (``workers``), or an existing scheduler
   (``scheduler="tcp://host:8786"``): the same code either way.
-* Results stream to ``DIR/NAME.csv`` as points finish (one row per point and
-  method); a rerun skips the points already written; a point that raises is
-  recorded with its error and the sweep goes on; Ctrl-C or a killed worker
-  loses at most the points in flight.
+* Results go to a :class:`~studies.sweeps.store.ResultStore` as points finish
+  (``DIR/NAME.sqlite``, the record, and ``DIR/NAME.csv``, one row per point and
+  method); a rerun of the same sweep (same identity) skips the points recorded; a point
+  that raises is recorded with its error and the sweep goes on; Ctrl-C, a kill or a
+  killed worker loses at most the points in flight; a cluster that goes away ends the
+  sweep after :data:`LOST_AFTER` seconds.
 """
 
 from __future__ import annotations
 
 import csv
+import hashlib
 import itertools
 import math
 import os
 import time
 import traceback
+import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -56,6 +60,18 @@ class ParameterSpace:
     def names(self) -> list[str]:
         return list(self.grid or self.random)
 
+    @property
+    def size(self) -> int:
+        r"""Number of points (without building them)."""
+        return math.prod(len(v) for v in self.grid.values()) if self.grid else self.samples
+
+    def describe(self) -> dict:
+        r"""The space as plain data (part of a sweep's identity)."""
+        if self.grid:
+            return {"grid": {k: [float(x) for x in v] for k, v in self.grid.items()}}
+        return {"random": {k: [float(lo), float(hi), s] for k, (lo, hi, s) in
+                           self.random.items()}, "samples": self.samples, "seed": self.seed}
+
     def points(self) -> list[dict]:
         r"""All points, each a dict ``{"point": index, name: value, ...}``."""
         if self.grid:
@@ -80,16 +96,22 @@ def evaluate_points(fn, points: list[dict], settings: dict) -> list[list[dict]]:
 
 
 def evaluate_point(fn, point: dict, settings: dict) -> list[dict]:
-    r"""Run ``fn(point, settings)`` (on a worker); never raises."""
+    r"""Run ``fn(point, settings)`` (on a worker); never raises.  Warnings raised meanwhile
+    (numpy/scipy RuntimeWarnings, ...) go to the rows' ``warnings`` column, not to the
+    console."""
     t0 = time.perf_counter()
-    try:
-        rows = fn(point, settings)
-    except Exception as exc:  # noqa: BLE001 - a failing point is data, not a crash
-        msg = f"{type(exc).__name__}: {exc}".replace("\n", " ")
-        rows = [{"method": "*", "T": None, "verified": False, "status": "error",
-                 "solve_time_s": time.perf_counter() - t0, "error": msg[:500],
-                 "traceback": traceback.format_exc(limit=3)}]
-    return [{**{k: v for k, v in point.items()}, **r} for r in rows]
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        try:
+            rows = fn(point, settings)
+        except Exception as exc:  # noqa: BLE001 - a failing point is data, not a crash
+            msg = f"{type(exc).__name__}: {exc}".replace("\n", " ")
+            rows = [{"method": "*", "T": None, "verified": False, "status": "error",
+                     "solve_time_s": time.perf_counter() - t0, "error": msg[:500],
+                     "traceback": traceback.format_exc(limit=3)}]
+    notes = "; ".join(dict.fromkeys(f"{w.category.__name__}: {w.message}"
+                                    for w in caught)).replace("\n", " ")[:300]
+    return [{**point, **r, "warnings": notes} for r in rows]
 
 
 def _fmt(v):
@@ -104,24 +126,10 @@ def _fmt(v):
     return str(v)
 
 
-def read_done(path: Path) -> set[int]:
-    r"""Point indices already complete in ``path``; drops a torn last line."""
-    if not path.exists():
-        return set()
-    text = path.read_text()
-    if text and not text.endswith("\n"):            # killed mid-write: cut the torn line
-        text = text[: text.rfind("\n") + 1]
-        path.write_text(text)
-    done = set()
-    rows = list(csv.DictReader(text.splitlines()))
-    for r in rows:
-        if r.get("point", "") != "":
-            done.add(int(r["point"]))
-    return done
-
-
 @dataclass
 class SweepSummary:
+    r"""What a sweep did.  ``lost``: why the cluster was given up ("" if it was not)."""
+
     name: str
     csv: Path
     total: int
@@ -130,6 +138,17 @@ class SweepSummary:
     failed: int
     interrupted: bool
     seconds: float
+    lost: str = ""
+    retried: int = 0
+    repaired: bool = False
+
+    @property
+    def complete(self) -> bool:
+        return self.skipped + self.written == self.total
+
+
+#: seconds without a reachable scheduler or without any worker before a sweep gives up
+LOST_AFTER = 30.0
 
 
 def _client(workers: int | None, scheduler: str | None):
@@ -137,7 +156,7 @@ def _client(workers: int | None, scheduler: str | None):
     from dask.distributed import Client, LocalCluster
 
     if scheduler:
-        return Client(scheduler, timeout="20s"), None
+        return Client(scheduler, timeout="10s"), None
     n = workers or max(1, os.cpu_count() or 1)
     # the workers' statistical profiler samples every thread each 10 ms and costs
     # ~15 % of these CPU-bound points; the embedded cluster does not need it
@@ -147,80 +166,138 @@ def _client(workers: int | None, scheduler: str | None):
     return Client(cluster), cluster
 
 
+def _workers(client) -> int | None:
+    r"""Workers the scheduler knew at its last report (cached: no round trip), or None
+    if the client is not connected."""
+    if client.status != "running":
+        return None
+    info = getattr(client, "_scheduler_identity", None) or {}
+    n = info.get("n_workers")
+    return len(info.get("workers", ())) if n is None else int(n)
+
+
 def run_sweep(name: str, space: ParameterSpace, out_dir: Path, *, fn, columns: list[str],
               settings: dict | None = None, workers: int | None = None,
               scheduler: str | None = None, progress: bool = True,
-              max_in_flight: int | None = None, chunk: int | None = None) -> SweepSummary:
+              max_in_flight: int | None = None, chunk: int | None = None,
+              identity: dict | None = None, fresh: bool = False, retry_errors: bool = False,
+              lost_after: float = LOST_AFTER) -> SweepSummary:
     r"""Evaluate ``fn(point, settings)`` (a module-level function: it is pickled by
-    reference) for every point not yet in ``out_dir/name.csv`` and append its rows.
+    reference) for every point not yet in the store ``out_dir/name.{sqlite,csv}`` and
+    record its rows (:class:`~studies.sweeps.store.ResultStore`).
 
     ``columns``: the extra result columns after the common ones
-    (``method, T, verified, status, solve_time_s, error``).  Points go to the
-    workers in chunks of ``chunk`` (default: about 1/(16 x workers) of the sweep,
-    at most 8) and are written as each chunk returns.
+    (``method, T, verified, status, solve_time_s, error``); a ``warnings`` column ends
+    the header.  ``identity``: extra fields of the sweep's identity (e.g. the toolkit
+    version) beside the name, the space, the settings and the header.  Points go to the
+    workers in chunks of ``chunk`` (default: about 1/(16 x workers) of the sweep, at most
+    8) and are recorded as each chunk returns.  If the scheduler is unreachable, or
+    has no worker, for ``lost_after`` seconds, the sweep stops with ``lost`` set.
+    Raises :class:`~studies.sweeps.store.StoreError` if the store cannot be used.
     """
-    from dask.distributed import as_completed
+    from dask.distributed import wait
     from tqdm import tqdm
 
-    out_dir = Path(out_dir)
-    out_dir.mkdir(parents=True, exist_ok=True)
-    path = out_dir / f"{name}.csv"
-    header = ["point", *space.names, *COMMON, *columns]
+    from .store import ResultStore, canonical, csv_lines
+
+    settings = settings or {}
+    header = ["point", *space.names, *COMMON, *columns, "warnings"]
     pts = space.points()
-    done = read_done(path)
-    todo = [p for p in pts if p["point"] not in done]
+    ident = {"study": name, "space": space.describe(), "settings": settings,
+             "points_sha256": hashlib.sha256(canonical(pts).encode()).hexdigest(),
+             **(identity or {})}
     t0 = time.perf_counter()
     written = failed = 0
     interrupted = False
-    new_file = not path.exists() or path.stat().st_size == 0
-    if not todo:
-        return SweepSummary(name, path, len(pts), len(pts) - len(todo), 0, 0, False, 0.0)
-    client, cluster = _client(workers, scheduler)
-    bar = tqdm(total=len(pts), initial=len(pts) - len(todo), unit="pt", desc=name,
-               disable=not progress, dynamic_ncols=True)
-    try:
-        with open(path, "a", newline="") as fh:
-            w = csv.writer(fh)
-            if new_file:
-                w.writerow(header)
-                fh.flush()
-            nw = max(1, len(client.scheduler_info()["workers"]))
+    lost = ""
+    with ResultStore(out_dir, name, ident, header, fresh=fresh,
+                     retry_errors=retry_errors) as store:
+        path = store.csv
+        todo = [p for p in pts if p["point"] not in store.done]
+        skipped = len(pts) - len(todo)
+
+        def summary():
+            return SweepSummary(name, path, len(pts), skipped, written, failed, interrupted,
+                                time.perf_counter() - t0, lost, store.retried,
+                                store.repaired)
+
+        if not todo:
+            return summary()
+        client = cluster = bar = None
+        try:
+            client, cluster = _client(workers, scheduler)
+            bar = tqdm(total=len(pts), initial=skipped, unit="pt", desc=name,
+                       disable=not progress, dynamic_ncols=True)
+            nw = max(1, _workers(client) or 1)
             size = chunk or int(min(8, max(1, len(todo) // (16 * nw))))
-            chunks = [todo[i:i + size] for i in range(0, len(todo), size)]
+            queue = [todo[i:i + size] for i in range(0, len(todo), size)][::-1]
             limit = max_in_flight or 4 * nw
-            queue = iter(chunks)
-            futures = as_completed()
-            for c in itertools.islice(queue, limit):
-                futures.add(client.submit(evaluate_points, fn, c, settings or {},
-                                          pure=False))
-            for fut in futures:
-                try:
-                    results = fut.result()
-                except Exception as exc:  # noqa: BLE001 - a killed worker: retried on rerun
-                    results = []
-                    failed += 1
-                    bar.write(f"worker failure, points left for a rerun: {exc}")
-                for rows in results:
-                    lines = [[_fmt(r.get(c)) for c in header] for r in rows]
-                    w.writerows(lines)
-                    written += 1
-                    failed += any(r.get("status") == "error" for r in rows)
-                fh.flush()
-                bar.update(len(results))
-                bar.set_postfix(failures=failed)
-                nxt = next(queue, None)
-                if nxt is not None:
-                    futures.add(client.submit(evaluate_points, fn, nxt, settings or {},
-                                              pure=False))
-    except KeyboardInterrupt:
-        interrupted = True
-    finally:
-        bar.close()
-        client.close()
-        if cluster is not None:
-            cluster.close()
-    return SweepSummary(name, path, len(pts), len(pts) - len(todo), written, failed,
-                        interrupted, time.perf_counter() - t0)
+            pending = {}
+            seen = nw
+            dropped = 0          # points whose chunk was lost with a worker (rerun fills)
+            bad_since = None
+            while pending or queue:
+                while queue and len(pending) < limit and client.status == "running":
+                    c = queue.pop()
+                    pending[client.submit(evaluate_points, fn, c, settings, pure=False)] = c
+                finished = ()
+                if pending:
+                    try:
+                        finished, _ = wait(list(pending), timeout=1.0,
+                                           return_when="FIRST_COMPLETED")
+                    except Exception:  # noqa: BLE001 - a timeout, or a client going away
+                        finished = ()
+                else:
+                    time.sleep(0.5)                     # reconnecting: nothing to wait on
+                n = _workers(client)
+                if n is None or n == 0:
+                    bad_since = bad_since or time.monotonic()
+                    if time.monotonic() - bad_since > lost_after:
+                        lost = ("scheduler unreachable" if n is None else "no worker") + \
+                            f" for {lost_after:.0f} s"
+                        break
+                else:
+                    bad_since = None
+                if n is not None and n != seen:
+                    seen = n
+                    bar.set_postfix(workers=n, failures=failed, lost_points=dropped)
+                batch = []
+                for fut in finished:
+                    chunk_pts = pending.pop(fut)
+                    try:
+                        results = fut.result(timeout=5)
+                    except Exception:  # noqa: BLE001 - killed worker / lost: rerun retries
+                        dropped += len(chunk_pts)
+                        bar.set_postfix(workers=n, failures=failed, lost_points=dropped)
+                        continue
+                    for rows in results:
+                        err = any(r.get("status") == "error" for r in rows)
+                        batch.append((int(rows[0]["point"]), "error" if err else "ok",
+                                      csv_lines(header, rows, _fmt)))
+                        failed += err
+                store.append(batch)
+                written += len(batch)
+                if batch:
+                    bar.update(len(batch))
+                    bar.set_postfix(workers=n, failures=failed, lost_points=dropped,
+                                    refresh=False)
+        except KeyboardInterrupt:
+            interrupted = True
+        finally:
+            if bar is not None:
+                bar.close()
+            _close(client, cluster)
+        return summary()
+
+
+def _close(client, cluster) -> None:
+    for obj in (client, cluster):
+        if obj is None:
+            continue
+        try:
+            obj.close(timeout=5)
+        except Exception:  # noqa: BLE001 - closing a cluster that is already gone
+            pass
 
 
 def load_csv(path: Path) -> list[dict]:

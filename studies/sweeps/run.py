@@ -20,14 +20,55 @@ class SweepOutput:
     figures: list = field(default_factory=list)
 
 
-def run_named(name: str, out: Path, *, points: int | None = None, workers: int | None = None,
-              scheduler: str | None = None, progress: bool = True,
-              figures: bool = True) -> SweepOutput:
+#: the most points one sweep may have (``--points`` is refused above it)
+MAX_POINTS = 10_000
+
+
+def toolkit_version() -> str:
+    try:
+        from importlib.metadata import version
+        return version("robokin")
+    except Exception:  # noqa: BLE001 - not installed: run from a checkout
+        return "unknown"
+
+
+def space_of(name: str, points: int | None):
+    r"""The study's parameter space for ``--points``; ValueError above :data:`MAX_POINTS`."""
     study = STUDIES[name]
     space = study.space(points or study.default_points)
+    if space.size > MAX_POINTS:
+        raise ValueError(f"--points {points} gives {space.size} points for {name}; at most "
+                         f"{MAX_POINTS} (that is --points {max_points(name)})")
+    return space
+
+
+def max_points(name: str) -> int:
+    r"""The largest ``--points`` of a study within :data:`MAX_POINTS` points."""
+    study = STUDIES[name]
+    lo, hi = 1, MAX_POINTS
+    while lo < hi:                    # the size grows with --points
+        mid = (lo + hi + 1) // 2
+        if study.space(mid).size <= MAX_POINTS:
+            lo = mid
+        else:
+            hi = mid - 1
+    return lo
+
+
+def run_named(name: str, out: Path, *, points: int | None = None, workers: int | None = None,
+              scheduler: str | None = None, progress: bool = True,
+              figures: bool = True, fresh: bool = False,
+              retry_errors: bool = False) -> SweepOutput:
+    r"""Run the sweep (resuming its store; :class:`~studies.sweeps.store.StoreError` if the
+    store holds another sweep or is in use), then its figures and ``NAME.md`` if every
+    point is done."""
+    study = STUDIES[name]
+    space = space_of(name, points)
     summary = run_sweep(name, space, out, fn=study.fn, columns=study.columns,
-                        workers=workers, scheduler=scheduler, progress=progress)
-    if figures and not summary.interrupted:
+                        workers=workers, scheduler=scheduler, progress=progress,
+                        identity={"version": toolkit_version()}, fresh=fresh,
+                        retry_errors=retry_errors)
+    if figures and summary.complete and not summary.interrupted:
         figs, md = write_summary(study, out)
         return SweepOutput(summary, md, figs)
     return SweepOutput(summary)
