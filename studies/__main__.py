@@ -152,8 +152,11 @@ def _quiet_libraries() -> None:
     sweep reports lost workers and clusters itself."""
     import logging
 
-    for name in ("distributed", "tornado", "asyncio"):
-        logging.getLogger(name).setLevel(logging.CRITICAL)
+    import distributed  # noqa: F401 - its import configures its loggers: override them
+
+    for name in ["distributed", "tornado", "asyncio", *logging.root.manager.loggerDict]:
+        if name.split(".")[0] in ("distributed", "tornado", "asyncio"):
+            logging.getLogger(name).setLevel(logging.CRITICAL)
 
 
 def _check(p, args) -> None:
@@ -224,7 +227,8 @@ def main(argv=None) -> int:
     try:
         args = p.parse_args(argv)
         _check(p, args)
-        _quiet_libraries()
+        if args.command in ("sweep", "report"):
+            _quiet_libraries()
         return _run(args)
     except KeyboardInterrupt:
         # a second Ctrl-C during the shutdown must not print a traceback either
