@@ -161,9 +161,6 @@ def _quiet_libraries() -> None:
 
 def _check(p, args) -> None:
     r"""Everything that can be refused before work starts (exit 2 via ``p.error``)."""
-    why = _usable_dir(args.out)
-    if why:
-        p.error(why)
     if args.command == "sweep":
         from studies.sweeps.run import space_of
         try:
@@ -174,6 +171,9 @@ def _check(p, args) -> None:
             why = _reachable(args.scheduler)
             if why:
                 p.error(why)
+    why = _usable_dir(args.out)                   # last: it creates the folder
+    if why:
+        p.error(why)
 
 
 def _run(args) -> int:
