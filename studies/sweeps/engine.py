@@ -228,7 +228,7 @@ def run_sweep(name: str, space: ParameterSpace, out_dir: Path, *, fn, columns: l
             client, cluster = _client(workers, scheduler)
             bar = tqdm(total=len(pts), initial=skipped, unit="pt", desc=name,
                        disable=not progress, dynamic_ncols=True)
-            nw = max(1, _workers(client) or 1)
+            nw = max(1, int(client.scheduler_info(n_workers=0).get("n_workers") or 1))
             size = chunk or int(min(8, max(1, len(todo) // (16 * nw))))
             queue = [todo[i:i + size] for i in range(0, len(todo), size)][::-1]
             limit = max_in_flight or 4 * nw
@@ -245,8 +245,11 @@ def run_sweep(name: str, space: ParameterSpace, out_dir: Path, *, fn, columns: l
                     try:
                         finished, _ = wait(list(pending), timeout=1.0,
                                            return_when="FIRST_COMPLETED")
-                    except Exception:  # noqa: BLE001 - a timeout, or a client going away
+                    except TimeoutError:
                         finished = ()
+                    except Exception:  # noqa: BLE001 - a client going away: do not spin
+                        finished = ()
+                        time.sleep(0.5)
                 else:
                     time.sleep(0.5)                     # reconnecting: nothing to wait on
                 n = _workers(client)
