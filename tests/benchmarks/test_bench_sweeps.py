@@ -6,6 +6,13 @@ that the plain test run stays short); the issue's target is measured with
 
     SWEEP_BENCH_POINTS=50 python -m pytest tests/benchmarks/test_bench_sweeps.py \
         --benchmark-enable
+
+Measured on branch sweeps-robust (store: SQLite record + fsynced CSV per chunk) on a
+machine shared with other agents (2 cores, load average 5-6.5): 400 points in 140 s on 2
+workers and 110 s on 1, i.e. contention-bound, not a valid scaling figure; an A/B of 100
+points on 2 workers, same load, alternated: main 139.5 s and 93.2 s, this branch 34.7 s
+and 14.8 s (no slowdown from the store).  The 2,500-point target (< 60 s on 2 workers,
+>= 1.6x from 1 to 2) needs an idle machine to check.
 """
 
 import os
