@@ -148,3 +148,48 @@ def write_outputs(comparison: Comparison, out: Path, figures: bool = True) -> Co
     (out / "compare.md").write_text(md)
     files.append(out / "compare.md")
     return CompareOutput(files + figs, md, figs)
+
+
+#: comparison problems beside the exam's: name -> module with ``run(repeats)``
+EXTRA_PROBLEMS = ("ur5-waypoints",)
+
+
+def run_problem(name: str, out: Path, *, repeats: int = 3, figures: bool = True) -> CompareOutput:
+    r"""Run a named comparison problem and write ``compare-NAME.json/.csv/.md``.
+
+    Returns the written files, the Markdown and the figures; ``.json`` is the data.
+    """
+    if name != "ur5-waypoints":
+        from planning.errors import InvalidInputError
+
+        raise InvalidInputError(f"problem: one of exam, {', '.join(EXTRA_PROBLEMS)}; got "
+                                f"{name!r}")
+    from studies.compare.ur5 import run_ur5, ur5_markdown
+
+    data, trajs = run_ur5(repeats=repeats)
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    stem = f"compare-{name}"
+    files = [write_json(out / f"{stem}.json", data)]
+    with open(out / f"{stem}.csv", "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(COLUMNS)
+        for r in data["rows"]:
+            w.writerow([_cell(r.get(c)) for c in COLUMNS])
+    files.append(out / f"{stem}.csv")
+    figs = []
+    if figures:
+        from studies.compare.ur5 import ur5_figures
+
+        figs = ur5_figures(data, trajs, out / "figures")
+    md = ur5_markdown(data, figs)
+    (out / f"{stem}.md").write_text(md)
+    files.append(out / f"{stem}.md")
+    return ProblemOutput(files + figs, md, figs, data)
+
+
+@dataclass(frozen=True)
+class ProblemOutput(CompareOutput):
+    r"""A comparison problem's outputs and its data (``json``)."""
+
+    json: dict = field(default_factory=dict)

@@ -156,3 +156,90 @@ def run_ur5(repeats: int = 3, jerk: bool = True):
             "bounds_source": "velocity: UR5 datasheet (180 deg/s); acceleration and jerk: "
                              "the study's choice (the datasheet gives none)"}
     return data, trajs
+
+
+#: the methods drawn in the UR5 figure (one per family)
+KEY_METHODS = ("fixed-path-phase-plane", "toppra-vel-acc", "casadi-fixed-path-vel-acc",
+               "toppra-direct", "fixed-path-jerk", "ruckig-path")
+
+
+def ur5_figures(data: dict, trajs: dict, out) -> list:
+    r"""Joint speeds over their bounds against time for one method per family (one panel
+    per joint, shared axes), and the end-effector path in the base frame."""
+    from studies.palette import method_color
+    from studies.plotting import plt, save
+
+    V = np.asarray(data["velocity"])
+    fig, axes = plt.subplots(2, 3, figsize=(10, 5.2), sharex=True, sharey=True)
+    for m in KEY_METHODS:
+        if m not in trajs:
+            continue
+        traj = trajs[m][0]
+        t = np.linspace(0, traj.duration, 600)
+        qd = traj(t, 1) / V
+        for j, ax in enumerate(axes.flat):
+            ax.plot(t, qd[:, j], color=method_color(m), lw=1.3,
+                    ls="--" if m == "toppra-direct" else "-", label=m if j == 0 else None)
+    for j, ax in enumerate(axes.flat):
+        ax.axhline(1, color="#555555", ls=":", lw=0.9)
+        ax.axhline(-1, color="#555555", ls=":", lw=0.9)
+        ax.set_title(f"joint {j + 1}")
+        if j >= 3:
+            ax.set_xlabel("time t [s]")
+        if j % 3 == 0:
+            ax.set_ylabel("joint speed / bound [-]")
+    fig.legend(loc="lower center", ncol=3, fontsize=8.5)
+    fig.tight_layout(rect=(0, 0.1, 1, 1))
+    figs = [save(fig, out / "compare_ur5_joint_speeds.png", tight=False,
+                 caption="UR5 through 5 waypoints: each joint's speed over its bound (dotted "
+                         "lines: the bound) for one method per family, on one time axis. "
+                         "Where no curve reaches the bound, joint accelerations limit the "
+                         "motion (the speed ramps are straight lines); a curve that ends "
+                         "earlier arrives earlier, and the fixed-path methods coincide.")]
+    path, robot, *_ = ur5_problem()
+    s = np.linspace(*path.s_range, 400)
+    p = robot.position(path(s))
+    w = robot.position(WAYPOINTS)
+    fig, ax = plt.subplots(1, 2, figsize=(9, 3.8))
+    for k, (i, j, lab) in enumerate(((0, 1, "x-y (top view)"), (0, 2, "x-z (side view)"))):
+        ax[k].plot(p[:, i], p[:, j], color="#0072B2", label="end-effector path")
+        ax[k].plot(w[:, i], w[:, j], "o", color="#D55E00", label="waypoints")
+        ax[k].set_xlabel("xyz"[i] + " [m]")
+        ax[k].set_ylabel("xyz"[j] + " [m]")
+        ax[k].set_title(lab)
+        ax[k].set_aspect("equal", adjustable="datalim")
+    ax[0].legend()
+    figs.append(save(fig, out / "compare_ur5_cartesian.png",
+                     caption="The UR5's end-effector along the joint spline (forward "
+                             "kinematics of the published D-H parameters), through the five "
+                             "waypoints: the Cartesian check of the path."))
+    return figs
+
+
+def ur5_markdown(data: dict, figs: list) -> str:
+    r"""The text of ``compare-ur5-waypoints.md``."""
+    from studies.markdown import figure_links, md_table, num
+
+    head = ["method", "T [s]", "ratio to its reference", "reference", "verified",
+            "worst violation", "solve time [ms]", "note"]
+    rows = []
+    for r in data["rows"]:
+        rows.append([r["method"], num(r["T"], 6), num(r["ratio_to_reference"], 6),
+                     r["problem"],
+                     "n/a" if r["verified"] is None else ("yes" if r["verified"] else "**no**"),
+                     num(r["worst_violation"], 2),
+                     num(None if r["solve_time_s"] is None else 1e3 * r["solve_time_s"], 3),
+                     r["note"] or "; ".join(r.get("reasons") or [])])
+    lines = ["# Minimum-time methods on a UR5 through 5 waypoints", "",
+             f"Path: the C^2 cubic spline (not-a-knot, chord-length knots) through "
+             f"{len(data['waypoints'])} UR5 configurations, at rest at both ends; end-effector "
+             f"path length {num(data['cartesian_path_length_m'])} m. Bounds: V = "
+             f"{num(data['velocity'])} rad/s, A = {num(data['accel'])} rad/s^2, J = "
+             f"{num(data['jerk'])} rad/s^3 ({data['bounds_source']}). Every trajectory is "
+             "judged by the same verifier; `T` is compared with the exact reference of the "
+             "problem the method solves.", "",
+             "References: " + "; ".join(f"{k}: {num(v, 7)} s"
+                                        for k, v in data["references"].items()), "",
+             md_table(head, rows), ""]
+    lines += figure_links(figs)
+    return "\n".join(lines) + "\n"
