@@ -31,11 +31,24 @@ def _value(v):
     return v
 
 
+def load_exam_data() -> dict:
+    r"""The whole data file: ``problem``, ``printed`` and ``verified``, per exercise (a plain
+    function for module-level use; the fixture :func:`exam_data` returns the same)."""
+    raw = json.loads(EXAM_DATA.read_text())
+    return {k: _value(v) for k, v in raw.items() if not k.startswith("_")}
+
+
+def exam_tangent_problem(**changes):
+    r"""Exercise 3's 2R tangent problem, optionally with other ``A``, ``B``, ``dp_A``,
+    ``dp_B`` (plain function; see the fixtures below)."""
+    d = {**load_exam_data()["problem"]["exercise3"], **changes}
+    return tangent_path_problem(d["l1"], d["l2"], d["A"], d["B"], d["dp_A"], d["dp_B"])
+
+
 @pytest.fixture(scope="session")
 def exam_data() -> dict:
     r"""The whole data file: ``problem``, ``printed`` and ``verified``, per exercise."""
-    raw = json.loads(EXAM_DATA.read_text())
-    return {k: _value(v) for k, v in raw.items() if not k.startswith("_")}
+    return load_exam_data()
 
 
 @pytest.fixture(scope="session")

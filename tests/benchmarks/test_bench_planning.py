@@ -8,9 +8,9 @@ from planning.references.velocity import min_time_velocity
 from planning.timing import cubic_law
 from planning.trajectory import PathTrajectory
 from planning.waypoints import waypoint_path
-from studies.exam.tangent import tangent_problem
+from tests.conftest import exam_tangent_problem
 
-PROB = tangent_problem()
+PROB = exam_tangent_problem()
 
 
 def test_bench_closed_form_velocity_min_time(benchmark):

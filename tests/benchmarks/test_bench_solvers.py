@@ -10,9 +10,9 @@ from planning.solvers.casadi_free_path import Cone, free_path_min_time
 from planning.solvers.ruckig_adapter import ruckig_joint_space, ruckig_path_timing
 from planning.solvers.toppra_adapter import toppra_min_time
 from planning.waypoints import waypoint_path
-from studies.exam.tangent import tangent_problem
+from tests.conftest import exam_tangent_problem
 
-PROB = tangent_problem()
+PROB = exam_tangent_problem()
 V = JointBounds((2.0, 3.0))
 VA = JointBounds((2.0, 3.0), (10.0, 10.0))
 VAJ = JointBounds((2.0, 3.0), (10.0, 10.0), (100.0, 100.0))

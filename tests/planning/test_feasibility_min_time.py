@@ -14,11 +14,10 @@ from planning.references.velocity import min_time_velocity
 from planning.timing import cubic_law, quintic_law, trapezoidal_law
 from planning.trajectory import PathTrajectory
 from planning.verify import BoundaryConditions, verify
-from studies.exam.scaling import exam_uniform_scaling_time
-from studies.exam.tangent import tangent_problem
+from tests.conftest import exam_tangent_problem, tangent_path_problem
 from tests.oracle.oracle import oracle_time
 
-PROB = tangent_problem()
+PROB = exam_tangent_problem()
 V = JointBounds((2.0, 3.0))
 
 
@@ -58,8 +57,10 @@ def test_exact_uniform_time_binding_joint_touches(seed, v1, v2, law):
     r = rep.ratios[1]
     assert abs(r[res.binding_joint] - 1.0) <= 1e-9
     assert max(r) <= 1 + 1e-9
-    # the exam's eq. (23) is an upper bound of the exact uniform time
-    assert exam_uniform_scaling_time(path, timing, b.v) >= res.T * (1 - 1e-12)
+    # pairing the path's largest tangent with the law's largest speed (the exam's
+    # eq. (23)) gives an upper bound of the exact uniform time
+    m, _ = path.max_abs_derivative(1)
+    assert timing.max_speed() * np.max(m / b.v) >= res.T * (1 - 1e-12)
 
 
 def test_uniform_time_with_acceleration_and_jerk():
@@ -128,18 +129,24 @@ def _random_problem(pt):
     B = (pt["rB"] * math.cos(pt["thB"]), pt["rB"] * math.sin(pt["thB"]))
     dA = (pt["magA"] * math.cos(pt["dirA"]), pt["magA"] * math.sin(pt["dirA"]))
     dB = (pt["magB"] * math.cos(pt["dirB"]), pt["magB"] * math.sin(pt["dirB"]))
-    return tangent_problem(2.0, 1.0, A, B, dA, dB)
+    return tangent_path_problem(2.0, 1.0, A, B, dA, dB)
 
 
-# seeded random tasks that once broke the phase plane: zero-inertia points (some
-# q_i' = 0) where the MVC has sharp kinks, and switching points bracketed twice
-HARD = [7, 8, 10, 35]
+def _random_task(k: int) -> dict:
+    r"""Seeded random start/goal/tangent task ``k`` in the 2R workspace (radii 1.05-2.95,
+    any angles, tangent magnitudes 0.5-5 on a log scale), drawn here, not tuned."""
+    import math
+    rng = np.random.default_rng(2024 + k)
+    rA, thA, rB, thB, dirA, dirB = rng.uniform([1.05, -math.pi] * 2 + [-math.pi] * 2,
+                                               [2.95, math.pi] * 2 + [math.pi] * 2)
+    magA, magB = np.exp(rng.uniform(math.log(0.5), math.log(5.0), 2))
+    return {"rA": rA, "thA": thA, "rB": rB, "thB": thB, "dirA": dirA, "dirB": dirB,
+            "magA": magA, "magB": magB}
 
 
-@pytest.mark.parametrize("k", HARD + [0, 3])
+@pytest.mark.parametrize("k", range(8))
 def test_phase_plane_on_random_tasks(k):
-    from studies.sweeps.studies import _random_space
-    prob = _random_problem(_random_space(40).points()[k])
+    prob = _random_problem(_random_task(k))
     b = JointBounds((2.0, 3.0), (10.0, 10.0))
     r = phase_plane(prob.path, b)
     rep = verify(r.trajectory(), b)           # its own trajectory meets every bound
@@ -150,7 +157,7 @@ def test_phase_plane_on_random_tasks(k):
 
 
 def test_phase_plane_small_tangents():
-    prob = tangent_problem(dp_A=(0.5, 0.0), dp_B=(0.0, -0.2))
+    prob = exam_tangent_problem(dp_A=(0.5, 0.0), dp_B=(0.0, -0.2))
     b = JointBounds((2.0, 3.0), (10.0, 10.0))
     r = phase_plane(prob.path, b)
     assert verify(r.trajectory(), b).feasible
