@@ -16,6 +16,7 @@ from kinematics.robots import planar_2r
 from planning.bounds import JointBounds
 from planning.grids import gridpoints
 from planning.references.bang_bang import bang_bang_bound
+from planning.references.jerk import DEFAULT_N, jerk_convergence
 from planning.references.phase_plane import phase_plane
 from planning.references.uniform_scaling import min_uniform_time, scale_to_bounds
 from planning.references.velocity import min_time_velocity
@@ -222,6 +223,22 @@ def ruckig(c: Context):
                 note="straight joint path: ignores the Cartesian tangents")
 
 
+def fixed_path_jerk(c: Context):
+    r"""The jerk-limited optimum along the exam path at the default grid; its note
+    gives the converged estimate (Richardson on N, 2N with N/2)."""
+    p = c.prob
+    conv, t = timed(lambda: jerk_convergence(p.path, c.VAJ, ns=(DEFAULT_N // 2, DEFAULT_N,
+                                                                  2 * DEFAULT_N)), 1)
+    r = conv.results[1]
+    est = conv.T_extrapolated
+    gap = "" if est is None or r.T is None else f", gap {100 * (r.T / est - 1):.3f} %"
+    yield Entry("fixed-path-jerk", EXAM_PATH, f"IPOPT direct transcription, N={DEFAULT_N}",
+                r, P_VAJ, c.VAJ, solve_time=r.solve_time_s,
+                note=f"converged estimate {est} (Richardson, N={conv.ns}, order "
+                     f"{conv.order}, error {conv.error_estimate}){gap}; ratio to the V+A "
+                     f"reference, a lower bound")
+
+
 def bang_bang(c: Context):
     yield Entry("bang-bang-bound", "none (per-joint bound)", "bang-coast-bang per joint",
                 c.refs[P_FREE], P_FREE, c.VA, solve_time=None,
@@ -242,5 +259,6 @@ METHODS = (
     Method(("casadi-free-path", "casadi-free-path[ANGLEdeg,FRACTION%]",
             "casadi-free-path-jerk"), casadi_free_path),
     Method(("ruckig-path", "ruckig-joint-space"), ruckig),
+    Method(("fixed-path-jerk",), fixed_path_jerk),
     Method(("bang-bang-bound",), bang_bang),
 )

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 from studies.sweeps import (
     accel_bounds,
     grid_resolution,
+    jerk_bounds,
     random_tasks,
     tangent_magnitudes,
     velocity_bounds,
@@ -38,4 +39,4 @@ def _study(module) -> Study:
 
 
 STUDIES = {s.name: s for s in map(_study, (velocity_bounds, tangent_magnitudes, accel_bounds,
-                                           grid_resolution, random_tasks))}
+                                           grid_resolution, random_tasks, jerk_bounds))}

@@ -1,0 +1,269 @@
+r"""Minimum-time rest-to-rest motion along a fixed path under joint velocity,
+acceleration and jerk bounds: a direct transcription solved by IPOPT.
+
+Formulation
+-----------
+* **Phases**: one per polynomial piece of the path, so that inside a phase
+  :math:`q(s)` is one smooth polynomial; the node between two phases is pinned
+  to the breakpoint.  Phase :math:`i` has :math:`N_i` intervals of equal free
+  duration, :math:`N_i` proportional to the warm start's time in the piece.
+* **States** :math:`s, \dot s, \ddot s` at the nodes; the path jerk is linear in
+  time on each interval (``jerk_order=1``, :math:`s` quartic; ``0``: constant,
+  :math:`s` cubic); exact polynomial integration between nodes.
+* **Joint constraints on the whole interval, provably**: :math:`\dot q_j, \ddot q_j,
+  \dddot q_j` are polynomials in :math:`\sigma = \tau/h \in [0, 1]`; their
+  Bernstein coefficients (on ``nsub`` sub-intervals) lie in :math:`[-1, 1]`
+  times the bound, so by the convex-hull property the bound holds everywhere
+  (Farouki 2012); :math:`\dot s \ge 0` likewise.  The enclosure is conservative
+  by :math:`O(h^2)`.
+* **Final time** :math:`T = \sum h_k` is the objective, a bounded decision variable
+  (between half the V+A time and twice the quintic upper bound).
+* **Scaling**: time by the warm start's duration, :math:`s` by the path length,
+  joint derivatives by their bounds, :math:`\dot s, \ddot s, \dddot s` by the values
+  that saturate the bounds through :math:`q'`: every variable is O(1), so the
+  answer is invariant under the scalings of time and of the path parameter.
+* **Warm start**: the V+A time-optimal profile (a lower bound, Verscheure et al.
+  2009; Pham & Pham 2018) slowed down uniformly by
+  :math:`\sqrt{T_{ub}/T_{VA}}` (:math:`T_{ub}` the quintic law's time), or a
+  previous result.
+
+Status: OPTIMAL only if IPOPT converged and a dense check of the trajectory
+holds every bound within ``1e-6`` (relative); otherwise FAILED or INFEASIBLE
+with ``T = None`` and the solver's message.
+
+References
+----------
+.. [1] D. Verscheure et al., "Time-optimal path tracking for robots: a convex
+   optimization approach", IEEE Trans. Automatic Control 54(10), 2009.
+.. [2] H. Pham, Q.-C. Pham, "A new approach to time-optimal path parameterization
+   based on reachability analysis", IEEE Trans. Robotics 34(3), 2018; toppra
+   issue "Jerk Limits" (2020).
+.. [3] R. T. Farouki, "The Bernstein polynomial basis: a centennial
+   retrospective", Computer Aided Geometric Design 29(6), 2012.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from ...bounds import JointBounds
+from ...errors import InvalidInputError
+from ...paths import as_path, derivative_coefficients, exact_pieces
+from ...results import MinTimeResult, Status
+from . import nlp
+from .trajectory import JerkTrajectory
+from .warm import Profile, quintic_profile, upper_time, va_reference
+
+METHOD = "fixed-path-jerk"
+#: Default number of intervals: within 0.2 % of the converged optimum on the exam path.
+DEFAULT_N = 100
+#: Largest relative bound excess of the dense check for an OPTIMAL status.
+CHECK_TOL = 1e-6
+IPOPT_DEFAULTS = {"ipopt.tol": 1e-9, "ipopt.constr_viol_tol": 1e-10, "ipopt.max_iter": 500,
+                  "ipopt.mu_strategy": "adaptive", "ipopt.bound_relax_factor": 1e-10}
+
+
+@dataclass(frozen=True)
+class WarmStart:
+    r"""The V+A lower bound and a profile to start from (reusable across jerk bounds)."""
+
+    T_va: float | None
+    profile: Profile | None
+    note: str = ""
+
+
+def va_warm_start(path, bounds: JointBounds) -> WarmStart:
+    r"""The V+A optimum of ``path`` under ``bounds``' velocity and acceleration bounds."""
+    return WarmStart(*va_reference(as_path(path), bounds))
+
+
+def _allocate(N: int, durations, nmin: int = 2) -> np.ndarray:
+    d = np.maximum(np.asarray(durations, float), 1e-12)
+    N = max(N, nmin * d.size)
+    n = np.maximum(nmin, np.floor(N * d / d.sum()).astype(int))
+    while n.sum() < N:
+        n[np.argmax(N * d / d.sum() - n)] += 1
+    while n.sum() > N:
+        c = np.where(n > nmin)[0]
+        n[c[np.argmax(n[c] - N * d[c] / d.sum())]] -= 1
+    return n
+
+
+def _check(path, bounds):
+    if not isinstance(bounds, JointBounds):
+        raise InvalidInputError(f"bounds: expected JointBounds, got {type(bounds).__name__}")
+    path = as_path(path)
+    pieces = exact_pieces(path, METHOD)
+    bounds.check_dof(path.dof)
+    if bounds.acceleration is None or bounds.jerk is None:
+        raise InvalidInputError("bounds: fixed-path-jerk needs acceleration and jerk bounds "
+                                f"(acceleration={bounds.acceleration}, jerk={bounds.jerk})")
+    return path, pieces
+
+
+def _warm_profile(path, warm, bounds, T_ub):
+    r"""``(profile, stretch, T_va, note)`` of the warm start."""
+    if isinstance(warm, MinTimeResult) and isinstance(warm.trajectory, JerkTrajectory):
+        tr = warm.trajectory
+        t = np.linspace(0.0, tr.duration, 4001)
+        _, s, sd, sdd, _ = tr.states(t)
+        return Profile(t, s, sd, sdd, "previous result"), 1.0, warm.details.get("T_va"), \
+            "warm start: previous result"
+    ws = warm if isinstance(warm, WarmStart) else va_warm_start(path, bounds)
+    if ws.profile is None or ws.T_va is None:
+        return quintic_profile(path, T_ub), 1.0, None, ws.note + "; quintic warm start"
+    stretch = max(1.1, float(np.sqrt(T_ub / ws.T_va)))
+    return ws.profile, stretch, ws.T_va, ws.note
+
+
+def fixed_path_jerk(path, bounds: JointBounds, *, n: int | None = None, warm=None,
+                    ipopt: dict | None = None, nsub: int = 1,
+                    jerk_order: int = 1) -> MinTimeResult:
+    r"""Minimum-time rest-to-rest motion along ``path`` with :math:`|\dot q_j| \le V_j`,
+    :math:`|\ddot q_j| \le A_j`, :math:`|\dddot q_j| \le J_j` everywhere.
+
+    Parameters
+    ----------
+    path : Path
+        Polynomial or piecewise-polynomial (``pieces``), any number of joints.
+    bounds : JointBounds
+        Velocity, acceleration and jerk bounds (``inf`` drops one joint's bound).
+    n : int, optional
+        Intervals in total (default :data:`DEFAULT_N`), distributed over the pieces.
+    warm : WarmStart or MinTimeResult, optional
+        The V+A optimum from :func:`va_warm_start` (reuse it across jerk bounds),
+        or a previous ``fixed-path-jerk`` result; default: computed here.
+    ipopt : dict, optional
+        IPOPT options (``"ipopt.max_iter"`` etc.) over :data:`IPOPT_DEFAULTS`.
+    nsub : int
+        Bernstein sub-intervals per interval (larger: less conservative, more rows).
+    jerk_order : {1, 0}
+        Path jerk linear (default) or constant on each interval.
+
+    Returns
+    -------
+    MinTimeResult
+        ``method="fixed-path-jerk"``; ``trajectory`` a :class:`JerkTrajectory`;
+        ``details``: ``n``, ``n_per_piece``, ``T_va`` (lower bound), ``T_upper``
+        (quintic law), ``check`` (dense check: peak/bound - 1 per order),
+        ``build_time_s``, ``warm``, ``objective_unverified``.
+
+    Raises
+    ------
+    InvalidInputError
+        A path without polynomial pieces, bounds of another joint count, or bounds
+        without acceleration or jerk (the message names ``bounds``).
+    """
+    t_start = time.perf_counter()
+    path, pieces = _check(path, bounds)
+    dof, N0 = path.dof, DEFAULT_N if n is None else int(n)
+    if N0 < 1 or jerk_order not in (0, 1) or nsub < 1:
+        raise InvalidInputError(f"n, nsub, jerk_order: need n >= 1, nsub >= 1, jerk_order "
+                                f"0 or 1, got {n!r}, {nsub!r}, {jerk_order!r}")
+    V, A, J = bounds.v, bounds.a, bounds.j
+    s0, s1 = path.s_range
+    L = s1 - s0
+    T_ub = upper_time(path, bounds)
+    prof, alpha, T_va, note = _warm_profile(path, warm, bounds, T_ub)
+    Tw = prof.duration * alpha
+    T0 = Tw
+    # time at which the warm start crosses each breakpoint -> intervals per piece
+    tq = np.linspace(0.0, Tw, 20001)
+    sq = np.maximum.accumulate(prof.at(tq, alpha)[0])
+    t_bp = np.maximum.accumulate(np.interp(np.asarray(path.breakpoints), sq, tq))
+    t_bp[0], t_bp[-1] = 0.0, Tw
+    Ni = _allocate(N0, np.diff(t_bp))
+    N, P, nu = int(Ni.sum()), len(pieces), jerk_order + 1
+    deg = max(1, max(p.coef.shape[0] - 1 for p in pieces))
+    phase = np.repeat(np.arange(P), Ni)
+    # ---- dimensionless data: coefficients in w = (s - s_a) / L ----
+    coefs = []
+    for p in pieces:
+        c = np.zeros((deg + 1, dof))
+        c[:p.coef.shape[0]] = p.coef
+        c = c * (L ** np.arange(deg + 1))[:, None]
+        c[0] = 0.0
+        coefs.append(c)
+    with np.errstate(divide="ignore"):
+        sc = np.concatenate([1 / (V * T0), 1 / (A * T0**2), 1 / (J * T0**3)])
+    d1 = np.max([np.abs(derivative_coefficients(c, 1)).sum(axis=0) for c in coefs], axis=0)
+    xv, xa, xu = (1.0 / max(float(np.max(d1 * sc[k * dof:(k + 1) * dof])), 1e-300)
+                  for k in range(3))
+    hs = 1.0 / N
+    pvec = np.concatenate([np.hstack([coefs[p] for p in phase]).ravel(order="F"),
+                           (np.array([pc.s_a for pc in pieces])[phase] - s0) / L,
+                           sc, [xv, xa, xu]])
+    opts = {**IPOPT_DEFAULTS, **(ipopt or {})}
+    S = nlp.solver(tuple(Ni), dof, deg, nsub, nu, opts)
+    t_built = time.perf_counter()
+    # ---- bounds and warm start (block layout S, V, A, U.., H) ----
+    n1 = N + 1
+    bps = (np.asarray(path.breakpoints) - s0) / L
+    ends = np.concatenate([[0], np.cumsum(Ni)])
+    lbS, ubS = np.zeros(n1), np.ones(n1)
+    lbS[ends] = ubS[ends] = bps
+    lbV, ubV = np.zeros(n1), np.full(n1, np.inf)
+    lbA, ubA = np.full(n1, -np.inf), np.full(n1, np.inf)
+    lbV[[0, -1]] = ubV[[0, -1]] = lbA[[0, -1]] = ubA[[0, -1]] = 0.0
+    T_lo = (0.5 * T_va if T_va else 1e-3 * T_ub) / T0
+    T_hi = 2.0 * max(T_ub, Tw) / T0
+    lbx = np.concatenate([lbS, lbV, lbA, np.full(nu * N, -np.inf), np.full(N, 1e-6 * T_lo)])
+    ubx = np.concatenate([ubS, ubV, ubA, np.full(nu * N, np.inf), T_hi / Ni[phase]])
+    tn = np.concatenate([[0.0]] + [t_bp[p] + (t_bp[p + 1] - t_bp[p]) * np.arange(1, Ni[p] + 1)
+                                   / Ni[p] for p in range(P)])
+    ws, wsd, wsdd = prof.at(tn, alpha)
+    ws = (ws - s0) / L
+    ws[ends] = bps
+    wsd, wsdd = np.maximum(wsd * T0 / L, 0.0), wsdd * T0**2 / L
+    wsd[[0, -1]] = wsdd[[0, -1]] = 0.0
+    hk = np.maximum(np.diff(t_bp) / Ni / T0, 1e-6)[phase]
+    xscale = np.concatenate([np.ones(n1), np.full(n1, xv), np.full(n1, xa),
+                             np.full(nu * N, xu), np.full(N, hs)])
+    x0b = np.concatenate([ws, wsd, wsdd, np.diff(wsdd) / hk, np.zeros((nu - 1) * N), hk])
+    x0, lo, hi = np.empty_like(x0b), np.empty_like(x0b), np.empty_like(x0b)
+    x0[S.pos], lo[S.pos], hi[S.pos] = x0b / xscale, lbx / xscale, ubx / xscale
+    lbg = np.concatenate([S.glb, np.zeros(S.n_chain)])
+    ubg = np.concatenate([S.gub, np.zeros(S.n_chain)])
+    sol = S.solver(x0=x0, p=pvec, lbx=lo, ubx=hi, lbg=lbg, ubg=ubg)
+    stats = S.solver.stats()
+    msg = str(stats.get("return_status", "unknown"))
+    iters = int(stats.get("iter_count", -1))
+    details = {"n": N, "n_per_piece": tuple(int(x) for x in Ni), "T_va": T_va,
+               "T_upper": T_ub, "warm": note, "build_time_s": t_built - t_start,
+               "objective_unverified": float(sol["f"]) * T0, "nsub": nsub,
+               "jerk_order": jerk_order}
+
+    def out(status, T=None, traj=None, message=msg):
+        return MinTimeResult(METHOD, status, T, traj, time.perf_counter() - t_start, iters,
+                             message, details)
+
+    if msg == "Infeasible_Problem_Detected":
+        return out(Status.INFEASIBLE)
+    if msg not in ("Solve_Succeeded", "Solved_To_Acceptable_Level"):
+        return out(Status.FAILED)
+    xs = np.asarray(sol["x"]).ravel()[S.pos] * xscale
+    Sx, Vx, Ax = xs[:n1], xs[n1:2 * n1], xs[2 * n1:3 * n1]
+    Ux = xs[3 * n1:3 * n1 + nu * N].reshape(nu, N)
+    h = xs[3 * n1 + nu * N:] * T0
+    u1 = Ux[1] * L / T0**3 / h if nu > 1 else np.zeros(N)
+    traj = JerkTrajectory(path, np.concatenate([[0.0], np.cumsum(h)]), s0 + L * Sx,
+                          Vx * L / T0, Ax * L / T0**2, Ux[0] * L / T0**3, u1, phase)
+    details["check"] = check = dense_check(traj, bounds)
+    if max(check.values()) > CHECK_TOL:
+        return out(Status.FAILED, message=f"{msg}, but the dense check fails: {check}")
+    return out(Status.OPTIMAL, traj.duration, traj)
+
+
+def dense_check(traj: JerkTrajectory, bounds: JointBounds, samples: int = 24) -> dict:
+    r"""``max |q^{(k)}| / bound - 1`` per order on ``samples`` points per interval."""
+    sig = np.linspace(0.0, 1.0, samples + 1)
+    a, b = traj.t[:-1], traj.t[1:]
+    t = np.clip((a[:, None] + (b - a)[:, None] * sig).ravel(), 0.0, traj.duration)
+    out = {}
+    for order, name in ((1, "velocity"), (2, "acceleration"), (3, "jerk")):
+        lim = bounds.by_order(order)
+        out[name] = float(np.max(np.abs(traj(t, order)) / lim) - 1.0)
+    return out
