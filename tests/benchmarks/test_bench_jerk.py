@@ -1,0 +1,34 @@
+r"""fixed-path-jerk at the default grid: the exam path and the UR5 waypoint problem.
+
+The V+A warm start is computed once outside the timed call (it does not depend on
+the jerk bounds and is reused across them); the compiled NLP is cached per
+structure, so the timed rounds measure the solve itself.
+"""
+
+import numpy as np
+import pytest
+
+from planning.bounds import JointBounds
+from planning.paths import cubic_hermite_path
+from planning.references.jerk import fixed_path_jerk, va_warm_start
+from studies.compare.ur5 import ur5_problem
+
+EXAM = cubic_hermite_path([np.pi / 2, np.pi], [0, 0], [-2.5, 2.5], [-0.3, -0.1])
+B_EXAM = JointBounds((2.0, 3.0), (10.0, 10.0), (100.0, 100.0))
+
+
+@pytest.mark.slow
+def test_bench_fixed_path_jerk_exam(benchmark):
+    warm = va_warm_start(EXAM, B_EXAM)
+    r = benchmark.pedantic(fixed_path_jerk, (EXAM, B_EXAM), {"warm": warm}, rounds=2,
+                           iterations=1)
+    assert r.ok
+
+
+@pytest.mark.slow
+def test_bench_fixed_path_jerk_ur5(benchmark):
+    path, _, _, _, VAJ, _ = ur5_problem()
+    warm = va_warm_start(path, VAJ)
+    r = benchmark.pedantic(fixed_path_jerk, (path, VAJ), {"warm": warm}, rounds=1,
+                           iterations=1)
+    assert r.ok

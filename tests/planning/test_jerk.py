@@ -1,0 +1,150 @@
+r"""fixed-path-jerk: verified feasibility (exact jerk peak search), brackets, scale
+invariance, failures without a number, the convergence helper.  Kept small: the
+machine is shared (grids of 20-40 intervals; the default grid is benchmarked)."""
+
+import numpy as np
+import pytest
+
+from planning.bounds import JointBounds
+from planning.errors import InvalidInputError
+from planning.paths import PolynomialPath, cubic_hermite_path
+from planning.references.jerk import (
+    JerkTrajectory,
+    fixed_path_jerk,
+    jerk_convergence,
+    richardson,
+    va_warm_start,
+)
+from planning.results import Status
+from planning.retime import retime
+from planning.solvers.ruckig_adapter import ruckig_path_timing
+from planning.verify import BoundaryConditions, verify
+from planning.waypoints import waypoint_path
+
+EXAM = cubic_hermite_path([np.pi / 2, np.pi], [0, 0], [-2.5, 2.5], [-0.3, -0.1])
+B_EXAM = JointBounds((2.0, 3.0), (10.0, 10.0), (100.0, 100.0))
+T_VA_EXAM = 1.620280          # exact V+A optimum (phase plane)
+T_JERK_EXAM = 1.74055         # converged estimate (Richardson, N = 100..400)
+PATH1 = PolynomialPath(np.array([[0.0], [1.0], [0.5], [-0.7]]), (0.0, 2.0))
+B1 = JointBounds((1.0,), (2.0,), (5.0,))
+
+
+def _verified(res, path, bounds):
+    assert res.status == Status.OPTIMAL, res.message
+    tr = res.trajectory
+    assert isinstance(tr, JerkTrajectory) and tr.max_order == 3
+    assert abs(tr.duration - res.T) < 1e-12
+    q = path(np.array(path.s_range))
+    bc = BoundaryConditions(tuple(q[0]), tuple(q[1]), rest=True)
+    rep = verify(tr, bounds, bc)
+    assert rep.ok, rep.summary()
+    assert "jerk" in rep.ratios
+    # every path breakpoint is a node of the time grid
+    for b in path.breakpoints:
+        assert np.min(np.abs(tr.s - b)) < 1e-12 * max(1.0, abs(b))
+    return rep
+
+
+@pytest.fixture(scope="module")
+def exam_warm():
+    return va_warm_start(EXAM, B_EXAM)
+
+
+@pytest.fixture(scope="module")
+def exam40(exam_warm):
+    return fixed_path_jerk(EXAM, B_EXAM, n=40, warm=exam_warm)
+
+
+def test_exam_verified_and_bracketed(exam40):
+    _verified(exam40, EXAM, B_EXAM)
+    T_ruckig = ruckig_path_timing(EXAM, B_EXAM).T
+    assert T_VA_EXAM <= exam40.T <= T_ruckig
+    assert abs(exam40.T / T_JERK_EXAM - 1) < 0.012      # N = 40: within 1.2 %
+    assert exam40.method == "fixed-path-jerk" and exam40.iterations > 0
+
+
+def test_chain_rule_consistency(exam40):
+    tr = exam40.trajectory
+    tb = np.asarray(tr.breakpoints)
+    t, eps = 0.5 * (tb[1:] + tb[:-1]), 1e-6
+    for k in range(3):
+        fd = (tr(t + eps, k) - tr(t - eps, k)) / (2 * eps)
+        assert np.abs(fd - tr(t, k + 1)).max() / (1 + np.abs(tr(t, k + 1)).max()) < 1e-4
+
+
+def test_joint_polynomials_match_evaluation(exam40):
+    tr = exam40.trajectory
+    for a, b, q in tr.joint_polynomials(1)[::7]:
+        t = np.linspace(a, b, 5)
+        np.testing.assert_allclose(q.deriv(3)(t), tr(t, 3)[:, 1], rtol=1e-7, atol=1e-6)
+
+
+def test_failed_solve_returns_no_number(exam_warm):
+    r = fixed_path_jerk(EXAM, B_EXAM, n=20, warm=exam_warm, ipopt={"ipopt.max_iter": 3})
+    assert r.status == Status.FAILED and r.T is None and r.trajectory is None
+    assert r.message == "Maximum_Iterations_Exceeded"
+
+
+def test_bounds_without_jerk_or_acceleration_rejected():
+    for b in (JointBounds((2.0, 3.0), (10.0, 10.0)), JointBounds((2.0, 3.0), None, (1.0, 1.0))):
+        with pytest.raises(InvalidInputError, match="bounds"):
+            fixed_path_jerk(EXAM, b)
+    with pytest.raises(InvalidInputError, match="bounds"):
+        fixed_path_jerk(EXAM, JointBounds((1.0,), (1.0,), (1.0,)))
+
+
+def test_retime_reference_chooses_jerk():
+    r = retime(PATH1, B1, "reference", n=20)
+    assert r.method == "fixed-path-jerk" and r.ok
+
+
+def test_one_joint_and_scale_invariance():
+    base = fixed_path_jerk(PATH1, B1, n=20)
+    _verified(base, PATH1, B1)
+    assert base.details["T_va"] < base.T
+    c = 1e3                                          # time scaled by c
+    slow = JointBounds((1.0 / c,), (2.0 / c**2,), (5.0 / c**3,))
+    r = fixed_path_jerk(PATH1, slow, n=20)
+    assert r.ok and abs(r.T / c / base.T - 1) < 1e-6
+    lam = 1e-3                                       # path parameter scaled by lam
+    coef = np.array([[0.0], [1.0], [0.5], [-0.7]]) / lam ** np.arange(4)[:, None]
+    r = fixed_path_jerk(PolynomialPath(coef, (0.0, 2.0 * lam)), B1, n=20)
+    assert r.ok and abs(r.T / base.T - 1) < 1e-6
+
+
+def test_three_joints():
+    c = np.random.default_rng(1).normal(size=(4, 3))
+    p = PolynomialPath(c)
+    B = JointBounds((1.0, 1.5, 2.0), (3.0, 4.0, 5.0), (20.0, 30.0, 40.0))
+    r = fixed_path_jerk(p, B, n=20)
+    _verified(r, p, B)
+    assert r.T <= ruckig_path_timing(p, B).T
+
+
+def test_richardson_and_convergence_helper():
+    ns = [10, 20, 40]
+    p, Tinf = richardson(ns, [1 + 1 / n**2 for n in ns])
+    assert abs(p - 2) < 1e-9 and abs(Tinf - 1) < 1e-12
+    conv = jerk_convergence(PATH1, B1, ns=(10, 20, 40))
+    assert len(conv.T) == 3 and all(T is not None for T in conv.T)
+    assert conv.T[0] >= conv.T[1] >= conv.T[2] >= conv.T_extrapolated * (1 - 1e-9)
+    assert conv.order is not None and conv.order > 0.5
+
+
+@pytest.mark.slow
+def test_six_joint_spline():
+    w = np.random.default_rng(0).uniform(-1.5, 1.5, size=(5, 6))
+    p = waypoint_path(w)
+    B = JointBounds((3.14,) * 3 + (6.28,) * 3, (10, 10, 15, 15, 20, 20),
+                    (100, 150, 200, 300, 400, 500))
+    r = fixed_path_jerk(p, B, n=24)
+    _verified(r, p, B)
+    assert r.details["T_va"] < r.T <= ruckig_path_timing(p, B).T
+    assert len(r.details["n_per_piece"]) == 4
+
+
+@pytest.mark.slow
+def test_exam_default_grid_within_gap(exam_warm):
+    r = fixed_path_jerk(EXAM, B_EXAM, warm=exam_warm)
+    _verified(r, EXAM, B_EXAM)
+    assert abs(r.T / T_JERK_EXAM - 1) < 0.002
