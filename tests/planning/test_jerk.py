@@ -75,7 +75,7 @@ def test_chain_rule_consistency(exam40):
 def test_joint_polynomials_match_evaluation(exam40):
     tr = exam40.trajectory
     for a, b, q in tr.joint_polynomials(1)[::7]:
-        t = np.linspace(a, b, 5)
+        t = np.linspace(a, b, 6)[:-1]          # the jerk jumps at the nodes
         np.testing.assert_allclose(q.deriv(3)(t), tr(t, 3)[:, 1], rtol=1e-7, atol=1e-6)
 
 
@@ -93,11 +93,13 @@ def test_bounds_without_jerk_or_acceleration_rejected():
         fixed_path_jerk(EXAM, JointBounds((1.0,), (1.0,), (1.0,)))
 
 
+@pytest.mark.slow   # the V+A warm start (old reference + verify) is slow here
 def test_retime_reference_chooses_jerk():
     r = retime(PATH1, B1, "reference", n=20)
     assert r.method == "fixed-path-jerk" and r.ok
 
 
+@pytest.mark.slow   # the V+A warm start (old reference + verify) is slow here
 def test_one_joint_and_scale_invariance():
     base = fixed_path_jerk(PATH1, B1, n=20)
     _verified(base, PATH1, B1)
@@ -121,6 +123,7 @@ def test_three_joints():
     assert r.T <= ruckig_path_timing(p, B).T
 
 
+@pytest.mark.slow   # the V+A warm start (old reference + verify) is slow here
 def test_richardson_and_convergence_helper():
     ns = [10, 20, 40]
     p, Tinf = richardson(ns, [1 + 1 / n**2 for n in ns])

@@ -21,6 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ...bounds import JointBounds
+from ...errors import InvalidInputError, PlanningError
 
 
 @dataclass(frozen=True)
@@ -78,20 +79,24 @@ def va_reference(path, bounds: JointBounds):
     from ...verify import verify
 
     va = JointBounds(bounds.velocity, bounds.acceleration)
-    r = retime(path, va, "reference")
     note = "V+A reference (phase plane)"
-    if r.ok and r.trajectory is not None and verify(r.trajectory, va).feasible:
-        return r.T, profile_of(path, r.trajectory, source=note), note
+    try:
+        r = retime(path, va, "reference")
+        if r.ok and r.trajectory is not None and verify(r.trajectory, va).feasible:
+            return r.T, profile_of(path, r.trajectory, source=note), note
+        why = r.status.value
+    except (PlanningError, InvalidInputError) as exc:   # old reference: s in [0, 1] only
+        why = f"{type(exc).__name__}: {exc}"
     # --- fallback (the phase-plane reference may be wrong on splines until it is
     # replaced by the exact version): toppra's repaired V+A optimum -------------
     from ...solvers.toppra_adapter import toppra_min_time
 
     t = toppra_min_time(path, va)
     if not t.ok:
-        return None, None, f"no V+A reference: {r.message}; toppra: {t.message}"
+        return None, None, f"no V+A reference ({why}); toppra: {t.message}"
     raw = t.details.get("raw")
     T = raw.T if raw is not None and raw.T is not None else t.T
-    note = f"toppra V+A (reference failed verification: {r.status.value})"
+    note = f"toppra V+A (the reference failed: {why})"
     return T, profile_of(path, t.trajectory, source=note), note
     # --- end of fallback -------------------------------------------------------
 
