@@ -51,7 +51,7 @@ def point(point, settings):
     r, t = timed(lambda: phase_plane(path, VA))
     ref = r.T
     vel_inf = min_time_velocity(path, VA.v).T
-    rows = [row("fixed-path-phase-plane", ref, ref, traj=r.trajectory(1000), bounds=VA, bc=bc,
+    rows = [row("fixed-path-phase-plane", ref, ref, traj=r.trajectory(), bounds=VA, bc=bc,
                  t=t, velocity_infimum=vel_inf)]
     calls = {
         "toppra-vel-acc": lambda: toppra_min_time(path, VA),

@@ -66,7 +66,7 @@ def point(point, settings):
     rows = [row("fixed-path-velocity-closed-form", ref_v, ref_v)]
     pp, t = timed(lambda: phase_plane(path, VA))
     ref_a = pp.T
-    rows.append(row("fixed-path-phase-plane", ref_a, ref_a, traj=pp.trajectory(1000),
+    rows.append(row("fixed-path-phase-plane", ref_a, ref_a, traj=pp.trajectory(),
                      bounds=VA, bc=bc, t=t))
     Ts = exam_uniform_scaling_time(path, cubic_law(), V.v)
     rows.append(row("exam-uniform-scaling", Ts, ref_v, traj=PathTrajectory(path, cubic_law(), Ts),

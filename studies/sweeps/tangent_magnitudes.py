@@ -46,7 +46,7 @@ def point(point, settings):
 
     def pp():
         r, t = timed(lambda: phase_plane(path, VA))
-        return row("fixed-path-phase-plane", r.T, r.T, traj=r.trajectory(1000), bounds=VA,
+        return row("fixed-path-phase-plane", r.T, r.T, traj=r.trajectory(), bounds=VA,
                     bc=bc, t=t)
     rows.append(guard("fixed-path-phase-plane", None, pp))
     return rows
