@@ -15,6 +15,7 @@ from studies.sweeps import (
     grid_resolution,
     jerk_bounds,
     random_tasks,
+    random_waypoints,
     tangent_magnitudes,
     velocity_bounds,
 )
@@ -39,4 +40,5 @@ def _study(module) -> Study:
 
 
 STUDIES = {s.name: s for s in map(_study, (velocity_bounds, tangent_magnitudes, accel_bounds,
-                                           grid_resolution, random_tasks, jerk_bounds))}
+                                           grid_resolution, random_tasks, random_waypoints,
+                                           jerk_bounds))}
