@@ -263,7 +263,18 @@ class _TimedPath(FunctionTrajectory):
                 return path(s, 2) * sd**2 + path(s, 1) * sdd
             return path(s, 3) * sd**3 + 3 * path(s, 2) * sd * sdd + path(s, 1) * sddd
 
-        super().__init__(f, T, path.dof, 3, tuple(timing.pp.x[1:-1]))
+        # the joint acceleration and jerk may jump where ruckig's jerk switches (the knots
+        # of s(t)) and where s(t) crosses a breakpoint of the path (the path's q'' or q'''
+        # jumps there): both are declared, so that the verifier's peak search and its
+        # consistency check work piece by piece
+        times = {float(x) for x in timing.pp.x[1:-1]}
+        s_t = PPoly(timing.pp.c.reshape(timing.pp.c.shape[:2]), timing.pp.x)
+        for bp in path.breakpoints[1:-1]:
+            r = np.asarray(s_t.solve(bp, extrapolate=False), float)
+            r = r[np.isfinite(r) & (r > 0) & (r < T)]
+            if r.size:
+                times.add(float(r[0]))
+        super().__init__(f, T, path.dof, 3, tuple(sorted(times)))
 
 
 __all__ = ["ruckig_joint_space", "ruckig_path_timing", "path_limits"]

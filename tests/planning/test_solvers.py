@@ -174,3 +174,11 @@ def test_ruckig_ppoly_matches_ruckig_at_time():
         assert np.allclose(pp(t), p, atol=1e-9)
         assert np.allclose(pp.derivative(1)(t), v, atol=1e-9)
         assert np.allclose(pp.derivative(2)(t), a, atol=1e-9)
+
+
+def test_ruckig_path_declares_path_breakpoint_crossings():
+    # q''' of the path jumps where s(t) crosses a spline knot: declared, so it verifies
+    from studies.compare.ur5 import ur5_problem
+    path, _, _, _, vaj, _ = ur5_problem()
+    r = ruckig_path_timing(path, vaj)
+    assert r.ok and verify(r.trajectory, vaj).ok
