@@ -482,3 +482,132 @@ def worst_rows(P, u: np.ndarray, sdot: np.ndarray, bounds: JointBounds, idx: np.
     d2 = d2[:, 0][rows, ji]
     A = bounds.a[ji]
     return d1 / A, (1 - tbest) * d2 / A, tbest * d2 / A
+
+
+# ----------------------------------------------------------------- graded grid
+#: Geometric ratio and depth of the mesh grading towards a stop point (see graded_grid).
+GRADE_RATIO = 0.5
+GRADE_LEVELS = 14
+
+
+def stop_points(path) -> list[float]:
+    r"""Every :math:`s^*` (interior, in a piece or at a breakpoint) where all :math:`q_i'`
+    vanish: reversals, cusps and monotone stops alike (exact paths; empty otherwise)."""
+    pieces = getattr(path, "pieces", None)
+    if pieces is None:
+        return []
+    m1 = path.max_abs_derivative(1)[0]
+    act = m1 > 0
+    if not np.any(act):
+        return []
+    s0, s1 = path.s_range
+    tol = 1e-8 * m1[act]
+    out = []
+    for p in pieces:
+        h = p.s_b - p.s_a
+        for x in _candidates_d1(p):
+            d1 = np.array([p.joint(i, 1)(x) for i in range(p.coef.shape[1])])
+            if np.all(np.abs(d1[act]) <= tol):
+                out.append(p.s_a + x)
+        for x in (0.0, h):                       # piece ends (breakpoints)
+            d1 = np.array([p.joint(i, 1)(x) for i in range(p.coef.shape[1])])
+            if np.all(np.abs(d1[act]) <= tol):
+                out.append(p.s_a + x)
+    out = sorted(s for s in out if s0 + 1e-9 * (s1 - s0) < s < s1 - 1e-9 * (s1 - s0))
+    merged = []
+    for s in out:
+        if not merged or s - merged[-1] > 1e-7 * (s1 - s0):
+            merged.append(s)
+    return merged
+
+
+def _candidates_d1(piece):
+    h = piece.s_b - piece.s_a
+    out = []
+    for i in range(piece.coef.shape[1]):
+        c = np.trim_zeros(piece.joint(i, 1).coef, "b")
+        if c.size < 2:
+            continue
+        for r in np.atleast_1d(np.polynomial.Polynomial(c).roots()):
+            if abs(r.imag) <= 1e-6 * h and -1e-9 * h <= r.real <= h * (1 + 1e-9):
+                out.append(float(np.clip(r.real, 0.0, h)))
+    return out
+
+
+def reversal_points_u(P: SolverPath) -> list[float]:
+    r"""The stop points of ``P.path`` that ``P`` leaves alone (the motion stops or turns
+    there), in :math:`u`."""
+    done = [st.s for st in P.stops]
+    s0, s1 = P.path.s_range
+    return [P.u_of_s(s) for s in stop_points(P.path)
+            if all(abs(s - d) > 1e-7 * (s1 - s0) for d in done)]
+
+
+def graded_grid(g: np.ndarray, points, ratio: float = GRADE_RATIO,
+                levels: int = GRADE_LEVELS) -> np.ndarray:
+    r"""Grid ``g`` graded geometrically towards each of ``points`` (in :math:`u`).
+
+    At a stop point the optimal :math:`b = \dot u^2` has a singular arc (the acceleration
+    rows lose their :math:`a` coefficient: :math:`q' = 0`), and a grid of spacing h there
+    costs O(h) in T (first order, whatever the order elsewhere).  Nodes
+    :math:`u^* \pm h r^k`, k = 0..``levels``, h the local spacing of ``g``, confine that
+    error to :math:`O(h r^{levels})` for ``2 levels`` extra nodes per point; ``g``'s nodes
+    within h of :math:`u^*` are replaced."""
+    pts = np.array(sorted(p for p in points if 0.0 < p < 1.0))
+    if pts.size == 0:
+        return g
+    keep = np.ones(g.size, bool)
+    add = [pts]
+    for p in pts:
+        k = int(np.clip(np.searchsorted(g, p), 1, g.size - 1))
+        h = g[k] - g[k - 1]
+        keep[1:-1] &= np.abs(g[1:-1] - p) > h
+        d = h * ratio ** np.arange(levels + 1)
+        add += [p - d, p + d]
+    out = np.unique(np.concatenate([g[keep]] + add))
+    return out[(out >= 0.0) & (out <= 1.0)]
+
+
+#: Largest grid step, in units of the local path length scale |q_i'|/|q_i''| (refine_grid).
+STEP_SCALE = 0.25
+#: Bisection rounds of refine_grid (the interval at a stop point shrinks by 2 each round).
+REFINE_ROUNDS = 12
+
+
+def _stiffness(P, x, bounds: JointBounds) -> np.ndarray:
+    r""":math:`\max_i |q_i''|/|q_i'|` at ``x`` over the joints whose :math:`|q_i''|/A_i` is at
+    least 1 % of the largest (a joint with a negligible curvature never pins
+    :math:`\ddot u`)."""
+    d1, d2 = np.abs(P(x, 1)), np.abs(P(x, 2))
+    fin = np.isfinite(bounds.a)
+    w = np.where(fin, d2 / np.where(fin, bounds.a, 1.0), 0.0)
+    act = w >= 0.01 * np.max(w, axis=1, keepdims=True)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        rho = np.where(act & (d2 > 0), d2 / d1, 0.0)
+    return np.max(np.nan_to_num(rho, nan=0.0, posinf=1e300), axis=1)
+
+
+def refine_grid(P, g: np.ndarray, bounds: JointBounds, c: float = STEP_SCALE,
+                rounds: int = REFINE_ROUNDS) -> np.ndarray:
+    r"""Bisect the intervals of ``g`` whose step exceeds ``c`` times the local length
+    scale :math:`|q_i'|/|q_i''|` of the path (acceleration bounds only).
+
+    With :math:`\ddot u` constant on an interval, the acceleration row at its start pins
+    :math:`a \approx -q_i''b/q_i'` (to within :math:`A_i/|q_i'|`), so
+    :math:`b_{k+1} \approx b_k(1 - 2h\,q_i''/q_i')`: a step above :math:`|q_i'/(2q_i'')|`
+    forces b (the speed) far down, an O(1) error that a finer uniform grid removes only
+    slowly (first order).  That happens where :math:`q_i'` is small against
+    :math:`q_i''`: around every stop point (:math:`q' \to 0`, the bisection grades the
+    mesh geometrically towards it) and after a breakpoint where :math:`q''` jumps."""
+    if not bounds.has_acceleration:
+        return g
+    t = np.array([1e-9, 0.25, 0.5, 0.75, 1 - 1e-9])
+    for _ in range(rounds):
+        h = np.diff(g)
+        x = g[:-1, None] + h[:, None] * t
+        rho = _stiffness(P, x.ravel(), bounds).reshape(x.shape).max(axis=1)
+        bad = h * rho > c
+        if not np.any(bad):
+            break
+        g = np.unique(np.concatenate([g, 0.5 * (g[:-1] + g[1:])[bad]]))
+    return g

@@ -47,8 +47,11 @@ from ._common import (
     REPAIR_TRIGGER,
     RESIDUAL_TOL,
     check_inputs,
+    graded_grid,
     grid_with_breakpoints,
     interval_ratios,
+    refine_grid,
+    reversal_points_u,
     solver_path,
     tighten,
     time_scale,
@@ -109,7 +112,8 @@ def _xmax(d1: np.ndarray, v: np.ndarray) -> np.ndarray:
 
 def fixed_path_min_time(path, bounds: JointBounds, *, n: int = 400, grid: str = "chebyshev",
                         acc_at: str = "midpoint", ipopt: dict | None = None,
-                        repair: bool = True, max_repairs: int = 6) -> MinTimeResult:
+                        repair: bool = True, max_repairs: int = 6,
+                        refine: bool = False) -> MinTimeResult:
     r"""Verscheure et al.'s fixed-path minimum-time problem, solved by IPOPT.
 
     Minimise :math:`\sum_k 2\Delta w_k / (\sqrt{b_k} + \sqrt{b_{k+1}})` subject to
@@ -139,6 +143,13 @@ def fixed_path_min_time(path, bounds: JointBounds, *, n: int = 400, grid: str = 
         Re-solve with locally tightened bounds until the profile holds between
         gridpoints (default); ``False``: the raw optimum of the discretised NLP.
     max_repairs : int
+    refine : bool
+        Experimental (default off): nodes at the stop points and bisection of the
+        intervals longer than a quarter of the local length scale |q'|/|q''|
+        (:func:`~planning.solvers._common.refine_grid`).  Measured on the 1-DoF
+        Hermite problem s5_15 (C^1, q'' jumps 20x at a breakpoint): the raw casadi
+        optimum goes from +24 % to +1e-4, but neither the repaired output nor toppra
+        improves yet (+27 to +33 %), and on the exam path it only adds nodes.
 
     Returns
     -------
@@ -156,7 +167,12 @@ def fixed_path_min_time(path, bounds: JointBounds, *, n: int = 400, grid: str = 
     name = "casadi-fixed-path-vel-acc" if acc else "casadi-fixed-path-velocity"
     t0 = time.perf_counter()
     P = solver_path(path)
-    u = grid_with_breakpoints(gridpoints(n, grid), P.breakpoints)
+    if refine:   # stop points as nodes, the breakpoints (never dropped), local bisection
+        u = grid_with_breakpoints(graded_grid(gridpoints(n, grid), reversal_points_u(P),
+                                            levels=0), P.breakpoints)
+        u = refine_grid(P, u, bounds)
+    else:
+        u = grid_with_breakpoints(gridpoints(n, grid), P.breakpoints)
     ni = u.size - 1
     lam = time_scale(P, bounds, u)
     dw = lam * np.diff(u)

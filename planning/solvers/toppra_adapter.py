@@ -50,9 +50,12 @@ from ._common import (
     CALLABLE_NOTE,
     RESIDUAL_TOL,
     check_inputs,
+    graded_grid,
     grid_with_breakpoints,
     interval_ratios,
     node_factors,
+    refine_grid,
+    reversal_points_u,
     solver_path,
     tighten,
     time_scale,
@@ -190,7 +193,8 @@ def _solve_once(tp, g_w, bounds: JointBounds, fv_nodes, fa_nodes):
 def toppra_min_time(path, bounds: JointBounds, *, n: int | None = None,
                     grid: str = "chebyshev", method: str | None = None,
                     extrapolate: bool = False, repair: bool = True,
-                    max_repairs: int = 6) -> MinTimeResult:
+                    max_repairs: int = 6,
+                    refine: bool = False) -> MinTimeResult:
     r"""Minimum-time rest-to-rest parametrization of ``path`` by TOPP-RA.
 
     Parameters
@@ -211,6 +215,13 @@ def toppra_min_time(path, bounds: JointBounds, *, n: int | None = None,
         gridpoints (default).  ``False``: toppra's raw output.
     max_repairs : int
         Most re-solves; if the profile still overshoots the status is FAILED.
+    refine : bool
+        Experimental (default off): nodes at the stop points and bisection of the
+        intervals longer than a quarter of the local length scale |q'|/|q''|
+        (:func:`~planning.solvers._common.refine_grid`).  Measured on the 1-DoF
+        Hermite problem s5_15 (C^1, q'' jumps 20x at a breakpoint): the raw casadi
+        optimum goes from +24 % to +1e-4, but neither the repaired output nor toppra
+        improves yet (+27 to +33 %), and on the exam path it only adds nodes.
 
     Returns
     -------
@@ -230,7 +241,12 @@ def toppra_min_time(path, bounds: JointBounds, *, n: int | None = None,
     name = method or ("toppra-vel-acc" if acc else "toppra-velocity")
     t0 = time.perf_counter()
     P = solver_path(path)
-    g = grid_with_breakpoints(gridpoints(n, grid), P.breakpoints)
+    if refine:   # stop points as nodes, the breakpoints (never dropped), local bisection
+        g = grid_with_breakpoints(graded_grid(gridpoints(n, grid), reversal_points_u(P),
+                                            levels=0), P.breakpoints)
+        g = refine_grid(P, g, bounds)
+    else:
+        g = grid_with_breakpoints(gridpoints(n, grid), P.breakpoints)
     lam = time_scale(P, bounds, g)
     tp = _classes()["path"](P, lam)
     ni = g.size - 1

@@ -20,7 +20,11 @@ from tests.oracle.problems import random_problems, reference_time
 
 EXAM = cubic_hermite_path([math.pi / 2, math.pi], [0, 0], [-2.5, 2.5], [-0.3, -0.1])
 T_EXAM = 1.620280260446
-#: Stated accuracy (relative, from above) of the default settings; first order in h.
+#: Stated accuracy (relative, from above) of the default settings (toppra n=400, casadi
+#: n=200, repaired), per method.  Where it comes from: the worst errors measured on seeds 3
+#: and 5 are the monotone stops (toppra +3.4 % on s5_26, casadi +2.2 % on s5_25) and the
+#: 1-DoF C^1 Hermite s5_15 (+30 %, both: q'' jumps 20x at a knot, see refine_grid);
+#: 2 % is the target for the rest (first order in h where ``u''`` is stiff).
 TOL = {"toppra": 2e-2, "casadi": 2e-2}
 
 
