@@ -102,10 +102,10 @@ def _zero_order(e: np.ndarray, ell: float) -> int:
     return e.shape[0]
 
 
-def _candidates(piece):
+def _candidates(piece, joints=None):
     h = piece.s_b - piece.s_a
     out = []
-    for i in range(piece.coef.shape[1]):
+    for i in range(piece.coef.shape[1]) if joints is None else joints:
         for order in (1, 2):
             p = piece.joint(i, order)
             c = np.trim_zeros(p.coef, "b")
@@ -154,7 +154,10 @@ def monotone_stops(path) -> list[Stop]:
     found = []            # (s, m, left coef, right coef, lo, hi): window limits
     for p in pieces:
         h = p.s_b - p.s_a
-        xs = sorted(set(round(x / h, 9) * h for x in _candidates(p)))
+        # a stop needs q_i' = 0 for every joint, so the roots of one moving joint's q' and
+        # q'' (a double root may come out as a complex pair) are the only candidates
+        lead = int(np.argmax(np.max(np.abs(p.coef[1:]), axis=0)))    # moves in this piece
+        xs = sorted(set(round(x / h, 9) * h for x in _candidates(p, (lead,))))
         for x in xs:
             if x <= 1e-9 * h or x >= h * (1 - 1e-9):
                 continue                   # at a breakpoint: handled below
