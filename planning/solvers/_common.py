@@ -414,6 +414,16 @@ def tighten(fv: np.ndarray, fa: np.ndarray, rv: np.ndarray, ra: np.ndarray) -> b
     return changed
 
 
+def spread_to_neighbours(f: np.ndarray) -> None:
+    r"""Give the neighbours of each tightened interval half its tightening (in log, the
+    square root of its factor), in place.  A re-solve moves the profile, so the overshoot
+    reappears next to the intervals just tightened; anticipating it saves a re-solve (on
+    the 6-DoF spline: 1 re-solve instead of 2, T + 6e-7 relative)."""
+    r = np.sqrt(f)
+    f[1:] = np.minimum(f[1:], r[:-1])
+    f[:-1] = np.minimum(f[:-1], r[1:])
+
+
 def node_factors(f: np.ndarray) -> np.ndarray:
     r"""Per-node factor from per-interval factors: the smaller of the adjacent intervals."""
     out = np.ones(f.size + 1)

@@ -57,6 +57,7 @@ from ._common import (
     refine_grid,
     reversal_points_u,
     solver_path,
+    spread_to_neighbours,
     tighten,
     time_scale,
 )
@@ -284,6 +285,8 @@ def toppra_min_time(path, bounds: JointBounds, *, n: int | None = None,
                 break
         if not tighten(fv, fa, rv, ra):
             break
+        spread_to_neighbours(fv)
+        spread_to_neighbours(fa)
     if repair and over > RESIDUAL_TOL:
         return fail(Status.FAILED, f"repair did not converge in {max_repairs} re-solves "
                     f"(still {100 * over:.3g} % over a bound between gridpoints)",
