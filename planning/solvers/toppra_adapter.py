@@ -64,6 +64,12 @@ from ._common import (
 
 #: Cap of toppra's x = wdot^2 where no velocity bound applies (w scaled: x = O(1)).
 X_CAP = 1e8
+#: acc_at="midpoint": an interval whose peak/bound exceeds 1 + this gets the rows at both
+#: ends; below it its bounds are tightened.  Measured on the exam path (n=400): the raw
+#: midpoint optimum is +1.7e-6 (second order; "ends": +3.6e-4), but repaired it is +3.9e-4
+#: with 1e-7 (every acceleration-active interval switches: the "ends" result), +4.9e-4 with
+#: 1e-3 and FAILED with 1e-2 (tightening by the squared ratio is too crude for that).
+SWITCH_TO_ENDS = 1e-7
 
 
 def _toppra():
@@ -127,9 +133,10 @@ def _classes():
         path's one-sided derivatives: the right end of an interval that ends at a
         breakpoint uses the left limit, where :math:`q''` may jump)."""
 
-        def __init__(self, a, f):
+        def __init__(self, a, f, mid=None):
             super().__init__()
             a = np.asarray(a, float)
+            self.mid = mid
             self.mask = np.isfinite(a)
             self.a, self.f, self.dof = a, np.asarray(f, float), len(a)
             self.identical = True
@@ -156,6 +163,15 @@ def _classes():
             a[:-1, d:] = l1 + 2 * dl * l2
             b[:-1, d:] = l2
             a[-1, d:], b[-1, d:] = a[-1, :d], b[-1, :d]
+            if self.mid is not None and np.any(self.mid):
+                # intervals in self.mid: the row at the interval midpoint instead (second
+                # order: the secant slope a_k is the derivative of b there)
+                k = np.flatnonzero(self.mid)
+                gm = 0.5 * (g[k] + g[k + 1])
+                m1, m2 = rows(gm, 1) * scale[k], rows(gm, 2) * scale[k]
+                a[k, :d] = m1 + dl[k] * m2
+                b[k, :d] = m2
+                a[k, d:], b[k, d:] = a[k, :d], b[k, :d]
             # rows of O(1): toppra's seidel LP returns NaN when a joint's rows are tiny
             # (a joint whose bound is 1e3x the others' never binds), so each column is
             # divided by its largest coefficient and its bound scaled alike
@@ -179,13 +195,13 @@ def toppra_path(path, lam: float = 1.0):
     return _classes()["path"](P, lam)
 
 
-def _solve_once(tp, g_w, bounds: JointBounds, fv_nodes, fa_nodes):
+def _solve_once(tp, g_w, bounds: JointBounds, fv_nodes, fa_nodes, mid=None):
     import toppra.algorithm as algo
 
     C = _classes()
     cons = [C["vel"](bounds.v, fv_nodes)]
     if bounds.has_acceleration:
-        cons.append(C["acc"](bounds.a, fa_nodes))
+        cons.append(C["acc"](bounds.a, fa_nodes, mid))
     inst = algo.TOPPRA(cons, tp, gridpoints=g_w)
     _, sd, _ = inst.compute_parameterization(0.0, 0.0)
     return sd, str(getattr(inst.problem_data, "return_code", ""))
@@ -195,7 +211,7 @@ def toppra_min_time(path, bounds: JointBounds, *, n: int | None = None,
                     grid: str = "chebyshev", method: str | None = None,
                     extrapolate: bool = False, repair: bool = True,
                     max_repairs: int = 6,
-                    refine: bool = False) -> MinTimeResult:
+                    refine: bool = False, acc_at: str = "ends") -> MinTimeResult:
     r"""Minimum-time rest-to-rest parametrization of ``path`` by TOPP-RA.
 
     Parameters
@@ -216,6 +232,11 @@ def toppra_min_time(path, bounds: JointBounds, *, n: int | None = None,
         gridpoints (default).  ``False``: toppra's raw output.
     max_repairs : int
         Most re-solves; if the profile still overshoots the status is FAILED.
+    acc_at : {"ends", "midpoint"}
+        Where the acceleration rows are imposed: at both ends of every interval
+        (default, toppra's interpolation scheme, first order) or at the interval
+        midpoints (second order raw, but it overshoots between gridpoints; repair
+        switches the overshooting intervals to "ends", see SWITCH_TO_ENDS).
     refine : bool
         Experimental (default off): nodes at the stop points and bisection of the
         intervals longer than a quarter of the local length scale |q'|/|q''|
@@ -252,6 +273,7 @@ def toppra_min_time(path, bounds: JointBounds, *, n: int | None = None,
     tp = _classes()["path"](P, lam)
     ni = g.size - 1
     fv, fa = np.ones(ni), np.ones(ni)
+    mid = np.full(ni, acc_at == "midpoint")
     base = {"n": ni, "grid": grid, "gridpoints": g, "time_scale": lam,
             "stop_points": tuple(st.s for st in P.stops), "s_of_u": P.s_of_u}
     if not P.exact:
@@ -265,7 +287,8 @@ def toppra_min_time(path, bounds: JointBounds, *, n: int | None = None,
     code = ""
     for it in range(max_repairs + 1):  # noqa: B007 - it is reported after the loop
         try:
-            sd, code = _solve_once(tp, lam * g, bounds, node_factors(fv), node_factors(fa))
+            sd, code = _solve_once(tp, lam * g, bounds, node_factors(fv), node_factors(fa),
+                                   mid)
         except Exception as exc:  # noqa: BLE001 - toppra raises assorted errors
             return fail(Status.FAILED, f"toppra raised {type(exc).__name__}: {exc}")
         if sd is None or not np.all(np.isfinite(sd)) or np.any((sd[1:] + sd[:-1]) <= 0):
@@ -283,7 +306,14 @@ def toppra_min_time(path, bounds: JointBounds, *, n: int | None = None,
                                  "overshoot": max(over, 0.0)})
             if not repair:
                 break
-        if not tighten(fv, fa, rv, ra):
+        # an interval with midpoint rows that overshoots gets the rows at both ends (as do
+        # its neighbours); one that already has them gets its bounds tightened
+        switch = (ra > 1.0 + SWITCH_TO_ENDS) & mid
+        if np.any(switch):
+            mid[switch] = False
+            mid[1:] &= ~switch[:-1]
+            mid[:-1] &= ~switch[1:]
+        if not (tighten(fv, fa, rv, np.where(switch, 0.0, ra)) or np.any(switch)):
             break
         spread_to_neighbours(fv)
         spread_to_neighbours(fa)
