@@ -63,7 +63,8 @@ def report_markdown(st, seconds: float, missing: list | None = None) -> str:
         parts += ["## Summary: which method to trust", "", "### Exercise 3 (2R arm)", "",
                   verdict_markdown(data), ""]
     for name, prob in st.problems.items():
-        parts += [f"### Problem `{name}`", "", verdict_markdown(prob.json), ""]
+        if getattr(prob, "json", None):
+            parts += [f"### Problem `{name}`", "", verdict_markdown(prob.json), ""]
     if st.motion:
         gif = next((m for m in st.motion if Path(m).suffix == ".gif"), None)
         strip = next((m for m in st.motion if Path(m).suffix == ".png"), None)
@@ -203,7 +204,8 @@ def _compare_stage(out: Path, st: Stages):
 
     st.comparison = run_comparison()
     st.compare = write_outputs(st.comparison, out)
-    st.motion = arm_animation(st.comparison, out / "figures")
+    if st.comparison is not None:
+        st.motion = arm_animation(st.comparison, out / "figures")
 
 
 def _problem_stage(out: Path, st: Stages, name: str):

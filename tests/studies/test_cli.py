@@ -117,6 +117,7 @@ def _fake_stages(monkeypatch, stop_at):
     monkeypatch.setattr(studies.exam.run, "run", lambda out: _Done())
     monkeypatch.setattr(studies.compare.run, "run_comparison", lambda: None)
     monkeypatch.setattr(studies.compare.run, "write_outputs", lambda d, out: _Done())
+    monkeypatch.setattr(studies.compare.run, "run_problem", lambda name, out: _Done())
     calls = []
 
     def run_named(name, out, **kw):
@@ -136,7 +137,8 @@ def test_report_ctrl_c_stops_everything_and_says_so(tmp_path, capsys, monkeypatc
     assert calls == ["velocity-bounds", "tangent-magnitudes"]        # the rest never ran
     assert len(err.strip().splitlines()) == 1 and "interrupted" in err
     assert [ln.split(":")[0] for ln in out.splitlines()] == \
-        ["exam", "compare", "sweep velocity-bounds", "sweep tangent-magnitudes"]
+        ["exam", "compare", "compare --problem ur5-waypoints", "sweep velocity-bounds",
+         "sweep tangent-magnitudes"]
     assert all(" s" in ln for ln in out.splitlines())                  # durations
     md = (tmp_path / "REPORT.md").read_text()
     assert "Cut short (interrupted): 4 of 10 points done" in md
@@ -153,8 +155,9 @@ def test_report_ctrl_c_outside_a_sweep(tmp_path, capsys, monkeypatch):
     assert main(["report", "--out", str(tmp_path), "--no-progress"]) == 130
     err = capsys.readouterr().err
     assert len(err.strip().splitlines()) == 1 and "Traceback" not in err
-    assert "Not run (the report was cut short): the method comparison, sweep" in \
-        (tmp_path / "REPORT.md").read_text()
+    md = (tmp_path / "REPORT.md").read_text()
+    assert "Not run (the report was cut short): the method comparison, comparison " \
+        "`ur5-waypoints`, sweep" in md
 
 
 def test_report_complete_exits_0(tmp_path, capsys, monkeypatch):

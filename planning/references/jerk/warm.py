@@ -1,8 +1,7 @@
 r"""Warm start and brackets of the jerk-limited NLP.
 
 * the V+A time-optimal motion (a lower bound of the jerk-limited time) from the
-  toolkit's reference, checked by :func:`planning.verify.verify`; toppra if it
-  fails (Pham & Pham 2018);
+  exact phase plane (:mod:`planning.references.phase_plane`);
 * the uniformly scaled quintic law (an upper bound, exact);
 * the path speed profile :math:`s(t)` of any trajectory along the path, by
   matching the joint-space arc length and projecting :math:`\dot q` on :math:`q'`.
@@ -74,31 +73,17 @@ def profile_of(path, traj, n: int = 2001, source: str = "") -> Profile:
 
 
 def va_reference(path, bounds: JointBounds):
-    r"""``(T_VA, Profile, note)`` of the V+A time-optimal motion, ``T_VA`` None if none."""
-    from ...retime import retime
-    from ...verify import verify
+    r"""``(T_VA, Profile, note)`` of the V+A time-optimal motion (the exact phase plane),
+    ``T_VA`` None if there is none."""
+    from ..phase_plane import phase_plane
 
     va = JointBounds(bounds.velocity, bounds.acceleration)
-    note = "V+A reference (phase plane)"
+    note = "V+A reference (exact phase plane)"
     try:
-        r = retime(path, va, "reference")
-        if r.ok and r.trajectory is not None and verify(r.trajectory, va).feasible:
-            return r.T, profile_of(path, r.trajectory, source=note), note
-        why = r.status.value
-    except (PlanningError, InvalidInputError) as exc:   # old reference: s in [0, 1] only
-        why = f"{type(exc).__name__}: {exc}"
-    # --- fallback (the phase-plane reference may be wrong on splines until it is
-    # replaced by the exact version): toppra's repaired V+A optimum -------------
-    from ...solvers.toppra_adapter import toppra_min_time
-
-    t = toppra_min_time(path, va)
-    if not t.ok:
-        return None, None, f"no V+A reference ({why}); toppra: {t.message}"
-    raw = t.details.get("raw")
-    T = raw.T if raw is not None and raw.T is not None else t.T
-    note = f"toppra V+A (the reference failed: {why})"
-    return T, profile_of(path, t.trajectory, source=note), note
-    # --- end of fallback -------------------------------------------------------
+        r = phase_plane(path, va)
+    except (PlanningError, InvalidInputError) as exc:
+        return None, None, f"no V+A reference ({type(exc).__name__}: {exc})"
+    return r.T, profile_of(path, r.trajectory(), source=note), note
 
 
 def upper_time(path, bounds: JointBounds) -> float:
