@@ -328,3 +328,81 @@ def test_velocity_inf_per_joint():
     p = PolynomialPath(np.array([[0, 0], [-.5, -.5], [.5, -.25], [0, 1.]]))
     b = JointBounds((np.inf, 1.0), (1.0, 1.0))
     _oracle_check(p, b)
+
+
+# --- stress test: seeded random problems of several kinds ------------------------------
+
+def _stress_problem(seed: int):
+    """Seeded random problem ``seed``: (kind, path, bounds).  Kinds cycle through 2R-like
+    Hermite cubics (Cartesian tangents 0.5-5), random 3-7 DoF cubics and splines through
+    random waypoints; bounds ratios up to 1e3 (some infinite velocity bounds)."""
+    import math
+
+    from tests.conftest import tangent_path_problem
+    rng = np.random.default_rng(10_000 + seed)
+    kind = ("2r", "cubic", "spline")[seed % 3]
+    if kind == "2r":
+        rA, rB = rng.uniform(1.05, 2.95, 2)
+        thA, thB, dA, dB = rng.uniform(-math.pi, math.pi, 4)
+        mA, mB = np.exp(rng.uniform(math.log(0.5), math.log(5.0), 2))
+        path = tangent_path_problem(
+            2.0, 1.0, (rA * math.cos(thA), rA * math.sin(thA)),
+            (rB * math.cos(thB), rB * math.sin(thB)),
+            (mA * math.cos(dA), mA * math.sin(dA)), (mB * math.cos(dB), mB * math.sin(dB))).path
+    elif kind == "cubic":
+        dof = int(rng.integers(3, 8))
+        path = cubic_hermite_path(*rng.uniform(-3, 3, size=(4, dof)))
+    else:
+        dof = int(rng.integers(2, 7))
+        m = int(rng.integers(3, 7))
+        bc = ("not-a-knot", "natural", "clamped")[int(rng.integers(0, 3))]
+        path = waypoint_path(rng.uniform(-2, 2, size=(m, dof)), bc=bc)
+    dof = int(path.dof)
+    v = 2.0 * 10 ** rng.uniform(-1.5, 1.5, dof)
+    a = 10.0 * 10 ** rng.uniform(-1.5, 1.5, dof)
+    if rng.uniform() < 0.15:
+        v[int(rng.integers(0, dof))] = np.inf
+    return kind, path, JointBounds(tuple(v), tuple(a))
+
+
+def _stress_check(seed: int, with_oracle: bool):
+    kind, path, b = _stress_problem(seed)
+    r = phase_plane(path, b)
+    tr = r.trajectory()
+    rep = verify(tr, b)
+    assert rep.feasible, f"seed {seed} ({kind}): {rep.summary()}"
+    assert abs(tr.duration - r.T) <= 1e-9 * r.T, f"seed {seed} ({kind})"
+    if with_oracle:
+        o = oracle_time(path, b.v, b.a, tol=1e-6)
+        assert abs(r.T - o.T) <= max(1e-6 * r.T, 3 * o.error_estimate), \
+            f"seed {seed} ({kind}): T={r.T!r} oracle={o.T!r} +- {o.error_estimate:.2g}"
+
+
+@pytest.mark.parametrize("block", range(3))
+def test_stress_random_problems(block):
+    """30 seeded random problems (10 per block), all verified, oracle on every 5th."""
+    for seed in range(10 * block, 10 * block + 10):
+        _stress_check(seed, with_oracle=seed % 5 == 0)
+
+
+#: Seeds of the slow stress set that still fail (open defects, not yet diagnosed):
+#: 1110 (2r: verify() finds the acceleration inconsistent with the positions),
+#: 1184 (spline: acceleration 220 % over its bound, T 1.9 % below the oracle),
+#: 1196 (spline: "no admissible continuation" just after s = 0).
+STRESS_KNOWN_FAILING = (1110, 1184, 1196)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("block", range(10))
+def test_stress_random_problems_slow(block):
+    """200 seeded random problems (20 per block), all verified, oracle on every 4th."""
+    for seed in range(1000 + 20 * block, 1000 + 20 * block + 20):
+        if seed not in STRESS_KNOWN_FAILING:
+            _stress_check(seed, with_oracle=seed % 4 == 0)
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(reason="open phase-plane defects, see STRESS_KNOWN_FAILING", strict=True)
+@pytest.mark.parametrize("seed", STRESS_KNOWN_FAILING)
+def test_stress_known_failing(seed):
+    _stress_check(seed, with_oracle=True)

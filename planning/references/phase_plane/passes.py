@@ -56,6 +56,13 @@ END_SNAP = 1e-13
 #: Relative slope gap above which the lowest of several curves through one point is
 #: decided by the slopes alone (the series comparison resolves 1e-9).
 SLOPE_GAP = 1e-7
+#: An event point where some moving joint has |q_j'| below this fraction of max|q_j'| is
+#: a simple zero of q_j' located inexactly (e.g. as a double root of a meet polynomial):
+#: it is snapped to the zero of q_j' (Newton) if that is within SNAP_X.  Left off by
+#: ~1e-13, the 0/0 limit of joint j's arcs there (a zero-inertia point) would read as a
+#: pole and the arc through it would be lost.
+SNAP_REL = 1e-9
+SNAP_X = 1e-9
 #: Safety cap on the number of events of one pass.
 MAX_EVENTS = 100_000
 
@@ -84,6 +91,28 @@ def _free_matches(cands, x0, b0, inf_state):
         if ok:
             out.append(c)
     return out
+
+
+def _snap_to_zero_velocity(pc, x):
+    """x moved onto a nearby simple zero of a moving joint's q_j' (see SNAP_REL)."""
+    for j in pc.act:
+        P = pc.P[j]
+        if len(P) < 2:
+            continue
+        sc = np.abs(P).max()
+        v = pval(P, x)
+        if abs(v) > SNAP_REL * sc:
+            continue
+        dP = P[1:] * _EXP[1:len(P)]
+        xs = x
+        for _ in range(3):
+            dv = pval(dP, xs)
+            if dv == 0.0:
+                break
+            xs -= pval(P, xs) / dv
+        if abs(xs - x) <= SNAP_X and 0.0 <= xs <= 1.0 and abs(pval(P, xs)) <= abs(v):
+            return xs
+    return x
 
 
 def _slope(c, x0):
@@ -242,6 +271,8 @@ class Solver:
             xn = x + d * t
             if abs(xn - xe) <= END_SNAP:
                 xn = xe
+            elif xn != xe:
+                xn = _snap_to_zero_velocity(pc, xn)
             a_, b_ = (x, xn) if d > 0 else (xn, x)
             if b_ > a_:
                 segs.append(Segment(k, a_, b_, c))
