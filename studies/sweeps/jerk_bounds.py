@@ -52,15 +52,16 @@ def _problem(name: str):
 
 def space(points) -> ParameterSpace:
     return ParameterSpace(grid={"J": list(np.round(np.geomspace(10.0, 1e5, points), 6)),
-                                "problem": list(PROBLEMS)})
+                                "problem_id": [float(k) for k in range(len(PROBLEMS))]})
 
 
 def point(point, settings):
     r"""One (J, problem): the jerk-limited optimum and its two brackets."""
-    path, V, A, Jr, bc, warm = _problem(point["problem"])
+    name = PROBLEMS[int(point["problem_id"])]          # grid values are numbers
+    path, V, A, Jr, bc, warm = _problem(name)
     B = JointBounds(V, A, tuple(point["J"] * Jr))
     ref = warm.T_va
-    extra = {"problem": point["problem"], "J_scale": point["J"], "T_va": ref}
+    extra = {"problem": name, "J_scale": point["J"], "T_va": ref}
     rows = [row("fixed-path-phase-plane", ref, ref, status="optimal", **extra)]
     for name, call in (("fixed-path-jerk", lambda: fixed_path_jerk(path, B, warm=warm)),
                        ("ruckig-path", lambda: ruckig_path_timing(path, B))):

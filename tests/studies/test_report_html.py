@@ -66,7 +66,7 @@ def report(tmp_path_factory):
     from studies.animation import arm_animation
     from studies.compare.run import run_comparison, write_outputs
     from studies.exam.run import run as run_exam
-    from studies.report import report_markdown, write_report
+    from studies.report import Stages, report_markdown, write_report
     from studies.sweeps.run import run_named
 
     out = tmp_path_factory.mktemp("report")
@@ -77,8 +77,9 @@ def report(tmp_path_factory):
     motion = arm_animation(comparison, out / "figures")
     sweeps = {"velocity-bounds": run_named("velocity-bounds", out, points=2, workers=1,
                                            progress=False)}
-    path = write_report(out, report_markdown(exam, comparison, compare, sweeps,
-                                             time.perf_counter() - t0, motion))
+    st = Stages(exam=exam, comparison=comparison, compare=compare, motion=motion,
+                sweeps=sweeps)
+    path = write_report(out, report_markdown(st, time.perf_counter() - t0))
     return path.with_suffix(".html")
 
 

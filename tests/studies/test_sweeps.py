@@ -114,7 +114,8 @@ def test_registry_entries_are_complete_and_picklable():
     import pickle
 
     assert set(STUDIES) == {"velocity-bounds", "tangent-magnitudes", "accel-bounds",
-                            "grid-resolution", "random-tasks"}
+                            "grid-resolution", "random-tasks", "random-waypoints",
+                            "jerk-bounds"}
     for name, st in STUDIES.items():
         assert st.name == name and st.space(2).points() and st.description
         assert callable(st.figures) and st.default_points > 0
