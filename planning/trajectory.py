@@ -18,6 +18,11 @@ from .bounds import check_positive_time
 from .timing import TimingLaw
 
 
+#: Relative slack on ``t`` in [0, T]: time grids built from a solver's phase durations
+#: (ruckig's, toppra's) overshoot their sum T by rounding, up to ~1e-11 relative.
+T_SLACK = 1e-9
+
+
 class Trajectory:
     r"""Base class: ``duration`` [s], ``breakpoints`` [s], ``max_order``, ``__call__``."""
 
@@ -31,8 +36,8 @@ class Trajectory:
 
     def _check_t(self, t) -> np.ndarray:
         t = as_array("t", t)
-        if np.any(t < -1e-12 * max(1, self.duration)) or \
-                np.any(t > self.duration * (1 + 1e-12) + 1e-15):
+        slack = T_SLACK * max(1.0, self.duration)
+        if np.any(t < -slack) or np.any(t > self.duration + slack):
             raise InvalidInputError(f"t: must lie in [0, {self.duration:.6g}] s, got {t}")
         return np.clip(t, 0.0, self.duration)
 

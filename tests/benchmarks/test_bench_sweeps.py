@@ -1,7 +1,8 @@
 r"""Throughput of the velocity-bounds sweep with 1 and 2 local workers.
 
-The grid is ``SWEEP_BENCH_POINTS`` values per axis (default 10, i.e. 100 points, so
-that the plain test run stays short); the issue's target is measured with
+The grid is ``SWEEP_BENCH_POINTS`` values per axis (default 3, i.e. 9 points, so that
+the plain test run stays short; 10 gives the 100-point figure); the issue's target is
+measured with
 ``SWEEP_BENCH_POINTS=50`` (2,500 points):
 
     SWEEP_BENCH_POINTS=50 python -m pytest tests/benchmarks/test_bench_sweeps.py \
@@ -22,7 +23,7 @@ import pytest
 from studies.sweeps.engine import run_sweep
 from studies.sweeps.registry import STUDIES
 
-N = int(os.environ.get("SWEEP_BENCH_POINTS", "10"))
+N = int(os.environ.get("SWEEP_BENCH_POINTS", "3"))
 
 
 @pytest.mark.parametrize("workers", [1, 2])
