@@ -17,7 +17,6 @@ from kinematics.validation import as_array
 from .bounds import check_positive_time
 from .timing import TimingLaw
 
-
 #: Relative slack on ``t`` in [0, T]: time grids built from a solver's phase durations
 #: (ruckig's, toppra's) overshoot their sum T by rounding, up to ~1e-11 relative.
 T_SLACK = 1e-9
