@@ -25,7 +25,7 @@ from studies.sweeps.engine import ParameterSpace
 
 NAME = "jerk-bounds"
 COLUMNS = EXTRA + ["problem", "J_scale", "T_va"]
-DEFAULT_POINTS = 6
+DEFAULT_POINTS = 4
 DESCRIPTION = ("J from 10 to 1e5 rad/s^3 (log grid, --points values; UR5: the study's J "
                "ratios scaled so that joint 1 has J) on the exam path and the UR5 problem")
 PROBLEMS = ("exam", "ur5")
