@@ -19,6 +19,7 @@ FAMILY_COLORS = {
     "toppra": "#009E73",        # green
     "casadi": "#CC79A7",        # reddish purple
     "ruckig": "#E69F00",        # orange
+    "jerk-limited": "#D55E00",  # vermillion: fixed-path-jerk
     "other": "#56B4E9",         # sky blue
 }
 FAMILIES = tuple(FAMILY_COLORS)
@@ -36,6 +37,8 @@ REFERENCE_STYLES = ({"color": "#000000", "ls": "-"}, {"color": "#D55E00", "ls": 
 def family(method: str) -> str:
     r"""The family of a method name of ``compare.json`` (``toppra-vel-acc`` -> ``toppra``)."""
     m = method.lower()
+    if m.startswith("fixed-path-jerk"):
+        return "jerk-limited"
     for key in ("toppra", "casadi", "ruckig"):
         if m.startswith(key):
             return key

@@ -38,6 +38,7 @@ EXAM_PATH = "exam cubic (tangents)"
 FREE = "free (joint-space NLP)"
 P_V, P_VA = "fixed-path V", "fixed-path V+A"
 P_FREE, P_VAJ = "free path V+A (lower bound)", "V+A+J (lower bound: fixed-path V+A)"
+P_JERK = "fixed-path V+A+J (converged estimate)"
 
 
 @dataclass
@@ -252,12 +253,17 @@ def fixed_path_jerk(c: Context):
                                                                   2 * DEFAULT_N)), 1)
     r = conv.results[1]
     est = conv.T_extrapolated
+    key = P_VAJ
+    if est is not None:                      # the row's reference: the converged estimate
+        key = P_JERK
+        c.refs[P_JERK] = float(est)
     gap = "" if est is None or r.T is None else f", gap {100 * (r.T / est - 1):.3f} %"
     yield Entry("fixed-path-jerk", EXAM_PATH, f"IPOPT direct transcription, N={DEFAULT_N}",
-                r, P_VAJ, c.VAJ, solve_time=r.solve_time_s,
-                note=f"converged estimate {est} (Richardson, N={conv.ns}, order "
-                     f"{conv.order}, error {conv.error_estimate}){gap}; ratio to the V+A "
-                     f"reference, a lower bound")
+                r, key, c.VAJ, solve_time=r.solve_time_s,
+                note=f"converged estimate {est:.6g} s (Richardson on N = {conv.ns}, fitted "
+                     f"order {conv.order:.2f}, error estimate {conv.error_estimate:.1g})"
+                     f"{gap}; V+A lower bound {c.pp.T:.6g} s" if est is not None else
+                     "no converged estimate (the N-sequence did not converge)")
 
 
 def bang_bang(c: Context):

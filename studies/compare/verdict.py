@@ -35,6 +35,9 @@ def _bounds(row: dict) -> str:
 
 def reference_for(row: dict, refs: dict) -> tuple[str, float | None, bool]:
     r"""``(name, T_ref, is_lower_bound)``: the reference of the row's problem class."""
+    own = row.get("problem") or ""
+    if "converged estimate" in own and refs.get(own):       # fixed-path-jerk: its own limit
+        return "fixed path, V+A+J (converged estimate)", refs[own], False
     cls, b = path_class(row), _bounds(row)
     keys = list(refs)
     if cls == "free":
@@ -142,28 +145,36 @@ def _summary(rows, refs) -> list[str]:
 
 
 TITLES = {"analytic": "Analytic", "phase plane": "Phase plane", "toppra": "toppra",
-          "casadi": "casadi", "ruckig": "ruckig", "other": "Other"}
+          "casadi": "casadi", "ruckig": "ruckig", "jerk-limited": "Jerk-limited along the path",
+          "other": "Other"}
 FAMILY_WORDS = {
     "analytic": ("Analytic timings (uniform scaling of a fixed timing law, closed forms): "
                  "exact, instant and always feasible, but slow: a single speed scale "
                  "lets only one instant touch a bound. Use them for a guaranteed answer, "
                  "and the closed-form infimum as the benchmark of the velocity-only problem "
                  "(it needs velocity jumps at the ends, so it is a number, not a motion)."),
-    "phase plane": ("The phase-plane method integrates the maximal acceleration and "
-                    "deceleration curves under the limit curve: it is the exact reference "
-                    "of the fixed-path V+A problem, and the one to trust for the optimum T; "
-                    "it is slow (about a second) and its trajectory is a tabulated profile."),
+    "phase plane": ("The exact phase plane builds the optimum from closed-form arcs (a "
+                    "saturated joint moves with constant acceleration, a velocity-limited "
+                    "one at constant speed) joined at switching points found as polynomial "
+                    "roots: the exact reference of the fixed-path V+A problem, in "
+                    "milliseconds, with an exact s(t). Trust it for the optimum T."),
     "toppra": ("toppra (TOPP-RA) solves the fixed-path problem by reachability on a grid: "
-               "fast (tens of ms) and within 1e-4 of the optimum, but its piecewise "
-               "constant-acceleration output overshoots the bounds by about the grid error "
-               "(1e-6 to 1e-3), so take its `-scaled` rows, slowed down until the verifier "
-               "passes; with velocity bounds only it needs unbounded acceleration at the ends."),
+               "fast (tens of ms) and within about 1e-4 of the optimum. Its raw "
+               "constant-acceleration output overshoots the bounds between gridpoints by "
+               "about the grid error (the `-raw` rows); the default output is repaired by "
+               "tightening the bounds locally and re-solving, and passes the verifier."),
     "casadi": ("casadi (IPOPT) solves either the fixed-path problem (Verscheure's convex "
                "NLP) or the free-path problem (multiple shooting in joint space, tangents "
-               "imposed as cones). The fixed-path rows reach the optimum but, with the "
-               "constraints imposed at grid points only, exceed the bounds slightly between "
-               "them; the free-path rows pass the verifier and are the fastest motions that "
-               "still leave A and reach B along the required directions."),
+               "imposed as cones). The raw fixed-path optimum exceeds the bounds between "
+               "nodes (`-raw`); the default is repaired (constraints added where it "
+               "overshoots) and verified, at a cost of a few 1e-4 in T. The free-path rows "
+               "are the fastest motions that still leave A and reach B along the required "
+               "directions."),
+    "jerk-limited": ("fixed-path-jerk is the minimum-time motion along the path with jerk "
+                     "bounds as well: a direct transcription in casadi whose joint bounds "
+                     "hold on every interval (Bernstein enclosures), warm-started from the "
+                     "phase plane. Its time lies between the V+A optimum (a lower bound) "
+                     "and ruckig along the path (an upper bound); it takes seconds."),
     "ruckig": ("ruckig produces jerk-limited motions in microseconds. Along the path its "
                "path-space limits are derived conservatively from the joint bounds, so it "
                "is safe but slow; in joint space it is fast but takes a straight joint path "
