@@ -35,7 +35,7 @@ from studies.sweeps.engine import ParameterSpace
 
 NAME = "random-tasks"
 COLUMNS = EXTRA
-DEFAULT_POINTS = 40
+DEFAULT_POINTS = 24
 DESCRIPTION = ("seeded random A, B, tangent directions and magnitudes in the 2R workspace "
                "(--points samples)")
 
