@@ -148,7 +148,7 @@ class Triangulation:
     b_p, c1_p, c2_p : numpy.ndarray
         The point in the base frame and in the frames of cameras 1 and 2.
     A, b : numpy.ndarray
-        The exam's linear system :math:`A (X_2, Z_2)^T = b` (eq. (5)).
+        The linear system :math:`A (X_2, Z_2)^T = b` of the two rays.
     condition : float
         Condition number of ``A``.
     """

@@ -1,6 +1,7 @@
-r"""The exam's robots as general, parametrised models, with their closed forms.
+r"""Classic small robots (planar 2R, PPR, cylindrical, spatial 3R) as parametrised models,
+with their closed forms.
 
-No exam numbers live here: every factory takes the geometric data as
+No problem data lives here: every factory takes the geometric data as
 arguments.  The closed-form Jacobians are checked in the tests against casadi
 AD, the geometric Jacobian and finite differences.  Well-known industrial arms
 (UR5, Puma 560, Stanford) are in :mod:`kinematics.arms`.

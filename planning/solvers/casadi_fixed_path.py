@@ -149,7 +149,7 @@ def fixed_path_min_time(path, bounds: JointBounds, *, n: int = 400, grid: str = 
         (:func:`~planning.solvers._common.refine_grid`).  Measured on the 1-DoF
         Hermite problem s5_15 (C^1, q'' jumps 20x at a breakpoint): the raw casadi
         optimum goes from +24 % to +1e-4, but neither the repaired output nor toppra
-        improves yet (+27 to +33 %), and on the exam path it only adds nodes.
+        improves yet (+27 to +33 %), and on a 2R cubic benchmark path it only adds nodes.
 
     Returns
     -------

@@ -68,7 +68,7 @@ def free_path_min_time(q_a, q_b, bounds: JointBounds, *, fk=None, departure: Con
     T_max, T_min : float
         Bounds of the final time [s] (an unbounded T lets IPOPT "succeed" at T < 0).
     initial : Trajectory, optional
-        Initial guess sampled at the nodes (e.g. the exam's path, time-scaled).
+        Initial guess sampled at the nodes (e.g. a fixed path, time-scaled).
     warm : MinTimeResult, optional
         A previous result of the same size: its primal and dual values start IPOPT.
     """

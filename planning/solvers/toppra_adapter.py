@@ -28,7 +28,7 @@ What the adapter adds to toppra
 
 Grid strategy: Chebyshev spacing :math:`s_k = (1 - \cos(\pi k/N))/2` clusters
 points near the rest-to-rest ends where the optimal :math:`\ddot s` changes fast;
-for the same N it is 4x more accurate than a uniform grid on the exam's path.
+for the same N it is 4x more accurate than a uniform grid on a 2R cubic benchmark path.
 
 toppra is imported lazily: ``import planning`` never loads it.
 """
@@ -65,7 +65,7 @@ from ._common import (
 #: Cap of toppra's x = wdot^2 where no velocity bound applies (w scaled: x = O(1)).
 X_CAP = 1e8
 #: acc_at="midpoint": an interval whose peak/bound exceeds 1 + this gets the rows at both
-#: ends; below it its bounds are tightened.  Measured on the exam path (n=400): the raw
+#: ends; below it its bounds are tightened.  Measured on a 2R cubic benchmark path (n=400): the raw
 #: midpoint optimum is +1.7e-6 (second order; "ends": +3.6e-4), but repaired it is +3.9e-4
 #: with 1e-7 (every acceleration-active interval switches: the "ends" result), +4.9e-4 with
 #: 1e-3 and FAILED with 1e-2 (tightening by the squared ratio is too crude for that).
@@ -243,7 +243,7 @@ def toppra_min_time(path, bounds: JointBounds, *, n: int | None = None,
         (:func:`~planning.solvers._common.refine_grid`).  Measured on the 1-DoF
         Hermite problem s5_15 (C^1, q'' jumps 20x at a breakpoint): the raw casadi
         optimum goes from +24 % to +1e-4, but neither the repaired output nor toppra
-        improves yet (+27 to +33 %), and on the exam path it only adds nodes.
+        improves yet (+27 to +33 %), and on a 2R cubic benchmark path it only adds nodes.
 
     Returns
     -------

@@ -9,9 +9,8 @@ The law
 
 .. math:: \dot q = J^{-1}(q)\,\big(\dot p_d - S(\omega)\,e + R_F K_F R_F^T e\big)
 
-gives :math:`\dot e_F = -K_F e_F`: three decoupled exponentials.  (The exam's
-eq. (32) prints the two feedback terms with the opposite signs; see
-``docs/errata.md``.)
+gives :math:`\dot e_F = -K_F e_F`: three decoupled exponentials.  (With the two feedback signs flipped the
+error dynamics are not these; see ``docs/errata.md``, E4.)
 """
 
 from __future__ import annotations

@@ -58,7 +58,7 @@ from .trajectory import JerkTrajectory
 from .warm import Profile, quintic_profile, upper_time, va_reference
 
 METHOD = "fixed-path-jerk"
-#: Default number of intervals: within 0.2 % of the converged optimum on the exam path.
+#: Default number of intervals: within 0.2 % of the converged optimum on the 2R benchmark path.
 DEFAULT_N = 100
 #: Largest relative bound excess of the dense check for an OPTIMAL status.
 CHECK_TOL = 1e-6
