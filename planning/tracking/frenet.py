@@ -9,8 +9,8 @@ The law
 
 .. math:: \dot q = J^{-1}(q)\,\big(\dot p_d - S(\omega)\,e + R_F K_F R_F^T e\big)
 
-gives :math:`\dot e_F = -K_F e_F`: three decoupled exponentials.  (With the two feedback signs flipped the
-error dynamics are not these; see ``docs/errata.md``, E4.)
+gives :math:`\dot e_F = -K_F e_F`: three decoupled exponentials.  (With the two
+feedback signs flipped the error dynamics are not these; see ``docs/errata.md``, E4.)
 """
 
 from __future__ import annotations
