@@ -32,6 +32,11 @@ PROBLEMS = ("exam", "ur5")
 
 
 @cache
+#: grid of the sweep's jerk-limited solves: the curve's shape at half the default N (within
+#: about 0.5 % of the converged optimum on the exam path; the comparison uses the default)
+SWEEP_N = 50
+
+
 def _problem(name: str):
     r"""``(path, V, A, J_ratios, bc, warm)`` of a problem."""
     if name == "exam":
@@ -63,7 +68,8 @@ def point(point, settings):
     ref = warm.T_va
     extra = {"problem": name, "J_scale": point["J"], "T_va": ref}
     rows = [row("fixed-path-phase-plane", ref, ref, status="optimal", **extra)]
-    for name, call in (("fixed-path-jerk", lambda: fixed_path_jerk(path, B, warm=warm)),
+    for name, call in (("fixed-path-jerk", lambda: fixed_path_jerk(path, B, warm=warm,
+                                                                   n=SWEEP_N)),
                        ("ruckig-path", lambda: ruckig_path_timing(path, B))):
         def one(name=name, call=call):
             res, t = timed(call)
