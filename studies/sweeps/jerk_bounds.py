@@ -31,12 +31,12 @@ DESCRIPTION = ("J from 10 to 1e5 rad/s^3 (log grid, --points values; UR5: the st
 PROBLEMS = ("exam", "ur5")
 
 
-@cache
 #: grid of the sweep's jerk-limited solves: the curve's shape at half the default N (within
 #: about 0.5 % of the converged optimum on the exam path; the comparison uses the default)
 SWEEP_N = 50
 
 
+@cache
 def _problem(name: str):
     r"""``(path, V, A, J_ratios, bc, warm)`` of a problem."""
     if name == "exam":
