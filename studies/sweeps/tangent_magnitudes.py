@@ -24,7 +24,7 @@ from studies.sweeps.engine import ParameterSpace
 
 NAME = "tangent-magnitudes"
 COLUMNS = EXTRA
-DEFAULT_POINTS = 8
+DEFAULT_POINTS = 6
 DESCRIPTION = ("|dp/ds| at A in [0.5, 20], at B in [0.2, 10] (log grid, --points per axis)")
 # the exam's own magnitudes: evaluated once beside the sweep, for the summary table
 BASELINE = {"mag_A": 5.0, "mag_B": 1.0}

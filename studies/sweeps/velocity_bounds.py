@@ -28,7 +28,7 @@ from studies.sweeps.engine import ParameterSpace
 
 NAME = "velocity-bounds"
 COLUMNS = EXTRA
-DEFAULT_POINTS = 14
+DEFAULT_POINTS = 10
 DESCRIPTION = "V1 x V2 grid in [0.5, 5] rad/s (--points values per axis)"
 
 

@@ -27,6 +27,8 @@ def test_bench_fixed_path_jerk_exam(benchmark):
 
 @pytest.mark.slow
 def test_bench_fixed_path_jerk_ur5(benchmark):
+    if benchmark.disabled:                  # 17 s: a timing, run with --benchmark-enable
+        pytest.skip("timing only: python -m pytest tests/benchmarks --benchmark-enable")
     path, _, _, _, VAJ, _ = ur5_problem()
     warm = va_warm_start(path, VAJ)
     r = benchmark.pedantic(fixed_path_jerk, (path, VAJ), {"warm": warm}, rounds=1,

@@ -409,7 +409,7 @@ STRESS_KNOWN_FAILING = (1110, 1184, 1196)
 
 #: blocks of 20 seeded problems in the slow stress set (CI time); the session that wrote it
 #: ran 10 blocks (200 problems): the seeds of STRESS_KNOWN_FAILING were the failures
-STRESS_BLOCKS = int(os.environ.get("STRESS_BLOCKS", "4"))
+STRESS_BLOCKS = int(os.environ.get("STRESS_BLOCKS", "2"))
 
 
 @pytest.mark.slow

@@ -5,7 +5,7 @@ import json
 import pytest
 
 from studies.compare.methods import METHODS
-from studies.compare.run import Comparison, run_comparison, write_outputs
+from studies.compare.run import Comparison, write_outputs
 from studies.exam.data import EX3
 
 REQUIRED = ["exam-uniform-scaling", "uniform-scaling-cubic", "uniform-scaling-quintic",
@@ -16,8 +16,8 @@ REQUIRED = ["exam-uniform-scaling", "uniform-scaling-cubic", "uniform-scaling-qu
 
 
 @pytest.fixture(scope="module")
-def data():
-    return run_comparison(repeats=1, cones=((30.0, 0.10),))
+def data(exam_comparison):
+    return exam_comparison
 
 
 def test_rows_and_keys(data, tmp_path):

@@ -62,9 +62,9 @@ def _chromium(args, timeout=60):
 
 
 @pytest.fixture(scope="module")
-def report(tmp_path_factory):
+def report(tmp_path_factory, exam_comparison):
     from studies.animation import arm_animation
-    from studies.compare.run import run_comparison, write_outputs
+    from studies.compare.run import write_outputs
     from studies.exam.run import run as run_exam
     from studies.report import Stages, report_markdown, write_report
     from studies.sweeps.run import run_named
@@ -72,7 +72,7 @@ def report(tmp_path_factory):
     out = tmp_path_factory.mktemp("report")
     t0 = time.perf_counter()
     exam = run_exam(out)
-    comparison = run_comparison(repeats=1)
+    comparison = exam_comparison
     compare = write_outputs(comparison, out)
     motion = arm_animation(comparison, out / "figures")
     sweeps = {"velocity-bounds": run_named("velocity-bounds", out, points=2, workers=1,
