@@ -97,4 +97,8 @@ def figures(rows, out: Path, baseline=None):
                ylabel="T [s]", title=f"{prob}: minimum time against the jerk bound")
         ax.grid(alpha=0.3, which="both")
         ax.legend(fontsize=7)
-    return [save(fig, out / "jerk-bounds_T.png")], stats_table(rows)
+    cap = ("Minimum time along the path against the jerk bound J: fixed-path-jerk (the "
+           "jerk-limited optimum, verified) between the V+A optimum (dashed, the lower bound it "
+           "approaches as J grows) and ruckig along the path (an upper bound, far slower at "
+           "small J). A missing point is a solve that failed and says so in the CSV.")
+    return [save(fig, out / "jerk-bounds_T.png", caption=cap)], stats_table(rows)

@@ -17,6 +17,7 @@ import shutil
 import subprocess
 import tempfile
 import time
+from pathlib import Path
 from urllib.parse import unquote, urlparse
 
 import pytest
@@ -62,7 +63,18 @@ def _chromium(args, timeout=60):
 
 
 @pytest.fixture(scope="module")
-def report(tmp_path_factory, exam_comparison):
+def report(tmp_path_factory, request):
+    r"""REPORT.html to check: ``REPORT_HTML=path`` checks a full report (e.g. the one of
+    ``python -m studies report``); otherwise a small one is built here."""
+    import os
+
+    given = os.environ.get("REPORT_HTML")
+    if given:
+        return Path(given)
+    return _small_report(tmp_path_factory, request.getfixturevalue("exam_comparison"))
+
+
+def _small_report(tmp_path_factory, exam_comparison):
     from studies.animation import arm_animation
     from studies.compare.run import write_outputs
     from studies.exam.run import run as run_exam
