@@ -128,18 +128,22 @@ def compare_markdown(data: dict, figs: list[Path]) -> str:
     return "\n".join(lines) + "\n"
 
 
+def write_rows_csv(path: Path, data: dict) -> Path:
+    r"""The comparison's rows as CSV (the :data:`COLUMNS`, cells as in ``compare.md``)."""
+    with open(path, "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(COLUMNS)
+        for r in data["rows"]:
+            w.writerow([_cell(r.get(c)) for c in COLUMNS])
+    return Path(path)
+
+
 def write_outputs(comparison: Comparison, out: Path, figures: bool = True) -> CompareOutput:
     r"""``compare.json``, ``compare.csv``, ``compare.md`` and the figures."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     data = comparison.json
-    files = [write_json(out / "compare.json", data)]
-    with open(out / "compare.csv", "w", newline="") as fh:
-        w = csv.writer(fh)
-        w.writerow(COLUMNS)
-        for r in data["rows"]:
-            w.writerow([_cell(r.get(c)) for c in COLUMNS])
-    files.append(out / "compare.csv")
+    files = [write_json(out / "compare.json", data), write_rows_csv(out / "compare.csv", data)]
     figs = []
     if figures:
         from studies.compare.figures import compare_figures
@@ -170,13 +174,7 @@ def run_problem(name: str, out: Path, *, repeats: int = 3, figures: bool = True)
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     stem = f"compare-{name}"
-    files = [write_json(out / f"{stem}.json", data)]
-    with open(out / f"{stem}.csv", "w", newline="") as fh:
-        w = csv.writer(fh)
-        w.writerow(COLUMNS)
-        for r in data["rows"]:
-            w.writerow([_cell(r.get(c)) for c in COLUMNS])
-    files.append(out / f"{stem}.csv")
+    files = [write_json(out / f"{stem}.json", data), write_rows_csv(out / f"{stem}.csv", data)]
     figs = []
     if figures:
         from studies.compare.ur5 import ur5_figures
