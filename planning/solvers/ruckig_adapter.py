@@ -191,6 +191,8 @@ DEFAULT_SEGMENTS = 320
 CERT_DEPTH = 10
 #: Relative slack of the certificate (rounding of ruckig's states, ~1e-12).
 CERT_TOL = 1e-9
+#: Relative widening of the per-segment ruckig limits beyond the reference's ranges.
+LIMIT_MARGIN = 1e-3
 #: Samples of the reference motion (boundary states and per-segment ranges).
 REF_SAMPLES = 20001
 
@@ -341,15 +343,17 @@ def _segment_limits(ref, edges, lam, vcap):
     np.minimum.at(amin, seg, sdd / lam**2)
     np.maximum.at(jmax, seg, np.abs(sddd) / lam**3)
     v0, v1, a0, a1 = v[:-1], v[1:], a[:-1], a[1:]
-    vmax = np.minimum(np.maximum(vmax, np.maximum(v0, v1)), vcap)
-    amax = np.maximum(amax, np.maximum(a0, a1))
-    amin = np.minimum(amin, np.minimum(a0, a1))
+    # a margin of LIMIT_MARGIN: ruckig's numerics fail where an end state sits on a limit
+    vmax = np.minimum(np.maximum(vmax, np.maximum(v0, v1)) * (1 + LIMIT_MARGIN), vcap)
+    amax = np.maximum(amax, np.maximum(a0, a1)) * (1 + LIMIT_MARGIN)
+    amin = np.minimum(amin, np.minimum(a0, a1)) * (1 + LIMIT_MARGIN)
     # ruckig accepts an end state only if it is reachable within the limits from before
     # (start) and after (target): jerk and speed raised just enough
     with np.errstate(divide="ignore", invalid="ignore"):
         need_j = np.maximum(np.where(a1 > 0, a1**2 / (2 * v1), 0.0),
                             np.where(a0 < 0, a0**2 / (2 * v0), 0.0))
-    jmax = np.maximum(jmax, np.nan_to_num(need_j, posinf=np.inf) * (1 + 1e-3))
+    jmax = np.maximum(jmax * (1 + LIMIT_MARGIN),
+                      np.nan_to_num(need_j, posinf=np.inf) * (1 + 1e-3))
     jmax = np.maximum(jmax, 1e-9 * max(float(np.max(jmax)), 1e-300))
     vmax = np.maximum.reduce([vmax, (v1 + np.minimum(a1, 0)**2 / (2 * jmax)) * (1 + 1e-3),
                               (v0 + np.maximum(a0, 0)**2 / (2 * jmax)) * (1 + 1e-3)])
@@ -397,11 +401,19 @@ def _compose(edges, v, a, lims):
 
 def piecewise_timing(path, bounds: JointBounds, reference, segments: int = DEFAULT_SEGMENTS):
     r"""The piecewise candidate (module notes): ``(T, s_t, details)`` or ``None`` when no
-    slowdown up to 8x gives a certified timing."""
+    slowdown up to 8x gives a certified timing on ``segments`` nor on half as many."""
     path = check_inputs(path, bounds, "ruckig along the path")
     if int(segments) < 1:
         raise InvalidInputError(f"segments: need at least 1, got {segments!r}")
     ref = _reference_samples(path, reference)
+    for k in (int(segments), int(segments) // 2):       # the second: a fallback
+        res = _piecewise(path, bounds, ref, max(k, 1))
+        if res is not None:
+            return res
+    return None
+
+
+def _piecewise(path, bounds, ref, segments):
     s0, s1 = path.s_range
     edges = np.unique(np.concatenate([np.linspace(s0, s1, int(segments) + 1),
                                       path.breakpoints]))
