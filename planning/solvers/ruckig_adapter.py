@@ -193,6 +193,8 @@ CERT_DEPTH = 10
 CERT_TOL = 1e-9
 #: Relative widening of the per-segment ruckig limits beyond the reference's ranges.
 LIMIT_MARGIN = 1e-3
+#: Smallest gap (relative to the duration) between two declared knots of a timed path.
+KNOT_GAP = 1e-9
 #: Samples of the reference motion (boundary states and per-segment ranges).
 REF_SAMPLES = 20001
 
@@ -396,7 +398,19 @@ def _compose(edges, v, a, lims):
                 cs.append([prof.j[ph] / 6, prof.a[ph] / 2, prof.v[ph], prof.p[ph]])
     if not cs:
         return None
-    return PPoly(np.array(cs).T[:, :, None], np.array(x))
+    c, x = np.array(cs).T, np.array(x)
+    # ruckig's profiles reach their target positions to ~1e-8, and its phase positions
+    # hide that by jumps: the positions are re-chained from the start (s(t) continuous,
+    # as the verifier's consistency check needs) and every coefficient is scaled by the
+    # same factor (1 - O(1e-8)) so that s(t) ends exactly at the end of the path
+    dt = np.diff(x)
+    inc = ((c[0] * dt + c[1]) * dt + c[2]) * dt
+    L, total = edges[-1] - edges[0], float(np.sum(inc))
+    if not abs(total - L) <= 1e-7 * L:
+        return None
+    c[:3] *= L / total
+    c[3] = edges[0] + np.concatenate([[0.0], np.cumsum(inc * (L / total))[:-1]])
+    return PPoly(c[:, :, None], x)
 
 
 def piecewise_timing(path, bounds: JointBounds, reference, segments: int = DEFAULT_SEGMENTS):
@@ -595,7 +609,14 @@ class _TimedPath(FunctionTrajectory):
             r = r[np.isfinite(r) & (r > 0) & (r < T)]
             if r.size:
                 times.add(float(r[0]))
-        super().__init__(f, T, path.dof, 3, tuple(sorted(times)))
+        # knots closer than KNOT_GAP * T to the previous one are not declared: ruckig's
+        # zero-order phases of ~1e-11 s would make the verifier's consistency integral
+        # divide position rounding (1e-16) by their length
+        kept = []
+        for x in sorted(times):
+            if x - (kept[-1] if kept else 0.0) > KNOT_GAP * T and T - x > KNOT_GAP * T:
+                kept.append(x)
+        super().__init__(f, T, path.dof, 3, tuple(kept))
 
 
 __all__ = ["ruckig_joint_space", "ruckig_path_timing", "path_limits", "certify_timing",
