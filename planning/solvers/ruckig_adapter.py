@@ -248,7 +248,7 @@ def _cubic_state(C, t):
 
 
 def certify_timing(path, bounds: JointBounds, s_t: PPoly, *, ranges=None,
-                   depth: int = CERT_DEPTH, tol: float = CERT_TOL):
+                   depth: int = CERT_DEPTH, tol: float = CERT_TOL, first_failure=False):
     r"""Prove the joint bounds of :math:`q(s(t))` for a piecewise-cubic ``s_t``.
 
     On each cubic piece (bisected in time up to ``depth`` times where needed) the exact
@@ -261,6 +261,8 @@ def certify_timing(path, bounds: JointBounds, s_t: PPoly, *, ranges=None,
 
     Returns ``(ok, ratios)``: ``ok[k]`` for every piece of ``s_t``; ``ratios`` the
     largest enclosure/bound (velocity, acceleration, jerk) over the proven sub-pieces.
+    ``first_failure``: stop at the first piece that fails (``ok`` is then complete only
+    as a verdict on the whole, ``ok.all()``).
     """
     rng = _Ranges(path) if ranges is None else ranges
     C = s_t.c.reshape(4, -1).copy()
@@ -303,6 +305,8 @@ def certify_timing(path, bounds: JointBounds, s_t: PPoly, *, ranges=None,
         bad = np.any(r > 1 + tol, axis=0)
         dead |= np.any(pr > 1 + tol, axis=0) | (bad & (d == depth))
         ok[orig[dead]] = False
+        if first_failure and dead.any():
+            return ok, worst
         good = ~bad & ~dead
         if good.any():
             worst = np.maximum(worst, r[:, good].max(axis=1))
@@ -391,11 +395,12 @@ def _compose(edges, v, a, lims):
         if prof is None or abs(float(traj.duration) - float(np.sum(prof.t))) > \
                 1e-12 * max(float(traj.duration), 1.0):
             return None                 # a brake pre-phase (start state outside the limits)
+        pt, pj, pa, pv, pp = prof.t, prof.j, prof.a, prof.v, prof.p   # each read copies
         for ph in range(7):
-            if prof.t[ph] > 0:
-                T += prof.t[ph]
+            if pt[ph] > 0:
+                T += pt[ph]
                 x.append(T)
-                cs.append([prof.j[ph] / 6, prof.a[ph] / 2, prof.v[ph], prof.p[ph]])
+                cs.append([pj[ph] / 6, pa[ph] / 2, pv[ph], pp[ph]])
     if not cs:
         return None
     c, x = np.array(cs).T, np.array(x)
@@ -442,9 +447,10 @@ def _piecewise(path, bounds, ref, segments):
         if lam not in tried:
             v, a, *lims = _segment_limits(ref, edges, lam, vcap)
             s_t = _compose(edges, v, a, lims)
-            ok = s_t is not None and bool(np.all(certify_timing(path, bounds, s_t,
-                                                                ranges=rng)[0]))
-            tried[lam] = s_t if ok else None
+            if s_t is not None:
+                ok, ratios = certify_timing(path, bounds, s_t, ranges=rng, first_failure=True)
+                s_t = (s_t, ratios) if ok.all() else None
+            tried[lam] = s_t
         return tried[lam]
 
     lo_l, hi_l = 1.0, None
@@ -461,8 +467,7 @@ def _piecewise(path, bounds, ref, segments):
             hi_l = mid
         else:
             lo_l = mid
-    s_t = tried[hi_l]
-    _, ratios = certify_timing(path, bounds, s_t, ranges=rng)
+    s_t, ratios = tried[hi_l]
     return float(s_t.x[-1]), s_t, {"slowdown": hi_l, "segments": edges.size - 1,
                                    "certified_ratios": tuple(float(r) for r in ratios),
                                    "attempts": len(tried)}

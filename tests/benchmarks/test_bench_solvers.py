@@ -61,6 +61,20 @@ def test_bench_ruckig_path(benchmark):
     assert benchmark(ruckig_path_timing, PROB.path, VAJ).ok
 
 
+@pytest.fixture(scope="module")
+def jerk_reference():
+    from planning.references.jerk import fixed_path_jerk
+
+    return fixed_path_jerk(PROB.path, VAJ, n=40)
+
+
+def test_bench_ruckig_path_piecewise(benchmark, jerk_reference):
+    r"""Piecewise ruckig between slowed states of fixed-path-jerk (n = 40, computed once,
+    not timed): the time of ruckig-path given the reference."""
+    r = benchmark(ruckig_path_timing, PROB.path, VAJ, reference=jerk_reference)
+    assert r.ok and r.details["candidate"] == "piecewise"
+
+
 def test_bench_ruckig_joint_space(benchmark):
     assert benchmark(ruckig_joint_space, PROB.q_A, PROB.q_B, VAJ).ok
 
