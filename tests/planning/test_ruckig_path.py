@@ -145,3 +145,15 @@ def test_piecewise_on_a_waypoint_path_three_joints():
     rep = verify(r.trajectory, b)
     assert rep.feasible, rep.summary()
     assert ref.T * (1 - 1e-2) <= r.T < r.details["T_one_profile"]
+
+
+@pytest.mark.slow
+def test_piecewise_with_the_default_reference_within_25_percent():
+    r"""With fixed-path-jerk at its default N (within 0.2 % of the converged optimum,
+    see planning.references.jerk): the figure of the issue, verified."""
+    ref = fixed_path_jerk(EXAM, B)
+    assert ref.status is Status.OPTIMAL
+    r = ruckig_path_timing(EXAM, B, reference=ref)
+    assert r.details["candidate"] == "piecewise"
+    assert verify(r.trajectory, B).feasible
+    assert r.T <= 1.25 * ref.T * (1 - 2e-3)
