@@ -624,3 +624,108 @@ def refine_grid(P, g: np.ndarray, bounds: JointBounds, c: float = STEP_SCALE,
             break
         g = np.unique(np.concatenate([g, 0.5 * (g[:-1] + g[1:])[bad]]))
     return g
+
+
+# ----------------------------------------------------------------- adaptive grid
+#: Intervals of the first (coarse) solve of the adaptive grid, as a fraction of n.
+ADAPT_COARSE = 0.1
+#: An interval counts as acceleration-limited when its largest |q_i''|/A_i at an end is
+#: at least this (adaptive_indicator).
+ADAPT_ACTIVE = 0.9
+#: An interval rides the velocity limit when b at both ends is within this of the limit.
+ADAPT_VEL_ON = 1e-3
+#: Cap of the per-interval constraint variation in the indicator (an interval holding an
+#: accel/decel switch varies by up to 2: it needs no more nodes than a stiff arc).
+ADAPT_CAP = 0.2
+
+
+def adaptive_indicator(P, u: np.ndarray, sdot: np.ndarray, bounds: JointBounds):
+    r"""Per-interval estimates of the time a feasible constant-:math:`\ddot u` profile
+    loses on interval k: ``(e_acc, e_vel)``, both :math:`\varepsilon_k \Delta t_k / 2`.
+
+    * Acceleration-limited arcs: the exact :math:`b^* = \dot u^2` is curved, a linear
+      :math:`b` is not, so the active row :math:`g_i = (q_i' a_k + q_i'' b)/A_i` varies
+      across the interval by :math:`\varepsilon_k \approx |q_i' b^{*\prime\prime}| h_k / 2`
+      and a profile with :math:`g_i \le 1` everywhere lies below the bound by
+      :math:`\varepsilon_k / 2` on average: a loss :math:`O(h_k^2)` (first order in
+      total).  :math:`\varepsilon_k` is the change of the active row between the two ends
+      (one-sided derivatives); 0 where no joint is near its acceleration bound.
+    * Switches: an interval whose two ends are on different kinds of arc (acceleration
+      row active at one end only, or on the velocity limit at one end only) counts as
+      an acceleration-limited one of variation ``ADAPT_CAP``.
+    * Velocity-limited arcs (both ends on the limit curve
+      :math:`\min_i V_i^2/q_i'^2`): the linear :math:`b` misses the curved limit at the
+      midpoint by :math:`\varepsilon_k = O(h_k^2)` relative (above it: repaired; below:
+      slower), a loss :math:`O(h_k^3)`.
+    """
+    n = u.size - 1
+    b = sdot ** 2
+    h = np.diff(u)
+    with np.errstate(divide="ignore"):
+        dt = 2 * h / (sdot[1:] + sdot[:-1])
+    dt = np.where(np.isfinite(dt), dt, 0.0)
+    um = 0.5 * (u[:-1] + u[1:])
+    with np.errstate(divide="ignore", invalid="ignore"):
+        lim = [np.min(np.where(d > 0, (bounds.v / d) ** 2, np.inf), axis=1)
+               for d in (np.abs(P(u[:-1] + 1e-9 * h, 1)), np.abs(P(um, 1)),
+                         np.abs(P(u[1:] - 1e-9 * h, 1)))]
+        v0, v1 = b[:-1] >= (1 - ADAPT_VEL_ON) * lim[0], b[1:] >= (1 - ADAPT_VEL_ON) * lim[2]
+        on = v0 & v1
+        eps_v = np.abs(0.5 * (b[:-1] + b[1:]) / lim[1] - 1.0)
+    e_vel = np.where(on & np.isfinite(eps_v), 0.5 * np.minimum(eps_v, ADAPT_CAP) * dt, 0.0)
+    if not bounds.has_acceleration:
+        return np.where(v0 != v1, 0.5 * ADAPT_CAP * dt, 0.0), e_vel
+    a = np.diff(b) / (2 * h)
+    mask = np.isfinite(bounds.a)
+    A = bounds.a[mask]
+
+    def rows(x, bb):
+        return (P(x, 1)[:, mask] * a[:, None] + P(x, 2)[:, mask] * bb[:, None]) / A
+
+    g0, g1 = rows(u[:-1] + 1e-9 * h, b[:-1]), rows(u[1:] - 1e-9 * h, b[1:])
+    act = np.maximum(np.abs(g0), np.abs(g1))
+    i = np.argmax(act, axis=1)
+    k = np.arange(n)
+    eps = np.minimum(np.abs(g1[k, i] - g0[k, i]), ADAPT_CAP)
+    # an interval whose ends are on different kinds of arc holds a switch between an
+    # acceleration-limited and a velocity-limited or free arc: linear b cuts that corner,
+    # a first-order loss like a stiff acceleration arc's (counted at the cap)
+    a0 = np.max(np.abs(g0), axis=1) >= ADAPT_ACTIVE
+    a1 = np.max(np.abs(g1), axis=1) >= ADAPT_ACTIVE
+    eps = np.where((a0 != a1) | (v0 != v1), ADAPT_CAP, eps)
+    e_acc = np.where((act[k, i] >= ADAPT_ACTIVE) | (v0 != v1), 0.5 * eps * dt, 0.0)
+    return e_acc, e_vel
+
+
+def adaptive_grid(u: np.ndarray, indicator, n: int) -> np.ndarray:
+    r"""Grid ``u`` with interval k split into :math:`m_k` equal parts, :math:`\sum m_k \le n`,
+    ``indicator = (e_acc, e_vel)`` from :func:`adaptive_indicator` (the nodes of ``u``,
+    hence its breakpoints, are kept).
+
+    Split in m parts, an interval loses :math:`e^{acc}/m` (first order) plus
+    :math:`e^{vel}/m^2` (second order); the sum is smallest for
+    :math:`e^{acc}/m^2 + 2e^{vel}/m^3 = \mu` on every interval, one :math:`\mu` for all,
+    found by bisection: :math:`m_k = 1 + \lfloor x_k \rfloor`, :math:`x_k` the root of
+    that equation (taken as the larger of its two one-term roots)."""
+    ea = np.maximum(np.asarray(indicator[0], float), 0.0)
+    ev = np.maximum(np.asarray(indicator[1], float), 0.0)
+    ni = u.size - 1
+    if n <= ni or not np.any((ea > 0) | (ev > 0)):
+        return u
+
+    def parts(mu):
+        return np.maximum(np.sqrt(ea / mu), np.cbrt(2 * ev / mu))
+
+    lo, hi = -60.0, 10.0           # log10(mu)
+    emax = max(np.max(ea), np.max(ev))
+    lo, hi = np.log10(emax) - 40, np.log10(emax) + 1
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        if ni + np.sum(np.floor(parts(10 ** mid))) > n:
+            lo = mid
+        else:
+            hi = mid
+    m = 1 + np.floor(parts(10 ** hi)).astype(int)
+    k = np.repeat(np.arange(ni), m)
+    j = np.arange(k.size) - np.repeat(np.cumsum(m) - m, m)
+    return np.concatenate([u[k] + (u[k + 1] - u[k]) * j / m[k], u[-1:]])

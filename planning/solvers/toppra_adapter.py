@@ -41,14 +41,17 @@ import time
 import numpy as np
 
 from ..bounds import JointBounds
-from ..errors import SolverFailedError
+from ..errors import InvalidInputError, SolverFailedError
 from ..grids import gridpoints
 from ..paths import as_path
 from ..results import MinTimeResult, Status
 from ..trajectory import ProfileTrajectory
 from ._common import (
+    ADAPT_COARSE,
     CALLABLE_NOTE,
     RESIDUAL_TOL,
+    adaptive_grid,
+    adaptive_indicator,
     check_inputs,
     graded_grid,
     grid_with_breakpoints,
@@ -186,6 +189,8 @@ def _classes():
 
 
 _CLASSES: dict = {}
+#: Default grid intervals with acceleration bounds (adaptive grid).
+N_ACC = 2000
 
 
 def toppra_path(path, lam: float = 1.0):
@@ -207,8 +212,26 @@ def _solve_once(tp, g_w, bounds: JointBounds, fv_nodes, fa_nodes, mid=None):
     return sd, str(getattr(inst.problem_data, "return_code", ""))
 
 
+def _adaptive_grid(P, bounds: JointBounds, n: int) -> np.ndarray | None:
+    r"""The adaptive grid of ``n`` intervals: a raw solve on a Chebyshev grid of
+    ``ADAPT_COARSE * n`` intervals, then each interval split by its estimated loss
+    (:func:`~planning.solvers._common.adaptive_grid`).  None if the coarse solve fails."""
+    g0 = grid_with_breakpoints(gridpoints(max(20, int(ADAPT_COARSE * n)), "chebyshev"),
+                               P.breakpoints)
+    lam = time_scale(P, bounds, g0)
+    ones = np.ones(g0.size)
+    try:
+        sd, _ = _solve_once(_classes()["path"](P, lam), lam * g0, bounds, ones, ones)
+    except Exception:  # noqa: BLE001 - toppra raises assorted errors; the caller falls back
+        return None
+    if sd is None or not np.all(np.isfinite(sd)) or np.any((sd[1:] + sd[:-1]) <= 0):
+        return None
+    sdot = np.maximum(np.asarray(sd, float), 0.0) / lam
+    return adaptive_grid(g0, adaptive_indicator(P, g0, sdot, bounds), n)
+
+
 def toppra_min_time(path, bounds: JointBounds, *, n: int | None = None,
-                    grid: str = "chebyshev", method: str | None = None,
+                    grid: str | None = None, method: str | None = None,
                     extrapolate: bool = False, repair: bool = True,
                     max_repairs: int = 6,
                     refine: bool = False, acc_at: str = "ends") -> MinTimeResult:
@@ -222,11 +245,19 @@ def toppra_min_time(path, bounds: JointBounds, *, n: int | None = None,
         One bound per joint (``InvalidInputError`` otherwise); ``inf`` drops a bound.
     n : int, optional
         Grid intervals before the breakpoints are added; default 400 (velocity
-        only) or 1400 (with acceleration).
-    grid : {"chebyshev", "uniform"}
+        only) or ``N_ACC`` = 2000 (with acceleration).
+    grid : {"adaptive", "chebyshev", "uniform"}, optional
+        Default "adaptive" with acceleration bounds, "chebyshev" without.  "adaptive":
+        a raw solve on a Chebyshev grid of ``n / 10`` intervals, then each interval
+        split in proportion to the square root of its estimated loss
+        (:func:`~planning.solvers._common.adaptive_indicator`): the nodes go where an
+        acceleration bound is active and the exact :math:`\dot u^2` is curved, e.g.
+        on the exam path near the end of the last braking arc, where a Chebyshev grid
+        of 1400 intervals lost 8e-5 of the total 1.0e-4.
     extrapolate : bool
         Also solve on ``n // 2`` intervals and report the Richardson estimate
-        :math:`2T_n - T_{n/2}` of the raw optimum in ``details["T_extrapolated"]``.
+        :math:`2T_n - T_{n/2}` of the raw optimum in ``details["T_extrapolated"]``
+        (both raw solves on Chebyshev grids when ``grid`` is "adaptive").
     repair : bool
         Re-solve with locally tightened bounds until the profile holds between
         gridpoints (default).  ``False``: toppra's raw output.
@@ -259,15 +290,24 @@ def toppra_min_time(path, bounds: JointBounds, *, n: int | None = None,
     path = check_inputs(path, bounds, "toppra")
     _classes()
     acc = bounds.has_acceleration
-    n = (1400 if acc else 400) if n is None else int(n)
+    n = (N_ACC if acc else 400) if n is None else int(n)
+    grid = ("adaptive" if acc else "chebyshev") if grid is None else grid
     name = method or ("toppra-vel-acc" if acc else "toppra-velocity")
     t0 = time.perf_counter()
     P = solver_path(path)
-    if refine:   # stop points as nodes, the breakpoints (never dropped), local bisection
+    g = None
+    if grid == "adaptive":
+        if not acc:
+            raise InvalidInputError("grid: 'adaptive' needs acceleration bounds (its "
+                                    "indicator is the acceleration rows' variation)")
+        g = _adaptive_grid(P, bounds, n)
+        if g is None:                  # the coarse solve failed: the Chebyshev grid
+            grid = "chebyshev"
+    if g is None and refine:   # stop points as nodes, the breakpoints, local bisection
         g = grid_with_breakpoints(graded_grid(gridpoints(n, grid), reversal_points_u(P),
                                             levels=0), P.breakpoints)
         g = refine_grid(P, g, bounds)
-    else:
+    elif g is None:
         g = grid_with_breakpoints(gridpoints(n, grid), P.breakpoints)
     lam = time_scale(P, bounds, g)
     tp = _classes()["path"](P, lam)
@@ -337,9 +377,13 @@ def toppra_min_time(path, bounds: JointBounds, *, n: int | None = None,
                              "repair_cost": T / raw.T - 1.0,
                              "overshoot_raw": raw.details["overshoot"]})
     if extrapolate:
-        half = toppra_min_time(path, bounds, n=n // 2, grid=grid, repair=False)
-        if half.ok:
-            T_raw = out.details["T_raw"]
+        # Richardson needs grids of one family: the adaptive grid's two solves are not
+        # (each is refined by its own coarse solve), so both are Chebyshev there
+        fixed = "chebyshev" if grid == "adaptive" else grid
+        half = toppra_min_time(path, bounds, n=n // 2, grid=fixed, repair=False)
+        T_raw = out.details["T_raw"] if fixed == grid else toppra_min_time(
+            path, bounds, n=n, grid=fixed, repair=False).T
+        if half.ok and T_raw is not None:
             out.details.update(T_extrapolated=2 * T_raw - half.T, T_half_grid=half.T)
         out = MinTimeResult(out.method, out.status, out.T, out.trajectory,
                             time.perf_counter() - t0, None, out.message, out.details)
