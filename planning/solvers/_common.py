@@ -142,12 +142,21 @@ def _stop_in_piece(piece, x, m1, m_ok):
     return x, m, e
 
 
+def _speed_scale(path, pieces) -> np.ndarray:
+    r"""Per joint, the largest :math:`|q_i'|` on 9 samples of every piece: the scale of the
+    stop tests (relative 1e-8; the exact maximum, a root search, cost 4 of toppra's 50 ms
+    on a 6-DoF spline)."""
+    x = np.linspace(0.0, 1.0, 9)
+    s = np.concatenate([p.s_a + (p.s_b - p.s_a) * x for p in pieces])
+    return np.max(np.abs(path(np.clip(s, *path.s_range), 1)), axis=0)
+
+
 def monotone_stops(path) -> list[Stop]:
     r"""Interior monotone stop points of an exact path (empty for other paths)."""
     pieces = getattr(path, "pieces", None)
     if pieces is None:
         return []
-    m1 = path.max_abs_derivative(1)[0]
+    m1 = _speed_scale(path, pieces)
     if not np.any(m1 > 0):
         return []
     s0, s1 = path.s_range
@@ -633,7 +642,7 @@ ADAPT_COARSE = 0.1
 #: at least this (adaptive_indicator).
 ADAPT_ACTIVE = 0.9
 #: An interval rides the velocity limit when b at both ends is within this of the limit.
-ADAPT_VEL_ON = 1e-3
+ADAPT_VEL_ON = 1e-2
 #: Cap of the per-interval constraint variation in the indicator (an interval holding an
 #: accel/decel switch varies by up to 2: it needs no more nodes than a stiff arc).
 ADAPT_CAP = 0.2
@@ -716,9 +725,8 @@ def adaptive_grid(u: np.ndarray, indicator, n: int) -> np.ndarray:
     def parts(mu):
         return np.maximum(np.sqrt(ea / mu), np.cbrt(2 * ev / mu))
 
-    lo, hi = -60.0, 10.0           # log10(mu)
     emax = max(np.max(ea), np.max(ev))
-    lo, hi = np.log10(emax) - 40, np.log10(emax) + 1
+    lo, hi = np.log10(emax) - 40, np.log10(emax) + 1        # bisection on log10(mu)
     for _ in range(60):
         mid = 0.5 * (lo + hi)
         if ni + np.sum(np.floor(parts(10 ** mid))) > n:

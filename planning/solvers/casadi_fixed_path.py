@@ -42,10 +42,13 @@ from ..results import MinTimeResult, Status
 from ..trajectory import ProfileTrajectory
 from ._casadi_common import IPOPT_DEFAULTS, _casadi, _stats
 from ._common import (
+    ADAPT_COARSE,
     CALLABLE_NOTE,
     REPAIR_MARGIN,
     REPAIR_TRIGGER,
     RESIDUAL_TOL,
+    adaptive_grid,
+    adaptive_indicator,
     check_inputs,
     graded_grid,
     grid_with_breakpoints,
@@ -61,17 +64,28 @@ from ._common import (
 _SOLVER_CACHE: dict = {}
 #: Where the acceleration constraints are imposed in each interval.
 ACC_AT = ("midpoint", "ends", "ends+midpoint")
+#: Default grid intervals with acceleration bounds.
+N_ACC = 400
+#: Repair re-solves start IPOPT from the previous primal-dual solution (the bounds
+#: change only on a few intervals): on the UR5 spline 2 re-solves took 20 + 20 IPOPT
+#: iterations cold.
+WARM_MULTIPLIERS = True
+WARM_OPTIONS = {"ipopt.warm_start_init_point": "yes", "ipopt.warm_start_bound_push": 1e-9,
+                "ipopt.warm_start_mult_bound_push": 1e-9, "ipopt.mu_init": 1e-6}
 #: Cutting-plane rows per interval that repair may add (then it tightens the bounds).
 CUTS = 3
 
 
-def _fixed_path_solver(n: int, d: int, acc: bool, ipopt: dict, cuts: int = 0):
+def _fixed_path_solver(n: int, d: int, acc: bool, ipopt: dict, cuts: int = 0,
+                       sets: tuple = (0, 1, 2)):
     r"""The NLP for ``n`` intervals and ``d`` acceleration-bounded joints; the grid
-    steps and the scaled path derivatives are parameters.  ``cuts`` rows per interval
+    steps and the scaled path derivatives are parameters.  ``sets``: which acceleration
+    rows exist (0 midpoint, 1 left end, 2 right end; rows of an absent set cost IPOPT
+    time even when unbounded).  ``cuts`` rows per interval
     :math:`\alpha a_k + \beta b_k + \gamma b_{k+1}` with parameter coefficients (the
     repair's cutting planes; unused ones have infinite bounds)."""
     ca = _casadi()
-    key = (n, d, acc, cuts, tuple(sorted(ipopt.items())))
+    key = (n, d, acc, cuts, tuple(sets), tuple(sorted(ipopt.items())))
     if key in _SOLVER_CACHE:
         return _SOLVER_CACHE[key]
     ds = ca.SX.sym("ds", n)
@@ -84,8 +98,9 @@ def _fixed_path_solver(n: int, d: int, acc: bool, ipopt: dict, cuts: int = 0):
         a = ca.SX.sym("a", n)
         x = ca.vertcat(bi, a)
         g.append(b[1:] - b[:-1] - 2 * ds * a)
-        sets = [0.5 * (b[:-1] + b[1:]), b[:-1], b[1:]]     # midpoint, left, right end
-        for k, bb in enumerate(sets):
+        rowb = [0.5 * (b[:-1] + b[1:]), b[:-1], b[1:]]     # midpoint, left, right end
+        for k in sets:
+            bb = rowb[k]
             p1, p2 = ca.SX.sym(f"p1_{k}", n, d), ca.SX.sym(f"p2_{k}", n, d)
             p += [ca.vec(p1), ca.vec(p2)]
             for i in range(d):
@@ -110,7 +125,8 @@ def _xmax(d1: np.ndarray, v: np.ndarray) -> np.ndarray:
     return np.min(r, axis=1)
 
 
-def fixed_path_min_time(path, bounds: JointBounds, *, n: int = 400, grid: str = "chebyshev",
+def fixed_path_min_time(path, bounds: JointBounds, *, n: int | None = None,
+                        grid: str | None = None,
                         acc_at: str = "midpoint", ipopt: dict | None = None,
                         repair: bool = True, max_repairs: int = 6,
                         refine: bool = False) -> MinTimeResult:
@@ -129,9 +145,17 @@ def fixed_path_min_time(path, bounds: JointBounds, *, n: int = 400, grid: str = 
     path : Path
     bounds : JointBounds
         One bound per joint (``InvalidInputError`` otherwise); ``inf`` drops a bound.
-    n : int
-        Grid intervals before the breakpoints are added.
-    grid : {"chebyshev", "uniform"}
+    n : int, optional
+        Grid intervals before the breakpoints are added; default 400 (velocity only)
+        or ``N_ACC`` (with acceleration).
+    grid : {"adaptive", "chebyshev", "uniform"}, optional
+        Default "chebyshev".  "adaptive" (acceleration bounds only): a raw solve with
+        the rows at the interval ends on a Chebyshev grid of ``n / 10`` intervals, then
+        each interval split by its estimated loss
+        (:func:`~planning.solvers._common.adaptive_grid`).  It serves toppra's
+        first-order scheme, not this one: on the exam path (V+A) the repaired
+        midpoint optimum is +1.13e-3 with an adaptive grid of 400 intervals against
+        +3.76e-4 on the Chebyshev grid, +1.48e-4 against +1.44e-4 at 1000.
     acc_at : {"midpoint", "ends", "ends+midpoint"}
         Where the acceleration rows are imposed.  "midpoint" (default) is second
         order; repair then adds the rows at the ends of every interval that
@@ -167,11 +191,27 @@ def fixed_path_min_time(path, bounds: JointBounds, *, n: int = 400, grid: str = 
     name = "casadi-fixed-path-vel-acc" if acc else "casadi-fixed-path-velocity"
     t0 = time.perf_counter()
     P = solver_path(path)
-    if refine:   # stop points as nodes, the breakpoints (never dropped), local bisection
+    n = (N_ACC if acc else 400) if n is None else int(n)
+    grid = "chebyshev" if grid is None else grid
+    u = None
+    if grid == "adaptive":
+        if not acc:
+            raise InvalidInputError("grid: 'adaptive' needs acceleration bounds (its "
+                                    "indicator is the acceleration rows' variation)")
+        coarse = fixed_path_min_time(path, bounds, n=max(20, int(ADAPT_COARSE * n)),
+                                     grid="chebyshev", acc_at="ends", ipopt=ipopt,
+                                     repair=False)
+        if coarse.ok:
+            cu = coarse.details["gridpoints"]
+            u = adaptive_grid(cu, adaptive_indicator(P, cu, coarse.details["sdot"], bounds),
+                              n)
+        else:                          # the coarse solve failed: the Chebyshev grid
+            grid = "chebyshev"
+    if u is None and refine:   # stop points as nodes, the breakpoints, local bisection
         u = grid_with_breakpoints(graded_grid(gridpoints(n, grid), reversal_points_u(P),
                                             levels=0), P.breakpoints)
         u = refine_grid(P, u, bounds)
-    else:
+    elif u is None:
         u = grid_with_breakpoints(gridpoints(n, grid), P.breakpoints)
     ni = u.size - 1
     lam = time_scale(P, bounds, u)
@@ -186,10 +226,11 @@ def fixed_path_min_time(path, bounds: JointBounds, *, n: int = 400, grid: str = 
     d1m = P(um, 1) / lam
     xv_node, xv_mid = _xmax(d1n, bounds.v), _xmax(d1m, bounds.v)
     params = [dw]
+    sets = {"midpoint": (0,), "ends": (1, 2), "ends+midpoint": (0, 1, 2)}[acc_at]
     if acc:
         inv = 1.0 / bounds.a[mask]
         pts = [um, u[:-1] + 1e-9 * h, u[1:] - 1e-9 * h]
-        for x in pts:
+        for x in (pts[k] for k in sets):
             params += [(P(x, 1)[:, mask] / lam * inv).ravel(order="F"),
                        (P(x, 2)[:, mask] / lam ** 2 * inv).ravel(order="F")]
     pvec = np.concatenate(params)
@@ -197,7 +238,7 @@ def fixed_path_min_time(path, bounds: JointBounds, *, n: int = 400, grid: str = 
             "stop_points": tuple(st.s for st in P.stops), "s_of_u": P.s_of_u}
     if not P.exact:
         base["note"] = CALLABLE_NOTE
-    solver = _fixed_path_solver(ni, d, acc, dict(ipopt or {}), CUTS if repair else 0)
+    solver = _fixed_path_solver(ni, d, acc, dict(ipopt or {}), CUTS if repair else 0, sets)
     ncut = (3 if acc else 2) * ni * (CUTS if repair else 0)
     cut_p = np.zeros(ncut)                       # the cut rows' coefficients, slot by slot
     cut_ub = np.full((CUTS if repair else 0, ni), np.inf)
@@ -219,7 +260,7 @@ def fixed_path_min_time(path, bounds: JointBounds, *, n: int = 400, grid: str = 
     bk = np.concatenate([[0.0], x_start, [0.0]])
     x0 = np.concatenate([x_start, np.diff(bk) / (2 * dw)]) if acc else x_start
     fv, fa = np.ones(ni), np.ones(ni)
-    raw, iters_total, over = None, 0, 0.0
+    raw, iters_total, over, sol = None, 0, 0.0, None
     for it in range(max_repairs + 1):
         fvn = np.ones(ni + 1)
         fvn[:-1], fvn[1:] = fv, np.minimum(fvn[1:], fv)
@@ -228,7 +269,7 @@ def fixed_path_min_time(path, bounds: JointBounds, *, n: int = 400, grid: str = 
         lbg, ubg = [], []
         if acc:
             lbg, ubg = [0.0] * ni, [0.0] * ni
-            for on in (on_mid, on_end, on_end):
+            for on in [(on_mid, on_end, on_end)[k] for k in sets]:
                 lim = np.where(on, fa, np.inf)
                 lbg += list(np.tile(-lim, d))
                 ubg += list(np.tile(lim, d))
@@ -237,9 +278,16 @@ def fixed_path_min_time(path, bounds: JointBounds, *, n: int = 400, grid: str = 
         cu = np.where(np.isfinite(cut_ub), cut_ub * np.where(cut_kind, fv ** 2, fa), np.inf)
         lbg += list(np.where(cut_kind, -np.inf, -cu).ravel())
         ubg += list(cu.ravel())
-        sol = solver(x0=x0, p=np.concatenate([pvec, cut_p]), lbx=lbx, ubx=ubx, lbg=lbg,
-                     ubg=ubg)
-        ok, status, iters = _stats(solver)
+        args = dict(x0=x0, p=np.concatenate([pvec, cut_p]), lbx=lbx, ubx=ubx, lbg=lbg,
+                    ubg=ubg)
+        if sol is not None and WARM_MULTIPLIERS:   # re-solve: from the last primal-dual point
+            slv = _fixed_path_solver(ni, d, acc, {**dict(ipopt or {}), **WARM_OPTIONS},
+                                     CUTS if repair else 0, sets)
+            sol = slv(**args, lam_x0=sol["lam_x"], lam_g0=sol["lam_g"])
+        else:
+            slv = solver
+            sol = solver(**args)
+        ok, status, iters = _stats(slv)
         iters_total += max(iters, 0)
         if not ok:
             return MinTimeResult(name, Status.FAILED, None,
@@ -284,7 +332,7 @@ def fixed_path_min_time(path, bounds: JointBounds, *, n: int = 400, grid: str = 
             cut_kind[slot, idx] = kind == "v"
             used[idx] += 1
         tighten(fv, fa, np.where(again, rv, 0.0), np.where(again, ra, 0.0))
-    if over > RESIDUAL_TOL:
+    if repair and over > RESIDUAL_TOL:
         return MinTimeResult(name, Status.FAILED, None, solve_time_s=time.perf_counter() - t1,
                              iterations=iters_total,
                              message=f"repair did not converge in {max_repairs} re-solves "

@@ -189,8 +189,15 @@ def _classes():
 
 
 _CLASSES: dict = {}
+#: Fraction of the adaptive grid's nodes on a plain Chebyshev grid (a floor on the
+#: resolution where the coarse solve sees no loss; measured: with none, the 7-DoF C^1
+#: Hermite path s5_6 is +5.7 % at n = 400 against +0.6 % on the Chebyshev grid).
+ADAPT_BASE = 0.25
+#: Fewest intervals of the coarse solve (the 7-DoF Hermite path s3_6 at n = 400: +8.7 %
+#: from a coarse grid of 40, q'' jumps at its knots).
+ADAPT_MIN = 100
 #: Default grid intervals with acceleration bounds (adaptive grid).
-N_ACC = 2000
+N_ACC = 2500
 
 
 def toppra_path(path, lam: float = 1.0):
@@ -213,11 +220,12 @@ def _solve_once(tp, g_w, bounds: JointBounds, fv_nodes, fa_nodes, mid=None):
 
 
 def _adaptive_grid(P, bounds: JointBounds, n: int) -> np.ndarray | None:
-    r"""The adaptive grid of ``n`` intervals: a raw solve on a Chebyshev grid of
-    ``ADAPT_COARSE * n`` intervals, then each interval split by its estimated loss
-    (:func:`~planning.solvers._common.adaptive_grid`).  None if the coarse solve fails."""
-    g0 = grid_with_breakpoints(gridpoints(max(20, int(ADAPT_COARSE * n)), "chebyshev"),
-                               P.breakpoints)
+    r"""The adaptive grid of about ``n`` intervals: a raw solve on a Chebyshev grid of
+    ``max(ADAPT_MIN, ADAPT_COARSE * n)`` intervals, its intervals split by their estimated
+    loss (:func:`~planning.solvers._common.adaptive_grid`) to ``(1 - ADAPT_BASE) n``,
+    merged with a Chebyshev grid of ``ADAPT_BASE * n``.  None if the coarse solve fails."""
+    n0 = max(ADAPT_MIN, int(ADAPT_COARSE * n))
+    g0 = grid_with_breakpoints(gridpoints(n0, "chebyshev"), P.breakpoints)
     lam = time_scale(P, bounds, g0)
     ones = np.ones(g0.size)
     try:
@@ -227,7 +235,14 @@ def _adaptive_grid(P, bounds: JointBounds, n: int) -> np.ndarray | None:
     if sd is None or not np.all(np.isfinite(sd)) or np.any((sd[1:] + sd[:-1]) <= 0):
         return None
     sdot = np.maximum(np.asarray(sd, float), 0.0) / lam
-    return adaptive_grid(g0, adaptive_indicator(P, g0, sdot, bounds), n)
+    # ADAPT_BASE n nodes Chebyshev (never worse than that grid), the rest where the loss is
+    nb = max(2, int(ADAPT_BASE * n))
+    base = grid_with_breakpoints(gridpoints(nb, "chebyshev"), P.breakpoints)
+    extra = adaptive_grid(g0, adaptive_indicator(P, g0, sdot, bounds), n - nb)
+    g = np.unique(np.concatenate([base, extra]))
+    keep = np.concatenate([[True], np.diff(g) > 1e-9 * np.diff(g).max(), [True]])[:-1]
+    keep[-1] = True
+    return g[keep]
 
 
 def toppra_min_time(path, bounds: JointBounds, *, n: int | None = None,
@@ -245,7 +260,7 @@ def toppra_min_time(path, bounds: JointBounds, *, n: int | None = None,
         One bound per joint (``InvalidInputError`` otherwise); ``inf`` drops a bound.
     n : int, optional
         Grid intervals before the breakpoints are added; default 400 (velocity
-        only) or ``N_ACC`` = 2000 (with acceleration).
+        only) or ``N_ACC`` = 2500 (with acceleration).
     grid : {"adaptive", "chebyshev", "uniform"}, optional
         Default "adaptive" with acceleration bounds, "chebyshev" without.  "adaptive":
         a raw solve on a Chebyshev grid of ``n / 10`` intervals, then each interval
@@ -291,10 +306,14 @@ def toppra_min_time(path, bounds: JointBounds, *, n: int | None = None,
     _classes()
     acc = bounds.has_acceleration
     n = (N_ACC if acc else 400) if n is None else int(n)
-    grid = ("adaptive" if acc else "chebyshev") if grid is None else grid
     name = method or ("toppra-vel-acc" if acc else "toppra-velocity")
     t0 = time.perf_counter()
     P = solver_path(path)
+    # the adaptive indicator assumes a smooth optimum; in a monotone stop's window q'' is
+    # singular and refining there makes the profile slower (s5_25: +1.1 % on the Chebyshev
+    # grid of 400, +10.9 % adaptive), so paths with such stops keep the Chebyshev grid
+    grid = (("adaptive" if acc and not P.stops else "chebyshev") if grid is None
+            else grid)
     g = None
     if grid == "adaptive":
         if not acc:
