@@ -37,6 +37,7 @@ import numpy as np
 
 from ..bounds import JointBounds
 from ..errors import InvalidInputError
+from ..grids import gridpoints
 from ..paths import as_path
 
 #: Relative size under which a Taylor coefficient of q' counts as zero (stop detection).
@@ -737,3 +738,36 @@ def adaptive_grid(u: np.ndarray, indicator, n: int) -> np.ndarray:
     k = np.repeat(np.arange(ni), m)
     j = np.arange(k.size) - np.repeat(np.cumsum(m) - m, m)
     return np.concatenate([u[k] + (u[k + 1] - u[k]) * j / m[k], u[-1:]])
+
+
+#: Fraction of the adaptive grid's nodes on a plain Chebyshev grid (a floor on the
+#: resolution where the coarse solve sees no loss; measured: with none, the 7-DoF C^1
+#: Hermite path s5_6 is +5.7 % at n = 400 against +0.6 % on the Chebyshev grid).
+ADAPT_BASE = 0.25
+#: Fewest intervals of the coarse solve (the 7-DoF Hermite path s3_6 at n = 400: +8.7 %
+#: from a coarse grid of 40, q'' jumps at its knots).
+ADAPT_MIN = 100
+#: Smallest n for which the solvers' default grid is the adaptive one (below, its coarse
+#: solve of ADAPT_MIN intervals costs as much as it saves: casadi on s3_6 at n = 200 gets
+#: 150 intervals, +0.68 % against +0.65 % on 203 Chebyshev ones).
+ADAPT_N = 1000
+
+
+def coarse_grid(P, n: int) -> np.ndarray:
+    r"""The grid of the adaptive grid's first solve: Chebyshev,
+    ``max(ADAPT_MIN, ADAPT_COARSE * n)`` intervals, with the breakpoints."""
+    return grid_with_breakpoints(gridpoints(max(ADAPT_MIN, int(ADAPT_COARSE * n)),
+                                            "chebyshev"), P.breakpoints)
+
+
+def mixed_grid(P, g0: np.ndarray, sdot0: np.ndarray, bounds: JointBounds, n: int):
+    r"""The adaptive grid of about ``n`` intervals: a Chebyshev grid of ``ADAPT_BASE * n``
+    (with the breakpoints) merged with the coarse grid ``g0`` split by the estimated
+    loss of its solution ``sdot0`` (:func:`adaptive_indicator`, :func:`adaptive_grid`) to
+    the other ``(1 - ADAPT_BASE) n``."""
+    nb = max(2, int(ADAPT_BASE * n))
+    base = grid_with_breakpoints(gridpoints(nb, "chebyshev"), P.breakpoints)
+    extra = adaptive_grid(g0, adaptive_indicator(P, g0, sdot0, bounds), n - nb)
+    g = np.unique(np.concatenate([base, extra]))
+    keep = np.concatenate([[True], np.diff(g[:-1]) > 1e-9 * np.max(np.diff(g)), [True]])
+    return g[keep]

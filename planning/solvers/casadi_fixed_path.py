@@ -43,16 +43,17 @@ from ..trajectory import ProfileTrajectory
 from ._casadi_common import IPOPT_DEFAULTS, _casadi, _stats
 from ._common import (
     ADAPT_COARSE,
+    ADAPT_MIN,
+    ADAPT_N,
     CALLABLE_NOTE,
     REPAIR_MARGIN,
     REPAIR_TRIGGER,
     RESIDUAL_TOL,
-    adaptive_grid,
-    adaptive_indicator,
     check_inputs,
     graded_grid,
     grid_with_breakpoints,
     interval_ratios,
+    mixed_grid,
     refine_grid,
     reversal_points_u,
     solver_path,
@@ -65,7 +66,7 @@ _SOLVER_CACHE: dict = {}
 #: Where the acceleration constraints are imposed in each interval.
 ACC_AT = ("midpoint", "ends", "ends+midpoint")
 #: Default grid intervals with acceleration bounds.
-N_ACC = 400
+N_ACC = 2500
 #: Repair re-solves start IPOPT from the previous primal-dual solution (the bounds
 #: change only on a few intervals): on the UR5 spline 2 re-solves took 20 + 20 IPOPT
 #: iterations cold.
@@ -73,6 +74,8 @@ WARM_MULTIPLIERS = True
 WARM_OPTIONS = {"ipopt.warm_start_init_point": "yes", "ipopt.warm_start_bound_push": 1e-9,
                 "ipopt.warm_start_mult_bound_push": 1e-9, "ipopt.mu_init": 1e-6}
 #: Cutting-plane rows per interval that repair may add (then it tightens the bounds).
+#: Unused rows still cost IPOPT time, but 1 slot is too few: repair then fails on the
+#: 7-DoF reversal s3_2 and on the exam path with bounds scaled by 1e3 (n = 200).
 CUTS = 3
 
 
@@ -111,7 +114,9 @@ def _fixed_path_solver(n: int, d: int, acc: bool, ipopt: dict, cuts: int = 0,
         p += [al, be, ga] if acc else [be, ga]
         g.append((al * a if acc else 0) + be * b[:-1] + ga * b[1:])
     nlp = {"x": x, "p": ca.vertcat(*p), "f": J, "g": ca.vertcat(*g)}
-    opts = {**IPOPT_DEFAULTS, "ipopt.bound_relax_factor": 0.0, **ipopt}
+    # mu_strategy adaptive: 68 instead of 113 IPOPT iterations on the exam path at n = 2500
+    opts = {**IPOPT_DEFAULTS, "ipopt.bound_relax_factor": 0.0,
+            "ipopt.mu_strategy": "adaptive", **ipopt}
     solver = ca.nlpsol("verscheure", "ipopt", nlp, opts)
     if len(_SOLVER_CACHE) > 16:
         _SOLVER_CACHE.clear()
@@ -149,13 +154,15 @@ def fixed_path_min_time(path, bounds: JointBounds, *, n: int | None = None,
         Grid intervals before the breakpoints are added; default 400 (velocity only)
         or ``N_ACC`` (with acceleration).
     grid : {"adaptive", "chebyshev", "uniform"}, optional
-        Default "chebyshev".  "adaptive" (acceleration bounds only): a raw solve with
-        the rows at the interval ends on a Chebyshev grid of ``n / 10`` intervals, then
-        each interval split by its estimated loss
-        (:func:`~planning.solvers._common.adaptive_grid`).  It serves toppra's
-        first-order scheme, not this one: on the exam path (V+A) the repaired
-        midpoint optimum is +1.13e-3 with an adaptive grid of 400 intervals against
-        +3.76e-4 on the Chebyshev grid, +1.48e-4 against +1.44e-4 at 1000.
+        Default "adaptive" with acceleration bounds (and no monotone stop),
+        "chebyshev" otherwise.  "adaptive": a raw solve with the rows at the interval
+        ends on a coarse Chebyshev grid, then a grid of a quarter Chebyshev nodes and
+        three quarters where that solution loses time
+        (:func:`~planning.solvers._common.mixed_grid`).  The repaired (feasible)
+        constant-:math:`\ddot u` profile is first order in h whatever the rows (the
+        active row varies linearly across an interval), so accuracy needs nodes where
+        that loss is large: on the exam path (V+A) +3.3e-5 with 2500 adaptive
+        intervals, against +3.76e-4 with 400 and +1.44e-4 with 1000 Chebyshev ones.
     acc_at : {"midpoint", "ends", "ends+midpoint"}
         Where the acceleration rows are imposed.  "midpoint" (default) is second
         order; repair then adds the rows at the ends of every interval that
@@ -192,19 +199,19 @@ def fixed_path_min_time(path, bounds: JointBounds, *, n: int | None = None,
     t0 = time.perf_counter()
     P = solver_path(path)
     n = (N_ACC if acc else 400) if n is None else int(n)
-    grid = "chebyshev" if grid is None else grid
+    # as in toppra: monotone stops keep the Chebyshev grid (q'' singular in their window)
+    grid = (("adaptive" if acc and not P.stops and n >= ADAPT_N else "chebyshev")
+            if grid is None else grid)
     u = None
     if grid == "adaptive":
         if not acc:
             raise InvalidInputError("grid: 'adaptive' needs acceleration bounds (its "
                                     "indicator is the acceleration rows' variation)")
-        coarse = fixed_path_min_time(path, bounds, n=max(20, int(ADAPT_COARSE * n)),
+        coarse = fixed_path_min_time(path, bounds, n=max(ADAPT_MIN, int(ADAPT_COARSE * n)),
                                      grid="chebyshev", acc_at="ends", ipopt=ipopt,
                                      repair=False)
         if coarse.ok:
-            cu = coarse.details["gridpoints"]
-            u = adaptive_grid(cu, adaptive_indicator(P, cu, coarse.details["sdot"], bounds),
-                              n)
+            u = mixed_grid(P, coarse.details["gridpoints"], coarse.details["sdot"], bounds, n)
         else:                          # the coarse solve failed: the Chebyshev grid
             grid = "chebyshev"
     if u is None and refine:   # stop points as nodes, the breakpoints, local bisection

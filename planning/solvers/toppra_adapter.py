@@ -47,15 +47,15 @@ from ..paths import as_path
 from ..results import MinTimeResult, Status
 from ..trajectory import ProfileTrajectory
 from ._common import (
-    ADAPT_COARSE,
+    ADAPT_N,
     CALLABLE_NOTE,
     RESIDUAL_TOL,
-    adaptive_grid,
-    adaptive_indicator,
     check_inputs,
+    coarse_grid,
     graded_grid,
     grid_with_breakpoints,
     interval_ratios,
+    mixed_grid,
     node_factors,
     refine_grid,
     reversal_points_u,
@@ -189,13 +189,6 @@ def _classes():
 
 
 _CLASSES: dict = {}
-#: Fraction of the adaptive grid's nodes on a plain Chebyshev grid (a floor on the
-#: resolution where the coarse solve sees no loss; measured: with none, the 7-DoF C^1
-#: Hermite path s5_6 is +5.7 % at n = 400 against +0.6 % on the Chebyshev grid).
-ADAPT_BASE = 0.25
-#: Fewest intervals of the coarse solve (the 7-DoF Hermite path s3_6 at n = 400: +8.7 %
-#: from a coarse grid of 40, q'' jumps at its knots).
-ADAPT_MIN = 100
 #: Default grid intervals with acceleration bounds (adaptive grid).
 N_ACC = 2500
 
@@ -220,12 +213,10 @@ def _solve_once(tp, g_w, bounds: JointBounds, fv_nodes, fa_nodes, mid=None):
 
 
 def _adaptive_grid(P, bounds: JointBounds, n: int) -> np.ndarray | None:
-    r"""The adaptive grid of about ``n`` intervals: a raw solve on a Chebyshev grid of
-    ``max(ADAPT_MIN, ADAPT_COARSE * n)`` intervals, its intervals split by their estimated
-    loss (:func:`~planning.solvers._common.adaptive_grid`) to ``(1 - ADAPT_BASE) n``,
-    merged with a Chebyshev grid of ``ADAPT_BASE * n``.  None if the coarse solve fails."""
-    n0 = max(ADAPT_MIN, int(ADAPT_COARSE * n))
-    g0 = grid_with_breakpoints(gridpoints(n0, "chebyshev"), P.breakpoints)
+    r"""The adaptive grid of about ``n`` intervals from a raw solve on
+    :func:`~planning.solvers._common.coarse_grid` (see
+    :func:`~planning.solvers._common.mixed_grid`).  None if the coarse solve fails."""
+    g0 = coarse_grid(P, n)
     lam = time_scale(P, bounds, g0)
     ones = np.ones(g0.size)
     try:
@@ -234,15 +225,7 @@ def _adaptive_grid(P, bounds: JointBounds, n: int) -> np.ndarray | None:
         return None
     if sd is None or not np.all(np.isfinite(sd)) or np.any((sd[1:] + sd[:-1]) <= 0):
         return None
-    sdot = np.maximum(np.asarray(sd, float), 0.0) / lam
-    # ADAPT_BASE n nodes Chebyshev (never worse than that grid), the rest where the loss is
-    nb = max(2, int(ADAPT_BASE * n))
-    base = grid_with_breakpoints(gridpoints(nb, "chebyshev"), P.breakpoints)
-    extra = adaptive_grid(g0, adaptive_indicator(P, g0, sdot, bounds), n - nb)
-    g = np.unique(np.concatenate([base, extra]))
-    keep = np.concatenate([[True], np.diff(g) > 1e-9 * np.diff(g).max(), [True]])[:-1]
-    keep[-1] = True
-    return g[keep]
+    return mixed_grid(P, g0, np.maximum(np.asarray(sd, float), 0.0) / lam, bounds, n)
 
 
 def toppra_min_time(path, bounds: JointBounds, *, n: int | None = None,
@@ -312,8 +295,8 @@ def toppra_min_time(path, bounds: JointBounds, *, n: int | None = None,
     # the adaptive indicator assumes a smooth optimum; in a monotone stop's window q'' is
     # singular and refining there makes the profile slower (s5_25: +1.1 % on the Chebyshev
     # grid of 400, +10.9 % adaptive), so paths with such stops keep the Chebyshev grid
-    grid = (("adaptive" if acc and not P.stops else "chebyshev") if grid is None
-            else grid)
+    grid = (("adaptive" if acc and not P.stops and n >= ADAPT_N else "chebyshev")
+            if grid is None else grid)
     g = None
     if grid == "adaptive":
         if not acc:
