@@ -197,7 +197,9 @@ def casadi_fixed_path(c: Context):
         raw = _raw_entry(r, e)
         if raw is not None:
             yield raw
-    r, t = timed(lambda: fixed_path_min_time(path, c.VA, acc_at="ends"), c.repeats)
+    # the conservative variant at its former setting (400 Chebyshev intervals)
+    r, t = timed(lambda: fixed_path_min_time(path, c.VA, acc_at="ends", n=400,
+                                             grid="chebyshev"), c.repeats)
     r = MinTimeResult(r.method + "-ends", r.status, r.T, r.trajectory, r.solve_time_s,
                       r.iterations, r.message, r.details)
     yield Entry(r.method, EXAM_PATH, "Verscheure NLP (IPOPT)", r, P_VA, c.VA, solve_time=t,

@@ -42,6 +42,10 @@ VELOCITY = (np.pi,) * 6
 #: Not on the datasheet: the study's choice (shoulder/elbow slower than the wrist).
 ACCELERATION = (8.0, 8.0, 8.0, 15.0, 15.0, 15.0)
 JERK = (80.0, 80.0, 80.0, 150.0, 150.0, 150.0)
+#: Grid of toppra and casadi here: 200 Chebyshev intervals (+2.3e-3 over the reference)
+#: keep toppra under 50 ms and casadi under 500 ms (CPU, 2 cores); their default adaptive
+#: grid of 2500 intervals gives +2.1e-4 in about 0.5 s and 5 s.
+SOLVER_OPTIONS = {"toppra": {"n": 200}, "casadi": {"n": 200}}
 P_VA = "UR5 spline V+A"
 P_VAJ = "UR5 spline V+A+J"
 P_V = "UR5 spline V"
@@ -128,8 +132,10 @@ def run_ur5(repeats: int = 3, jerk: bool = True):
         r, t = timed(lambda law=law: retime(path, VA, f"uniform-{law}"), repeats)
         add(f"uniform-scaling-{law}", r, ref.T, P_VA, VA, t)
     for name, method in (("toppra-vel-acc", "toppra"), ("casadi-fixed-path-vel-acc", "casadi")):
-        r, t = timed(lambda m=method: retime(path, VA, m), repeats)
-        add(name, r, ref.T, P_VA, VA, t, "default output (repaired between grid points)")
+        r, t = timed(lambda m=method: retime(path, VA, m, **SOLVER_OPTIONS[m]), repeats)
+        add(name, r, ref.T, P_VA, VA, t, f"repaired between grid points; "
+            f"{r.details.get('n') if r.details else '?'} Chebyshev intervals (the toolkit's "
+            "default adaptive grid of 2500 is ~10x more accurate and slower)")
         raw = r.details.get("raw") if r.details else None
         if raw is not None:
             add(name + "-raw", raw, ref.T, P_VA, VA, t, "unrepaired output")

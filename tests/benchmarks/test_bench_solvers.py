@@ -31,7 +31,7 @@ def test_bench_casadi_fixed_path(benchmark, bounds):
 
 @pytest.mark.parametrize("bounds", [VA], ids=["vel-acc"])
 def test_bench_repair_default(benchmark, bounds):
-    r = benchmark(fixed_path_min_time, PROB.path, bounds)        # 400 intervals, repaired
+    r = benchmark(fixed_path_min_time, PROB.path, bounds)        # 2500 adaptive, repaired
     assert r.ok and "raw" in r.details
 
 
@@ -46,6 +46,15 @@ def test_bench_toppra_spline_6dof(benchmark):
 def test_bench_casadi_spline_6dof(benchmark):
     fixed_path_min_time(SPLINE, B6, n=200)                       # build the NLP once
     assert benchmark(fixed_path_min_time, SPLINE, B6, n=200).ok  # target < 500 ms
+
+
+@pytest.mark.parametrize("method", ["toppra", "casadi"])
+def test_bench_ur5_comparison_setting(benchmark, method):
+    from planning.retime import retime
+    from studies.compare.ur5 import SOLVER_OPTIONS, ur5_problem
+    path, _, _, va, _, _ = ur5_problem()
+    retime(path, va, method, **SOLVER_OPTIONS[method])          # build the NLP once
+    assert benchmark(retime, path, va, method, **SOLVER_OPTIONS[method]).ok  # 50 / 500 ms
 
 
 def test_bench_casadi_free_path(benchmark):

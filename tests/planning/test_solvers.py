@@ -32,7 +32,7 @@ def fk(q):
     return TABLE.fk_symbolic(q)[0][:2, 3]
 
 
-@pytest.mark.parametrize("bounds,ref,tol", [(V, T_V, 1e-4), (VA, T_VA, 1.5e-4)])
+@pytest.mark.parametrize("bounds,ref,tol", [(V, T_V, 1e-4), (VA, T_VA, 5e-5)])
 def test_toppra_accuracy_and_verification(bounds, ref, tol):
     r = toppra_min_time(PROB.path, bounds)
     assert r.status is Status.SUCCESS
@@ -51,9 +51,9 @@ def test_toppra_chebyshev_grid_beats_uniform():
     assert g[0] == 0 and g[-1] == 1 and np.all(np.diff(g) > 0)
 
 
-@pytest.mark.parametrize("bounds,ref,tol", [(V, T_V, 5e-5), (VA, T_VA, 4e-4)])
+@pytest.mark.parametrize("bounds,ref,tol", [(V, T_V, 5e-5), (VA, T_VA, 5e-5)])
 def test_casadi_fixed_path_accuracy(bounds, ref, tol):
-    r = fixed_path_min_time(PROB.path, bounds)            # 400 Chebyshev intervals
+    r = fixed_path_min_time(PROB.path, bounds)     # V: 400 Chebyshev, V+A: 2500 adaptive
     assert r.status is Status.OPTIMAL and r.iterations > 0
     assert ref <= r.T <= ref * (1 + tol)                  # repaired: feasible, so above
     assert verify(r.trajectory, bounds).feasible
@@ -182,3 +182,45 @@ def test_ruckig_path_declares_path_breakpoint_crossings():
     path, _, _, _, vaj, _ = ur5_problem()
     r = ruckig_path_timing(path, vaj)
     assert r.ok and verify(r.trajectory, vaj).ok
+
+
+def test_adaptive_grid_splits_by_loss_and_keeps_nodes():
+    from planning.solvers._common import adaptive_grid
+    u = np.linspace(0.0, 1.0, 11)
+    e_acc = np.zeros(10)
+    e_acc[3] = 4e-4                     # one first-order interval, 4x the next
+    e_acc[7] = 1e-4
+    g = adaptive_grid(u, (e_acc, np.zeros(10)), 40)
+    assert np.all(np.isin(u, g)) and g.size - 1 <= 40
+    per = np.histogram(g[:-1], bins=u)[0]
+    assert per[3] == pytest.approx(2 * per[7], abs=1)       # m ~ sqrt(e)
+    assert np.all(per[[0, 1, 2, 4, 5, 6, 8, 9]] == 1)
+    assert np.array_equal(adaptive_grid(u, (np.zeros(10), np.zeros(10)), 40), u)
+
+
+def test_adaptive_grid_beats_chebyshev_on_the_exam_path():
+    # the same number of intervals: adaptive (coarse solve + split) against Chebyshev
+    ra = toppra_min_time(PROB.path, VA, n=1500, grid="adaptive", repair=False)
+    rc = toppra_min_time(PROB.path, VA, n=ra.details["n"], grid="chebyshev", repair=False)
+    assert ra.details["grid"] == "adaptive" and abs(rc.details["n"] - ra.details["n"]) <= 2
+    assert abs(ra.T - T_VA) < 0.6 * abs(rc.T - T_VA)
+    assert toppra_min_time(PROB.path, VA).details["grid"] == "adaptive"     # the default
+    with pytest.raises(InvalidInputError, match="grid"):
+        toppra_min_time(PROB.path, V, grid="adaptive")
+
+
+def test_casadi_unrepaired_output_is_its_raw_optimum():
+    r = fixed_path_min_time(PROB.path, VA, n=200, repair=False)
+    assert r.status is Status.OPTIMAL and r.details["overshoot"] > 1e-3   # not FAILED
+    assert abs(r.T - T_VA) < 1e-4 * T_VA
+
+
+@pytest.mark.parametrize("method", ["toppra", "casadi"])
+def test_ur5_comparison_setting_is_verified(method):
+    from planning.retime import retime
+    from studies.compare.ur5 import SOLVER_OPTIONS, ur5_problem
+    path, _, _, va, _, bc = ur5_problem()
+    r = retime(path, va, method, **SOLVER_OPTIONS[method])
+    ref = retime(path, va).T
+    assert r.ok and verify(r.trajectory, va, bc).ok
+    assert ref <= r.T <= ref * (1 + 3e-3)                   # measured +2.3e-3 at n = 200
