@@ -747,10 +747,6 @@ ADAPT_BASE = 0.25
 #: Fewest intervals of the coarse solve (the 7-DoF Hermite path s3_6 at n = 400: +8.7 %
 #: from a coarse grid of 40, q'' jumps at its knots).
 ADAPT_MIN = 100
-#: Smallest n for which the solvers' default grid is the adaptive one (below, its coarse
-#: solve of ADAPT_MIN intervals costs as much as it saves: casadi on s3_6 at n = 200 gets
-#: 150 intervals, +0.68 % against +0.65 % on 203 Chebyshev ones).
-ADAPT_N = 1000
 
 
 def coarse_grid(P, n: int) -> np.ndarray:

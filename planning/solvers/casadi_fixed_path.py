@@ -44,7 +44,6 @@ from ._casadi_common import IPOPT_DEFAULTS, _casadi, _stats
 from ._common import (
     ADAPT_COARSE,
     ADAPT_MIN,
-    ADAPT_N,
     CALLABLE_NOTE,
     REPAIR_MARGIN,
     REPAIR_TRIGGER,
@@ -154,9 +153,13 @@ def fixed_path_min_time(path, bounds: JointBounds, *, n: int | None = None,
         Grid intervals before the breakpoints are added; default 400 (velocity only)
         or ``N_ACC`` (with acceleration).
     grid : {"adaptive", "chebyshev", "uniform"}, optional
-        Default "adaptive" with acceleration bounds (and no monotone stop),
-        "chebyshev" otherwise.  "adaptive": a raw solve with the rows at the interval
-        ends on a coarse Chebyshev grid, then a grid of a quarter Chebyshev nodes and
+        Default: "adaptive" when ``n`` is not given, with acceleration bounds and no
+        monotone stop (the default output); "chebyshev" otherwise (a given ``n``
+        keeps the Chebyshev grid: a coarse solve of ``ADAPT_MIN`` = 100 intervals does
+        not pay below n ~ 1000, e.g. casadi on the 7-DoF Hermite s3_6 at n = 200:
+        150 adaptive intervals, +0.68 %, against 203 Chebyshev ones, +0.65 %).
+        "adaptive": a raw solve with the rows at the interval ends on a coarse
+        Chebyshev grid, then a grid of a quarter Chebyshev nodes and
         three quarters where that solution loses time
         (:func:`~planning.solvers._common.mixed_grid`).  The repaired (feasible)
         constant-:math:`\ddot u` profile is first order in h whatever the rows (the
@@ -198,9 +201,10 @@ def fixed_path_min_time(path, bounds: JointBounds, *, n: int | None = None,
     name = "casadi-fixed-path-vel-acc" if acc else "casadi-fixed-path-velocity"
     t0 = time.perf_counter()
     P = solver_path(path)
+    default_n = n is None         # the default output: adaptive grid (V+A)
     n = (N_ACC if acc else 400) if n is None else int(n)
     # as in toppra: monotone stops keep the Chebyshev grid (q'' singular in their window)
-    grid = (("adaptive" if acc and not P.stops and n >= ADAPT_N else "chebyshev")
+    grid = (("adaptive" if acc and not P.stops and default_n else "chebyshev")
             if grid is None else grid)
     u = None
     if grid == "adaptive":

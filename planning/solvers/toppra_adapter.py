@@ -47,7 +47,6 @@ from ..paths import as_path
 from ..results import MinTimeResult, Status
 from ..trajectory import ProfileTrajectory
 from ._common import (
-    ADAPT_N,
     CALLABLE_NOTE,
     RESIDUAL_TOL,
     check_inputs,
@@ -245,13 +244,17 @@ def toppra_min_time(path, bounds: JointBounds, *, n: int | None = None,
         Grid intervals before the breakpoints are added; default 400 (velocity
         only) or ``N_ACC`` = 2500 (with acceleration).
     grid : {"adaptive", "chebyshev", "uniform"}, optional
-        Default "adaptive" with acceleration bounds, "chebyshev" without.  "adaptive":
-        a raw solve on a Chebyshev grid of ``n / 10`` intervals, then each interval
-        split in proportion to the square root of its estimated loss
-        (:func:`~planning.solvers._common.adaptive_indicator`): the nodes go where an
-        acceleration bound is active and the exact :math:`\dot u^2` is curved, e.g.
-        on the exam path near the end of the last braking arc, where a Chebyshev grid
-        of 1400 intervals lost 8e-5 of the total 1.0e-4.
+        Default: "adaptive" when ``n`` is not given, with acceleration bounds and no
+        monotone stop (the default output); "chebyshev" otherwise.  "adaptive":
+        a raw solve on a Chebyshev grid of ``max(100, n / 10)`` intervals, then a grid
+        of ``n / 4`` Chebyshev nodes merged with that coarse grid's intervals split in
+        proportion to their estimated loss (:func:`~planning.solvers._common.mixed_grid`):
+        the nodes go where an acceleration bound is active and the exact
+        :math:`\dot u^2` is curved, at switches, and on velocity-limited arcs.  The
+        feasible constant-:math:`\ddot u` profile is first order in h; on the exam path
+        a Chebyshev grid of 1400 intervals lost 8e-5 of its total 1.0e-4 on the last
+        braking arc.  Measured there (raw): 1425 adaptive intervals +5.6e-5, 1425
+        Chebyshev +1.0e-4; default (2375 adaptive, repaired) +3.9e-5.
     extrapolate : bool
         Also solve on ``n // 2`` intervals and report the Richardson estimate
         :math:`2T_n - T_{n/2}` of the raw optimum in ``details["T_extrapolated"]``
@@ -288,6 +291,7 @@ def toppra_min_time(path, bounds: JointBounds, *, n: int | None = None,
     path = check_inputs(path, bounds, "toppra")
     _classes()
     acc = bounds.has_acceleration
+    default_n = n is None         # the default output: adaptive grid (V+A)
     n = (N_ACC if acc else 400) if n is None else int(n)
     name = method or ("toppra-vel-acc" if acc else "toppra-velocity")
     t0 = time.perf_counter()
@@ -295,7 +299,7 @@ def toppra_min_time(path, bounds: JointBounds, *, n: int | None = None,
     # the adaptive indicator assumes a smooth optimum; in a monotone stop's window q'' is
     # singular and refining there makes the profile slower (s5_25: +1.1 % on the Chebyshev
     # grid of 400, +10.9 % adaptive), so paths with such stops keep the Chebyshev grid
-    grid = (("adaptive" if acc and not P.stops and n >= ADAPT_N else "chebyshev")
+    grid = (("adaptive" if acc and not P.stops and default_n else "chebyshev")
             if grid is None else grid)
     g = None
     if grid == "adaptive":

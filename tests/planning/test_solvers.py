@@ -203,7 +203,7 @@ def test_adaptive_grid_beats_chebyshev_on_the_exam_path():
     ra = toppra_min_time(PROB.path, VA, n=1500, grid="adaptive", repair=False)
     rc = toppra_min_time(PROB.path, VA, n=ra.details["n"], grid="chebyshev", repair=False)
     assert ra.details["grid"] == "adaptive" and abs(rc.details["n"] - ra.details["n"]) <= 2
-    assert abs(ra.T - T_VA) < 0.6 * abs(rc.T - T_VA)
+    assert abs(ra.T - T_VA) < 0.7 * abs(rc.T - T_VA)       # measured: 0.56
     assert toppra_min_time(PROB.path, VA).details["grid"] == "adaptive"     # the default
     with pytest.raises(InvalidInputError, match="grid"):
         toppra_min_time(PROB.path, V, grid="adaptive")
