@@ -70,6 +70,8 @@ N_ACC = 2500
 #: change only on a few intervals): on the UR5 spline 2 re-solves took 20 + 20 IPOPT
 #: iterations cold.
 WARM_MULTIPLIERS = True
+#: The adaptive grid's final solve starts from its coarse solution.
+WARM_FROM_COARSE = True
 WARM_OPTIONS = {"ipopt.warm_start_init_point": "yes", "ipopt.warm_start_bound_push": 1e-9,
                 "ipopt.warm_start_mult_bound_push": 1e-9, "ipopt.mu_init": 1e-6}
 #: Cutting-plane rows per interval that repair may add (then it tightens the bounds).
@@ -206,7 +208,7 @@ def fixed_path_min_time(path, bounds: JointBounds, *, n: int | None = None,
     # as in toppra: monotone stops keep the Chebyshev grid (q'' singular in their window)
     grid = (("adaptive" if acc and not P.stops and default_n else "chebyshev")
             if grid is None else grid)
-    u = None
+    u, warm_b = None, None
     if grid == "adaptive":
         if not acc:
             raise InvalidInputError("grid: 'adaptive' needs acceleration bounds (its "
@@ -216,6 +218,8 @@ def fixed_path_min_time(path, bounds: JointBounds, *, n: int | None = None,
                                      repair=False)
         if coarse.ok:
             u = mixed_grid(P, coarse.details["gridpoints"], coarse.details["sdot"], bounds, n)
+            if WARM_FROM_COARSE:
+                warm_b = (coarse.details["gridpoints"], coarse.details["sdot"] ** 2)
         else:                          # the coarse solve failed: the Chebyshev grid
             grid = "chebyshev"
     if u is None and refine:   # stop points as nodes, the breakpoints, local bisection
@@ -245,7 +249,7 @@ def fixed_path_min_time(path, bounds: JointBounds, *, n: int | None = None,
             params += [(P(x, 1)[:, mask] / lam * inv).ravel(order="F"),
                        (P(x, 2)[:, mask] / lam ** 2 * inv).ravel(order="F")]
     pvec = np.concatenate(params)
-    base = {"n": ni, "gridpoints": u, "time_scale": lam,
+    base = {"n": ni, "grid": grid, "gridpoints": u, "time_scale": lam,
             "stop_points": tuple(st.s for st in P.stops), "s_of_u": P.s_of_u}
     if not P.exact:
         base["note"] = CALLABLE_NOTE
@@ -268,6 +272,8 @@ def fixed_path_min_time(path, bounds: JointBounds, *, n: int | None = None,
             x_start = np.minimum(x_start, np.min(np.where(d2n > 0, 1 / d2n, np.inf), axis=1))
     x_start = 0.5 * np.minimum(x_start, np.concatenate([[np.inf], np.minimum(
         xv_mid[:-1], xv_mid[1:]), [np.inf]]))[1:-1]
+    if warm_b is not None:             # the coarse solution, in the units of w: 0.95 of it
+        x_start = np.minimum(0.95 * np.interp(u, *warm_b) * lam ** 2, xv_node)[1:-1]
     bk = np.concatenate([[0.0], x_start, [0.0]])
     x0 = np.concatenate([x_start, np.diff(bk) / (2 * dw)]) if acc else x_start
     fv, fa = np.ones(ni), np.ones(ni)
