@@ -5,6 +5,12 @@ r"""What the grid solvers (toppra, casadi fixed path) share.
 * :class:`SolverPath`: the path handed to the solvers, on :math:`u \in [0, 1]`,
   with the path's breakpoints mapped to :math:`u`.  Away from monotone stop
   points it is the path itself, linearly rescaled.
+* The repair between gridpoints (:func:`interval_ratios`, :func:`tighten`,
+  :func:`worst_rows`) and the adaptive grid (:func:`adaptive_indicator`,
+  :func:`adaptive_grid`, :func:`mixed_grid`): a feasible profile with constant
+  :math:`\ddot u` per interval loses time of order :math:`h^2` per interval on an
+  acceleration-limited arc (first order in total, whatever the rows imposed), so the
+  default grid puts its nodes where a coarse solve shows that loss.
 
 Monotone stop points
 --------------------

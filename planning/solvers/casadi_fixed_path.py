@@ -26,6 +26,11 @@ overshoot is measured in every interval and the NLP re-solved (warm) with the
 bounds of the offending intervals tightened by the measured ratio, until every
 interval holds.  ``details["raw"]`` keeps the unrepaired result.
 
+Default grid with acceleration bounds: adaptive (as toppra's, from a coarse solve with
+the rows at the interval ends, see :func:`~planning.solvers._common.mixed_grid`), 2500
+intervals; the NLP holds only the row sets imposed, and the repair re-solves start
+from the previous primal-dual point.
+
 casadi is imported lazily.
 """
 

@@ -29,6 +29,11 @@ What the adapter adds to toppra
 Grid strategy: Chebyshev spacing :math:`s_k = (1 - \cos(\pi k/N))/2` clusters
 points near the rest-to-rest ends where the optimal :math:`\ddot s` changes fast;
 for the same N it is 4x more accurate than a uniform grid on a 2R cubic benchmark path.
+The default output with acceleration bounds uses an adaptive grid instead
+(``grid="adaptive"``, :func:`~planning.solvers._common.mixed_grid`): a feasible
+constant-:math:`\ddot s` profile is first order in the step wherever an acceleration
+bound is active (the active row varies linearly across an interval), so the nodes go
+where that loss is large, estimated from a coarse solve.
 
 toppra is imported lazily: ``import planning`` never loads it.
 """
