@@ -121,8 +121,9 @@ def _fixed_path_solver(n: int, d: int, acc: bool, ipopt: dict, cuts: int = 0,
         g.append((al * a if acc else 0) + be * b[:-1] + ga * b[1:])
     nlp = {"x": x, "p": ca.vertcat(*p), "f": J, "g": ca.vertcat(*g)}
     # mu_strategy adaptive: 68 instead of 113 IPOPT iterations on the exam path at n = 2500
+    # (V+A only: the velocity-only NLP is left as it was)
     opts = {**IPOPT_DEFAULTS, "ipopt.bound_relax_factor": 0.0,
-            "ipopt.mu_strategy": "adaptive", **ipopt}
+            **({"ipopt.mu_strategy": "adaptive"} if acc else {}), **ipopt}
     solver = ca.nlpsol("verscheure", "ipopt", nlp, opts)
     if len(_SOLVER_CACHE) > 16:
         _SOLVER_CACHE.clear()
@@ -302,7 +303,7 @@ def fixed_path_min_time(path, bounds: JointBounds, *, n: int | None = None,
         ubg += list(cu.ravel())
         args = dict(x0=x0, p=np.concatenate([pvec, cut_p]), lbx=lbx, ubx=ubx, lbg=lbg,
                     ubg=ubg)
-        if sol is not None and WARM_MULTIPLIERS:   # re-solve: from the last primal-dual point
+        if sol is not None and acc and WARM_MULTIPLIERS:   # from the last primal-dual point
             slv = _fixed_path_solver(ni, d, acc, {**dict(ipopt or {}), **WARM_OPTIONS},
                                      CUTS if repair else 0, sets)
             sol = slv(**args, lam_x0=sol["lam_x"], lam_g0=sol["lam_g"])
