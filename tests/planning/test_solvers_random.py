@@ -166,3 +166,27 @@ def test_ruckig_ratio_to_va_optimum():
     r = ruckig_path_timing(EXAM, b)
     assert verify(r.trajectory, b).feasible
     assert r.T / T_EXAM < 1.56                    # was 1.6 with path-wide maxima
+
+
+@pytest.mark.xfail(strict=True, reason="toppra's default grid (2500 Chebyshev intervals with a "
+                   "monotone stop) is +10.5 % on s5_25 against +1.1 % with 400: inside the stop "
+                   "window q'' is singular like |tau|^-m and finer grids sample closer to it")
+def test_toppra_default_output_on_a_monotone_stop():
+    pb = next(p for p in SLOW if p.name == "s5_25_stop_monotone_dof2")
+    b = _bounds(pb)
+    r = toppra_min_time(pb.path, b)
+    assert r.ok and verify(r.trajectory, b).feasible       # verified: holds
+    assert r.T <= _reference(pb) * (1 + TOL["toppra"])      # accuracy: the defect
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("solver", [toppra_min_time, fixed_path_min_time])
+@pytest.mark.parametrize("pb", FAST, ids=[p.name for p in FAST])
+def test_default_outputs(pb, solver):
+    # the default settings (V+A: adaptive grid of 2500); measured on seeds 3 and 5 (76 runs):
+    # all verified, worst misses s5_15 (+22 % / +30 %) and s5_25 toppra (+10.5 %, xfail above)
+    b = _bounds(pb)
+    r = solver(pb.path, b)
+    assert r.ok and verify(r.trajectory, b).feasible, (pb.name, r.message)
+    ref = _reference(pb)
+    assert ref * (1 - 1e-6) <= r.T <= ref * (1 + 1e-3), (pb.name, r.T / ref - 1)
