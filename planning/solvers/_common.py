@@ -5,6 +5,12 @@ r"""What the grid solvers (toppra, casadi fixed path) share.
 * :class:`SolverPath`: the path handed to the solvers, on :math:`u \in [0, 1]`,
   with the path's breakpoints mapped to :math:`u`.  Away from monotone stop
   points it is the path itself, linearly rescaled.
+* The repair between gridpoints (:func:`interval_ratios`, :func:`tighten`,
+  :func:`worst_rows`) and the adaptive grid (:func:`adaptive_indicator`,
+  :func:`adaptive_grid`, :func:`mixed_grid`): a feasible profile with constant
+  :math:`\ddot u` per interval loses time of order :math:`h^2` per interval on an
+  acceleration-limited arc (first order in total, whatever the rows imposed), so the
+  default grid puts its nodes where a coarse solve shows that loss.
 
 Monotone stop points
 --------------------
@@ -37,6 +43,7 @@ import numpy as np
 
 from ..bounds import JointBounds
 from ..errors import InvalidInputError
+from ..grids import gridpoints
 from ..paths import as_path
 
 #: Relative size under which a Taylor coefficient of q' counts as zero (stop detection).
@@ -142,12 +149,21 @@ def _stop_in_piece(piece, x, m1, m_ok):
     return x, m, e
 
 
+def _speed_scale(path, pieces) -> np.ndarray:
+    r"""Per joint, the largest :math:`|q_i'|` on 9 samples of every piece: the scale of the
+    stop tests (relative 1e-8; the exact maximum, a root search, cost 4 of toppra's 50 ms
+    on a 6-DoF spline)."""
+    x = np.linspace(0.0, 1.0, 9)
+    s = np.concatenate([p.s_a + (p.s_b - p.s_a) * x for p in pieces])
+    return np.max(np.abs(path(np.clip(s, *path.s_range), 1)), axis=0)
+
+
 def monotone_stops(path) -> list[Stop]:
     r"""Interior monotone stop points of an exact path (empty for other paths)."""
     pieces = getattr(path, "pieces", None)
     if pieces is None:
         return []
-    m1 = path.max_abs_derivative(1)[0]
+    m1 = _speed_scale(path, pieces)
     if not np.any(m1 > 0):
         return []
     s0, s1 = path.s_range
@@ -624,3 +640,136 @@ def refine_grid(P, g: np.ndarray, bounds: JointBounds, c: float = STEP_SCALE,
             break
         g = np.unique(np.concatenate([g, 0.5 * (g[:-1] + g[1:])[bad]]))
     return g
+
+
+# ----------------------------------------------------------------- adaptive grid
+#: Intervals of the first (coarse) solve of the adaptive grid, as a fraction of n.
+ADAPT_COARSE = 0.1
+#: An interval counts as acceleration-limited when its largest |q_i''|/A_i at an end is
+#: at least this (adaptive_indicator).
+ADAPT_ACTIVE = 0.9
+#: An interval rides the velocity limit when b at both ends is within this of the limit.
+ADAPT_VEL_ON = 1e-2
+#: Cap of the per-interval constraint variation in the indicator (an interval holding an
+#: accel/decel switch varies by up to 2: it needs no more nodes than a stiff arc).
+ADAPT_CAP = 0.2
+
+
+def adaptive_indicator(P, u: np.ndarray, sdot: np.ndarray, bounds: JointBounds):
+    r"""Per-interval estimates of the time a feasible constant-:math:`\ddot u` profile
+    loses on interval k: ``(e_acc, e_vel)``, both :math:`\varepsilon_k \Delta t_k / 2`.
+
+    * Acceleration-limited arcs: the exact :math:`b^* = \dot u^2` is curved, a linear
+      :math:`b` is not, so the active row :math:`g_i = (q_i' a_k + q_i'' b)/A_i` varies
+      across the interval by :math:`\varepsilon_k \approx |q_i' b^{*\prime\prime}| h_k / 2`
+      and a profile with :math:`g_i \le 1` everywhere lies below the bound by
+      :math:`\varepsilon_k / 2` on average: a loss :math:`O(h_k^2)` (first order in
+      total).  :math:`\varepsilon_k` is the change of the active row between the two ends
+      (one-sided derivatives); 0 where no joint is near its acceleration bound.
+    * Switches: an interval whose two ends are on different kinds of arc (acceleration
+      row active at one end only, or on the velocity limit at one end only) counts as
+      an acceleration-limited one of variation ``ADAPT_CAP``.
+    * Velocity-limited arcs (both ends on the limit curve
+      :math:`\min_i V_i^2/q_i'^2`): the linear :math:`b` misses the curved limit at the
+      midpoint by :math:`\varepsilon_k = O(h_k^2)` relative (above it: repaired; below:
+      slower), a loss :math:`O(h_k^3)`.
+    """
+    n = u.size - 1
+    b = sdot ** 2
+    h = np.diff(u)
+    with np.errstate(divide="ignore"):
+        dt = 2 * h / (sdot[1:] + sdot[:-1])
+    dt = np.where(np.isfinite(dt), dt, 0.0)
+    um = 0.5 * (u[:-1] + u[1:])
+    with np.errstate(divide="ignore", invalid="ignore"):
+        lim = [np.min(np.where(d > 0, (bounds.v / d) ** 2, np.inf), axis=1)
+               for d in (np.abs(P(u[:-1] + 1e-9 * h, 1)), np.abs(P(um, 1)),
+                         np.abs(P(u[1:] - 1e-9 * h, 1)))]
+        v0, v1 = b[:-1] >= (1 - ADAPT_VEL_ON) * lim[0], b[1:] >= (1 - ADAPT_VEL_ON) * lim[2]
+        on = v0 & v1
+        eps_v = np.abs(0.5 * (b[:-1] + b[1:]) / lim[1] - 1.0)
+    e_vel = np.where(on & np.isfinite(eps_v), 0.5 * np.minimum(eps_v, ADAPT_CAP) * dt, 0.0)
+    if not bounds.has_acceleration:
+        return np.where(v0 != v1, 0.5 * ADAPT_CAP * dt, 0.0), e_vel
+    a = np.diff(b) / (2 * h)
+    mask = np.isfinite(bounds.a)
+    A = bounds.a[mask]
+
+    def rows(x, bb):
+        return (P(x, 1)[:, mask] * a[:, None] + P(x, 2)[:, mask] * bb[:, None]) / A
+
+    g0, g1 = rows(u[:-1] + 1e-9 * h, b[:-1]), rows(u[1:] - 1e-9 * h, b[1:])
+    act = np.maximum(np.abs(g0), np.abs(g1))
+    i = np.argmax(act, axis=1)
+    k = np.arange(n)
+    eps = np.minimum(np.abs(g1[k, i] - g0[k, i]), ADAPT_CAP)
+    # an interval whose ends are on different kinds of arc holds a switch between an
+    # acceleration-limited and a velocity-limited or free arc: linear b cuts that corner,
+    # a first-order loss like a stiff acceleration arc's (counted at the cap)
+    a0 = np.max(np.abs(g0), axis=1) >= ADAPT_ACTIVE
+    a1 = np.max(np.abs(g1), axis=1) >= ADAPT_ACTIVE
+    eps = np.where((a0 != a1) | (v0 != v1), ADAPT_CAP, eps)
+    e_acc = np.where((act[k, i] >= ADAPT_ACTIVE) | (v0 != v1), 0.5 * eps * dt, 0.0)
+    return e_acc, e_vel
+
+
+def adaptive_grid(u: np.ndarray, indicator, n: int) -> np.ndarray:
+    r"""Grid ``u`` with interval k split into :math:`m_k` equal parts, :math:`\sum m_k \le n`,
+    ``indicator = (e_acc, e_vel)`` from :func:`adaptive_indicator` (the nodes of ``u``,
+    hence its breakpoints, are kept).
+
+    Split in m parts, an interval loses :math:`e^{acc}/m` (first order) plus
+    :math:`e^{vel}/m^2` (second order); the sum is smallest for
+    :math:`e^{acc}/m^2 + 2e^{vel}/m^3 = \mu` on every interval, one :math:`\mu` for all,
+    found by bisection: :math:`m_k = 1 + \lfloor x_k \rfloor`, :math:`x_k` the root of
+    that equation (taken as the larger of its two one-term roots)."""
+    ea = np.maximum(np.asarray(indicator[0], float), 0.0)
+    ev = np.maximum(np.asarray(indicator[1], float), 0.0)
+    ni = u.size - 1
+    if n <= ni or not np.any((ea > 0) | (ev > 0)):
+        return u
+
+    def parts(mu):
+        return np.maximum(np.sqrt(ea / mu), np.cbrt(2 * ev / mu))
+
+    emax = max(np.max(ea), np.max(ev))
+    lo, hi = np.log10(emax) - 40, np.log10(emax) + 1        # bisection on log10(mu)
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        if ni + np.sum(np.floor(parts(10 ** mid))) > n:
+            lo = mid
+        else:
+            hi = mid
+    m = 1 + np.floor(parts(10 ** hi)).astype(int)
+    k = np.repeat(np.arange(ni), m)
+    j = np.arange(k.size) - np.repeat(np.cumsum(m) - m, m)
+    return np.concatenate([u[k] + (u[k + 1] - u[k]) * j / m[k], u[-1:]])
+
+
+#: Fraction of the adaptive grid's nodes on a plain Chebyshev grid (a floor on the
+#: resolution where the coarse solve sees no loss; measured: with none, the 7-DoF C^1
+#: Hermite path s5_6 is +5.7 % at n = 400 against +0.6 % on the Chebyshev grid).
+ADAPT_BASE = 0.25
+#: Fewest intervals of the coarse solve (the 7-DoF Hermite path s3_6 at n = 400: +8.7 %
+#: from a coarse grid of 40, q'' jumps at its knots).
+ADAPT_MIN = 100
+
+
+def coarse_grid(P, n: int) -> np.ndarray:
+    r"""The grid of the adaptive grid's first solve: Chebyshev,
+    ``max(ADAPT_MIN, ADAPT_COARSE * n)`` intervals, with the breakpoints."""
+    return grid_with_breakpoints(gridpoints(max(ADAPT_MIN, int(ADAPT_COARSE * n)),
+                                            "chebyshev"), P.breakpoints)
+
+
+def mixed_grid(P, g0: np.ndarray, sdot0: np.ndarray, bounds: JointBounds, n: int):
+    r"""The adaptive grid of about ``n`` intervals: a Chebyshev grid of ``ADAPT_BASE * n``
+    (with the breakpoints) merged with the coarse grid ``g0`` split by the estimated
+    loss of its solution ``sdot0`` (:func:`adaptive_indicator`, :func:`adaptive_grid`) to
+    the other ``(1 - ADAPT_BASE) n``."""
+    nb = max(2, int(ADAPT_BASE * n))
+    base = grid_with_breakpoints(gridpoints(nb, "chebyshev"), P.breakpoints)
+    extra = adaptive_grid(g0, adaptive_indicator(P, g0, sdot0, bounds), n - nb)
+    g = np.unique(np.concatenate([base, extra]))
+    keep = np.concatenate([[True], np.diff(g[:-1]) > 1e-9 * np.max(np.diff(g)), [True]])
+    return g[keep]

@@ -29,6 +29,11 @@ What the adapter adds to toppra
 Grid strategy: Chebyshev spacing :math:`s_k = (1 - \cos(\pi k/N))/2` clusters
 points near the rest-to-rest ends where the optimal :math:`\ddot s` changes fast;
 for the same N it is 4x more accurate than a uniform grid on a 2R cubic benchmark path.
+The default output with acceleration bounds uses an adaptive grid instead
+(``grid="adaptive"``, :func:`~planning.solvers._common.mixed_grid`): a feasible
+constant-:math:`\ddot s` profile is first order in the step wherever an acceleration
+bound is active (the active row varies linearly across an interval), so the nodes go
+where that loss is large, estimated from a coarse solve.
 
 toppra is imported lazily: ``import planning`` never loads it.
 """
@@ -41,7 +46,7 @@ import time
 import numpy as np
 
 from ..bounds import JointBounds
-from ..errors import SolverFailedError
+from ..errors import InvalidInputError, SolverFailedError
 from ..grids import gridpoints
 from ..paths import as_path
 from ..results import MinTimeResult, Status
@@ -50,9 +55,11 @@ from ._common import (
     CALLABLE_NOTE,
     RESIDUAL_TOL,
     check_inputs,
+    coarse_grid,
     graded_grid,
     grid_with_breakpoints,
     interval_ratios,
+    mixed_grid,
     node_factors,
     refine_grid,
     reversal_points_u,
@@ -186,6 +193,8 @@ def _classes():
 
 
 _CLASSES: dict = {}
+#: Default grid intervals with acceleration bounds (adaptive grid).
+N_ACC = 2500
 
 
 def toppra_path(path, lam: float = 1.0):
@@ -207,8 +216,24 @@ def _solve_once(tp, g_w, bounds: JointBounds, fv_nodes, fa_nodes, mid=None):
     return sd, str(getattr(inst.problem_data, "return_code", ""))
 
 
+def _adaptive_grid(P, bounds: JointBounds, n: int) -> np.ndarray | None:
+    r"""The adaptive grid of about ``n`` intervals from a raw solve on
+    :func:`~planning.solvers._common.coarse_grid` (see
+    :func:`~planning.solvers._common.mixed_grid`).  None if the coarse solve fails."""
+    g0 = coarse_grid(P, n)
+    lam = time_scale(P, bounds, g0)
+    ones = np.ones(g0.size)
+    try:
+        sd, _ = _solve_once(_classes()["path"](P, lam), lam * g0, bounds, ones, ones)
+    except Exception:  # noqa: BLE001 - toppra raises assorted errors; the caller falls back
+        return None
+    if sd is None or not np.all(np.isfinite(sd)) or np.any((sd[1:] + sd[:-1]) <= 0):
+        return None
+    return mixed_grid(P, g0, np.maximum(np.asarray(sd, float), 0.0) / lam, bounds, n)
+
+
 def toppra_min_time(path, bounds: JointBounds, *, n: int | None = None,
-                    grid: str = "chebyshev", method: str | None = None,
+                    grid: str | None = None, method: str | None = None,
                     extrapolate: bool = False, repair: bool = True,
                     max_repairs: int = 6,
                     refine: bool = False, acc_at: str = "ends") -> MinTimeResult:
@@ -222,11 +247,23 @@ def toppra_min_time(path, bounds: JointBounds, *, n: int | None = None,
         One bound per joint (``InvalidInputError`` otherwise); ``inf`` drops a bound.
     n : int, optional
         Grid intervals before the breakpoints are added; default 400 (velocity
-        only) or 1400 (with acceleration).
-    grid : {"chebyshev", "uniform"}
+        only) or ``N_ACC`` = 2500 (with acceleration).
+    grid : {"adaptive", "chebyshev", "uniform"}, optional
+        Default: "adaptive" when ``n`` is not given, with acceleration bounds and no
+        monotone stop (the default output); "chebyshev" otherwise.  "adaptive":
+        a raw solve on a Chebyshev grid of ``max(100, n / 10)`` intervals, then a grid
+        of ``n / 4`` Chebyshev nodes merged with that coarse grid's intervals split in
+        proportion to their estimated loss (:func:`~planning.solvers._common.mixed_grid`):
+        the nodes go where an acceleration bound is active and the exact
+        :math:`\dot u^2` is curved, at switches, and on velocity-limited arcs.  The
+        feasible constant-:math:`\ddot u` profile is first order in h; on the exam path
+        a Chebyshev grid of 1400 intervals lost 8e-5 of its total 1.0e-4 on the last
+        braking arc.  Measured there (raw): 1425 adaptive intervals +5.6e-5, 1425
+        Chebyshev +1.0e-4; default (2375 adaptive, repaired) +3.9e-5.
     extrapolate : bool
         Also solve on ``n // 2`` intervals and report the Richardson estimate
-        :math:`2T_n - T_{n/2}` of the raw optimum in ``details["T_extrapolated"]``.
+        :math:`2T_n - T_{n/2}` of the raw optimum in ``details["T_extrapolated"]``
+        (both raw solves on Chebyshev grids when ``grid`` is "adaptive").
     repair : bool
         Re-solve with locally tightened bounds until the profile holds between
         gridpoints (default).  ``False``: toppra's raw output.
@@ -259,15 +296,29 @@ def toppra_min_time(path, bounds: JointBounds, *, n: int | None = None,
     path = check_inputs(path, bounds, "toppra")
     _classes()
     acc = bounds.has_acceleration
-    n = (1400 if acc else 400) if n is None else int(n)
+    default_n = n is None         # the default output: adaptive grid (V+A)
+    n = (N_ACC if acc else 400) if n is None else int(n)
     name = method or ("toppra-vel-acc" if acc else "toppra-velocity")
     t0 = time.perf_counter()
     P = solver_path(path)
-    if refine:   # stop points as nodes, the breakpoints (never dropped), local bisection
+    # the adaptive indicator assumes a smooth optimum; in a monotone stop's window q'' is
+    # singular and refining there makes the profile slower (s5_25: +1.1 % on the Chebyshev
+    # grid of 400, +10.9 % adaptive), so paths with such stops keep the Chebyshev grid
+    grid = (("adaptive" if acc and not P.stops and default_n else "chebyshev")
+            if grid is None else grid)
+    g = None
+    if grid == "adaptive":
+        if not acc:
+            raise InvalidInputError("grid: 'adaptive' needs acceleration bounds (its "
+                                    "indicator is the acceleration rows' variation)")
+        g = _adaptive_grid(P, bounds, n)
+        if g is None:                  # the coarse solve failed: the Chebyshev grid
+            grid = "chebyshev"
+    if g is None and refine:   # stop points as nodes, the breakpoints, local bisection
         g = grid_with_breakpoints(graded_grid(gridpoints(n, grid), reversal_points_u(P),
                                             levels=0), P.breakpoints)
         g = refine_grid(P, g, bounds)
-    else:
+    elif g is None:
         g = grid_with_breakpoints(gridpoints(n, grid), P.breakpoints)
     lam = time_scale(P, bounds, g)
     tp = _classes()["path"](P, lam)
@@ -337,9 +388,13 @@ def toppra_min_time(path, bounds: JointBounds, *, n: int | None = None,
                              "repair_cost": T / raw.T - 1.0,
                              "overshoot_raw": raw.details["overshoot"]})
     if extrapolate:
-        half = toppra_min_time(path, bounds, n=n // 2, grid=grid, repair=False)
-        if half.ok:
-            T_raw = out.details["T_raw"]
+        # Richardson needs grids of one family: the adaptive grid's two solves are not
+        # (each is refined by its own coarse solve), so both are Chebyshev there
+        fixed = "chebyshev" if grid == "adaptive" else grid
+        half = toppra_min_time(path, bounds, n=n // 2, grid=fixed, repair=False)
+        T_raw = out.details["T_raw"] if fixed == grid else toppra_min_time(
+            path, bounds, n=n, grid=fixed, repair=False).T
+        if half.ok and T_raw is not None:
             out.details.update(T_extrapolated=2 * T_raw - half.T, T_half_grid=half.T)
         out = MinTimeResult(out.method, out.status, out.T, out.trajectory,
                             time.perf_counter() - t0, None, out.message, out.details)
