@@ -55,6 +55,7 @@ from ._common import (
     solver_path,
     tighten,
     time_scale,
+    velocity_caps,
     worst_rows,
 )
 
@@ -304,3 +305,92 @@ def fixed_path_min_time(path, bounds: JointBounds, *, n: int = 400, grid: str = 
         det["overshoot"] = raw.details["overshoot"]
         msg += " (not repaired: bounds hold at the constraint points only)"
     return MinTimeResult(name, Status.OPTIMAL, T, traj, dt, iters_total, msg, det)
+
+
+# ------------------------------------------------------------ velocity only, one solve
+#: Upper bound of b = wdot^2 where no velocity bound binds (w scaled: b = O(1)).
+B_CAP = 1e20
+
+
+def _velocity_solver(n: int, ipopt: dict):
+    r"""The NLP of :func:`fixed_path_min_time_velocity` for ``n`` intervals: variables
+    :math:`b_1 .. b_{N-1}`, the grid steps a parameter, no constraint rows (the caps are
+    variable bounds)."""
+    ca = _casadi()
+    key = ("velocity-caps", n, tuple(sorted(ipopt.items())))
+    if key in _SOLVER_CACHE:
+        return _SOLVER_CACHE[key]
+    ds = ca.SX.sym("ds", n)
+    bi = ca.SX.sym("b", n - 1)
+    sq = ca.vertcat(0, ca.sqrt(bi), 0)
+    nlp = {"x": bi, "p": ds, "f": ca.sum1(2 * ds / (sq[:-1] + sq[1:]))}
+    opts = {**IPOPT_DEFAULTS, "ipopt.bound_relax_factor": 0.0, **ipopt}
+    solver = ca.nlpsol("verscheure_velocity", "ipopt", nlp, opts)
+    if len(_SOLVER_CACHE) > 16:
+        _SOLVER_CACHE.clear()
+    _SOLVER_CACHE[key] = solver
+    return solver
+
+
+def fixed_path_min_time_velocity(path, bounds: JointBounds, *, n: int = 400,
+                                 grid: str = "chebyshev",
+                                 ipopt: dict | None = None) -> MinTimeResult:
+    r"""Velocity bounds only: Verscheure et al.'s NLP with bounds that hold between the
+    gridpoints by construction, solved once by IPOPT.
+
+    The constraint on :math:`b_k` is the cap of
+    :func:`~planning.solvers._common.velocity_caps`: with it the constant-:math:`\ddot u`
+    profile keeps every joint velocity within its bound on the whole interval (proof
+    there), so no repair re-solve is needed; the cost is a second-order shortfall against
+    the exact limit (+1.4e-4 to +2.6e-4 of the closed form on the exam path at
+    ``n=200``).  Every constraint is a variable bound, which IPOPT never violates
+    (``bound_relax_factor`` 0).  Where the caps are not available (a path without
+    polynomial pieces or with monotone stop points) this is :func:`fixed_path_min_time`
+    with its repair (``details["between"]`` says which).
+
+    Returns
+    -------
+    MinTimeResult
+        OPTIMAL with IPOPT's status and iterations; ``details``: ``between``
+        ("caps"), ``objective``, ``n``, ``gridpoints`` (u), ``sdot`` (du/dt), ``caps``
+        (the caps of :math:`(du/dt)^2` at the nodes), ``time_scale``, ``build_time_s``,
+        ``stop_points``, ``s_of_u``.
+
+    Raises
+    ------
+    InvalidInputError
+        ``bounds`` with an acceleration or jerk bound, or of another joint count.
+    """
+    path = check_inputs(path, bounds, "casadi fixed path, velocity only")
+    if bounds.has_acceleration or np.any(np.isfinite(bounds.by_order(3))):
+        raise InvalidInputError("bounds: velocity bounds only (fixed_path_min_time takes "
+                                "acceleration bounds)")
+    name = "casadi-fixed-path-velocity"
+    t0 = time.perf_counter()
+    P = solver_path(path)
+    u = grid_with_breakpoints(gridpoints(n, grid), P.breakpoints)
+    caps = velocity_caps(P, u, bounds.v)
+    if caps is None:
+        r = fixed_path_min_time(path, bounds, n=n, grid=grid, ipopt=ipopt)
+        r.details["between"] = "repair"
+        return r
+    ni = u.size - 1
+    lam = time_scale(P, bounds, u)
+    ub = np.minimum(caps[1:-1] * lam ** 2, B_CAP)                # in the units of w
+    solver = _velocity_solver(ni, dict(ipopt or {}))
+    t1 = time.perf_counter()
+    sol = solver(x0=0.5 * ub, p=lam * np.diff(u), lbx=np.zeros(ni - 1), ubx=ub)
+    ok, status, iters = _stats(solver)
+    base = {"between": "caps", "n": ni, "gridpoints": u, "time_scale": lam, "caps": caps,
+            "stop_points": (), "s_of_u": P.s_of_u, "build_time_s": t1 - t0}
+    if not ok:
+        return MinTimeResult(name, Status.FAILED, None, solve_time_s=time.perf_counter() - t1,
+                             iterations=iters, message=f"IPOPT: {status}", details=base)
+    b = np.concatenate([[0.0], np.clip(np.array(sol["x"]).ravel(), 0.0, ub), [0.0]])
+    sdot = np.sqrt(b) / lam
+    traj = ProfileTrajectory(P, u, sdot)
+    return MinTimeResult(name, Status.OPTIMAL, traj.duration, traj,
+                         time.perf_counter() - t1, iters,
+                         f"IPOPT: {status}; {grid} grid of {ni} intervals, velocity caps that "
+                         f"hold between gridpoints (one solve)",
+                         {**base, "sdot": sdot, "objective": float(sol["f"])})

@@ -60,6 +60,7 @@ from ._common import (
     spread_to_neighbours,
     tighten,
     time_scale,
+    velocity_caps,
 )
 
 #: Cap of toppra's x = wdot^2 where no velocity bound applies (w scaled: x = O(1)).
@@ -181,7 +182,22 @@ def _classes():
             F = np.vstack([np.eye(2 * d), -np.eye(2 * d)])
             return a, b, np.zeros_like(a), F, np.concatenate([1 / m, 1 / m]), None, None
 
-    _CLASSES.update(path=ToolkitPath, vel=VelocityConstraint, acc=AccelerationConstraint)
+    class CapConstraint(LinearConstraint):
+        r""":math:`0 \le x_k \le` ``caps[k]`` at the gridpoints (given numbers)."""
+
+        def __init__(self, caps, dof):
+            super().__init__()
+            self.caps, self.dof = np.asarray(caps, float), dof
+
+        def get_dof(self):
+            return self.dof
+
+        def compute_constraint_params(self, path, gridpoints, *args, **kwargs):
+            xb = np.stack([np.zeros_like(self.caps), self.caps], axis=1)
+            return None, None, None, None, None, None, xb
+
+    _CLASSES.update(path=ToolkitPath, vel=VelocityConstraint, acc=AccelerationConstraint,
+                    cap=CapConstraint)
     return _CLASSES
 
 
@@ -344,3 +360,74 @@ def toppra_min_time(path, bounds: JointBounds, *, n: int | None = None,
         out = MinTimeResult(out.method, out.status, out.T, out.trajectory,
                             time.perf_counter() - t0, None, out.message, out.details)
     return out
+
+
+def toppra_min_time_velocity(path, bounds: JointBounds, *, n: int = 400,
+                             grid: str = "chebyshev") -> MinTimeResult:
+    r"""Velocity bounds only: TOPP-RA once, with bounds on :math:`x = \dot w^2` at the
+    gridpoints that hold between them by construction.
+
+    The bound at each gridpoint is the cap of
+    :func:`~planning.solvers._common.velocity_caps` (toppra's constant-:math:`\ddot s`
+    profile then keeps every joint velocity within its bound on the whole interval;
+    proof there), so no repair re-solve is needed; the cost is a second-order shortfall
+    against the exact limit (+1.4e-4 to +2.6e-4 of the closed form on the exam path at
+    ``n=200``).  Where the caps are not available (a path without polynomial pieces or
+    with monotone stop points) this is :func:`toppra_min_time` with its repair
+    (``details["between"]`` says which).
+
+    Returns
+    -------
+    MinTimeResult
+        SUCCESS; ``details``: ``between`` ("caps"), ``n``, ``grid``, ``gridpoints``
+        (u), ``sdot`` (du/dt), ``caps`` (the caps of :math:`(du/dt)^2` at the nodes),
+        ``return_code``, ``time_scale``, ``stop_points``, ``s_of_u``.
+
+    Raises
+    ------
+    InvalidInputError
+        ``bounds`` with an acceleration or jerk bound, or of another joint count.
+    """
+    import toppra.algorithm as algo
+
+    from ..errors import InvalidInputError
+
+    path = check_inputs(path, bounds, "toppra, velocity only")
+    if bounds.has_acceleration or np.any(np.isfinite(bounds.by_order(3))):
+        raise InvalidInputError("bounds: velocity bounds only (toppra_min_time takes "
+                                "acceleration bounds)")
+    C = _classes()
+    name = "toppra-velocity"
+    t0 = time.perf_counter()
+    P = solver_path(path)
+    g = grid_with_breakpoints(gridpoints(int(n), grid), P.breakpoints)
+    caps = velocity_caps(P, g, bounds.v)
+    if caps is None:
+        r = toppra_min_time(path, bounds, n=n, grid=grid)
+        r.details["between"] = "repair"
+        return r
+    lam = time_scale(P, bounds, g)
+    base = {"between": "caps", "n": g.size - 1, "grid": grid, "gridpoints": g,
+            "time_scale": lam, "caps": caps, "stop_points": (), "s_of_u": P.s_of_u}
+
+    def fail(status, msg):
+        return MinTimeResult(name, status, None, solve_time_s=time.perf_counter() - t0,
+                             message=msg, details=base)
+
+    try:
+        inst = algo.TOPPRA([C["cap"](np.minimum(caps * lam ** 2, X_CAP), P.dof)],
+                           C["path"](P, lam), gridpoints=lam * g)
+        _, sd, _ = inst.compute_parameterization(0.0, 0.0)
+    except Exception as exc:  # noqa: BLE001 - toppra raises assorted errors
+        return fail(Status.FAILED, f"toppra raised {type(exc).__name__}: {exc}")
+    code = str(getattr(inst.problem_data, "return_code", ""))
+    if sd is None or not np.all(np.isfinite(sd)) or np.any((sd[1:] + sd[:-1]) <= 0):
+        return fail(Status.INFEASIBLE if "Uncontrollable" in code else Status.FAILED,
+                    f"toppra returned no parametrization ({code})")
+    # toppra's x = sd^2 may exceed a cap by its LP's rounding: clip to the caps
+    sdot = np.minimum(np.maximum(np.asarray(sd, float), 0.0) / lam, np.sqrt(caps))
+    traj = ProfileTrajectory(P, g, sdot)
+    return MinTimeResult(name, Status.SUCCESS, traj.duration, traj, time.perf_counter() - t0,
+                         None, f"TOPP-RA, {grid} grid of {g.size - 1} intervals, "
+                         f"ParametrizeConstAccel, velocity caps that hold between gridpoints "
+                         f"(one solve)", {**base, "sdot": sdot, "return_code": code})

@@ -31,12 +31,13 @@ class Study:
     description: str
     figures: object          # (rows, out, baseline) -> (figure paths, Markdown table)
     baseline: dict | None = None   # a point evaluated beside the sweep for the summary
+    settings: dict | None = None   # passed to fn; part of the sweep's identity
 
 
 def _study(module) -> Study:
     return Study(module.NAME, module.space, module.point, list(module.COLUMNS),
                  module.DEFAULT_POINTS, module.DESCRIPTION, module.figures,
-                 getattr(module, "BASELINE", None))
+                 getattr(module, "BASELINE", None), getattr(module, "SETTINGS", None))
 
 
 STUDIES = {s.name: s for s in map(_study, (velocity_bounds, tangent_magnitudes, accel_bounds,

@@ -65,8 +65,8 @@ def run_named(name: str, out: Path, *, points: int | None = None, workers: int |
     study = STUDIES[name]
     space = space_of(name, points)
     summary = run_sweep(name, space, out, fn=study.fn, columns=study.columns,
-                        workers=workers, scheduler=scheduler, progress=progress,
-                        identity={"version": toolkit_version()}, fresh=fresh,
+                        settings=study.settings, workers=workers, scheduler=scheduler,
+                        progress=progress, identity={"version": toolkit_version()}, fresh=fresh,
                         retry_errors=retry_errors)
     if figures and summary.complete and not summary.interrupted:
         figs, md = write_summary(study, out)
@@ -78,7 +78,8 @@ def write_summary(study: Study, out: Path) -> tuple[list[Path], str]:
     r"""Figures beside the CSV and ``NAME.md`` with the summary table; returns both."""
     out = Path(out)
     rows = load_csv(out / f"{study.name}.csv")
-    baseline = None if study.baseline is None else study.fn(dict(study.baseline), {})
+    baseline = None if study.baseline is None else study.fn(dict(study.baseline),
+                                                             study.settings or {})
     figs, table = study.figures(rows, out / "figures", baseline)
     md = (f"# Sweep `{study.name}`\n\n{study.description}; {len(rows)} rows.\n\n" + table
           + "\n\n" + "\n".join(figure_links(figs)) + "\n")

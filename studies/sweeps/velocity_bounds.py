@@ -1,4 +1,11 @@
-r"""Sweep ``velocity-bounds``: the V1 x V2 grid; fixed-path methods against the closed form."""
+r"""Sweep ``velocity-bounds``: the V1 x V2 grid; fixed-path methods against the closed form.
+
+toppra and casadi run once per point with the velocity caps of
+:func:`planning.solvers._common.velocity_caps` (the bounds hold between gridpoints by
+construction, no repair re-solve): :func:`~planning.solvers.toppra_adapter.toppra_min_time_velocity`
+and :func:`~planning.solvers.casadi_fixed_path.fixed_path_min_time_velocity`.  Their
+shortfall against the closed form is second order in the grid step (``ratio`` column).
+"""
 
 from __future__ import annotations
 
@@ -8,8 +15,8 @@ import numpy as np
 
 from planning.bounds import JointBounds
 from planning.references.uniform_scaling import min_uniform_time
-from planning.solvers.casadi_fixed_path import fixed_path_min_time
-from planning.solvers.toppra_adapter import toppra_min_time
+from planning.solvers.casadi_fixed_path import fixed_path_min_time_velocity
+from planning.solvers.toppra_adapter import toppra_min_time_velocity
 from planning.timing import cubic_law
 from planning.trajectory import PathTrajectory
 from studies.io import timed
@@ -30,7 +37,9 @@ NAME = "velocity-bounds"
 COLUMNS = EXTRA
 DEFAULT_POINTS = 10
 DESCRIPTION = "V1 x V2 grid in [0.5, 5] rad/s (--points values per axis)"
-
+#: What changes the rows beside the grid (part of the sweep's identity): the grid size of
+#: toppra and casadi and how their bounds hold between gridpoints.
+SETTINGS = {"n": 200, "between_gridpoints": "velocity caps"}
 
 
 def space(points) -> ParameterSpace:
@@ -39,7 +48,8 @@ def space(points) -> ParameterSpace:
 
 
 def point(point, settings):
-    r"""One point: one row per method."""
+    r"""One point: one row per method (``settings``: :data:`SETTINGS`, the defaults)."""
+    n = int(settings.get("n", SETTINGS["n"]))
     prob = problem()
     V = JointBounds((point["V1"], point["V2"]))
     path = prob.path
@@ -47,9 +57,9 @@ def point(point, settings):
     u, t = timed(lambda: min_uniform_time(path, cubic_law(), V))
     rows.append(row("uniform-scaling-cubic", u.T, ref,
                      traj=PathTrajectory(path, cubic_law(), u.T), bounds=V, bc=bc, t=t))
-    for name, call in (("toppra-velocity", lambda: toppra_min_time(path, V, n=200)),
+    for name, call in (("toppra-velocity", lambda: toppra_min_time_velocity(path, V, n=n)),
                        ("casadi-fixed-path-velocity",
-                        lambda: fixed_path_min_time(path, V, n=200))):
+                        lambda: fixed_path_min_time_velocity(path, V, n=n))):
         def one(name=name, call=call):
             r, t = timed(call)
             return result_row(name, r, ref, V, bc, t)
