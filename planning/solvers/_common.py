@@ -523,6 +523,23 @@ def _bernstein_maps(degree: int, parts: int) -> np.ndarray:
     return np.vstack(out)
 
 
+_SOLVER_PATHS: dict = {}
+
+
+def cached_solver_path(path) -> SolverPath:
+    r""":func:`solver_path` of ``path``, kept for the last few path objects (paths are
+    immutable; the stop-point search costs ~2 ms a call): the velocity-only solvers of a
+    sweep see the same path at every point."""
+    hit = _SOLVER_PATHS.get(id(path))
+    if hit is not None and hit[0] is path:
+        return hit[1]
+    if len(_SOLVER_PATHS) >= 8:
+        _SOLVER_PATHS.clear()
+    P = solver_path(path)
+    _SOLVER_PATHS[id(path)] = (path, P)
+    return P
+
+
 def velocity_caps(P: SolverPath, u: np.ndarray, v: np.ndarray,
                   parts: int = CAP_PARTS) -> np.ndarray | None:
     r"""Upper bounds on :math:`b = \dot u^2` at the nodes ``u`` under which the

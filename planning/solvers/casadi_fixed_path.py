@@ -46,6 +46,7 @@ from ._common import (
     REPAIR_MARGIN,
     REPAIR_TRIGGER,
     RESIDUAL_TOL,
+    cached_solver_path,
     check_inputs,
     graded_grid,
     grid_with_breakpoints,
@@ -367,7 +368,7 @@ def fixed_path_min_time_velocity(path, bounds: JointBounds, *, n: int = 400,
                                 "acceleration bounds)")
     name = "casadi-fixed-path-velocity"
     t0 = time.perf_counter()
-    P = solver_path(path)
+    P = cached_solver_path(path)
     u = grid_with_breakpoints(gridpoints(n, grid), P.breakpoints)
     caps = velocity_caps(P, u, bounds.v)
     if caps is None:
@@ -388,7 +389,9 @@ def fixed_path_min_time_velocity(path, bounds: JointBounds, *, n: int = 400,
                              iterations=iters, message=f"IPOPT: {status}", details=base)
     b = np.concatenate([[0.0], np.clip(np.array(sol["x"]).ravel(), 0.0, ub), [0.0]])
     sdot = np.sqrt(b) / lam
-    traj = ProfileTrajectory(P, u, sdot)
+    # no stop points: s = s0 + L u, so the profile is on the path itself (one layer less
+    # to evaluate); details keep u and du/dt
+    traj = ProfileTrajectory(path, P.s_of_u(u), P.length * sdot)
     return MinTimeResult(name, Status.OPTIMAL, traj.duration, traj,
                          time.perf_counter() - t1, iters,
                          f"IPOPT: {status}; {grid} grid of {ni} intervals, velocity caps that "

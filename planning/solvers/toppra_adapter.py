@@ -49,6 +49,7 @@ from ..trajectory import ProfileTrajectory
 from ._common import (
     CALLABLE_NOTE,
     RESIDUAL_TOL,
+    cached_solver_path,
     check_inputs,
     graded_grid,
     grid_with_breakpoints,
@@ -399,7 +400,7 @@ def toppra_min_time_velocity(path, bounds: JointBounds, *, n: int = 400,
     C = _classes()
     name = "toppra-velocity"
     t0 = time.perf_counter()
-    P = solver_path(path)
+    P = cached_solver_path(path)
     g = grid_with_breakpoints(gridpoints(int(n), grid), P.breakpoints)
     caps = velocity_caps(P, g, bounds.v)
     if caps is None:
@@ -426,7 +427,7 @@ def toppra_min_time_velocity(path, bounds: JointBounds, *, n: int = 400,
                     f"toppra returned no parametrization ({code})")
     # toppra's x = sd^2 may exceed a cap by its LP's rounding: clip to the caps
     sdot = np.minimum(np.maximum(np.asarray(sd, float), 0.0) / lam, np.sqrt(caps))
-    traj = ProfileTrajectory(P, g, sdot)
+    traj = ProfileTrajectory(path, P.s_of_u(g), P.length * sdot)     # no stops: s = s0 + L u
     return MinTimeResult(name, Status.SUCCESS, traj.duration, traj, time.perf_counter() - t0,
                          None, f"TOPP-RA, {grid} grid of {g.size - 1} intervals, "
                          f"ParametrizeConstAccel, velocity caps that hold between gridpoints "

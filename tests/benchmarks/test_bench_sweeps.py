@@ -1,22 +1,25 @@
-r"""Throughput of the velocity-bounds sweep with 1 and 2 local workers.
+r"""Throughput of the velocity-bounds sweep with 1 and 2 local workers, and the cost of one
+point in this process.
 
 The grid is ``SWEEP_BENCH_POINTS`` values per axis (default 3, i.e. 9 points, so that
-the plain test run stays short; 10 gives the 100-point figure); the issue's target is
-measured with
-``SWEEP_BENCH_POINTS=50`` (2,500 points):
+the plain test run stays short; 10 gives the 100-point figure); the issue's target
+(2,500 points in < 60 s on 2 workers, >= 1.6x from 1 to 2) is measured with
+``SWEEP_BENCH_POINTS=50``:
 
     SWEEP_BENCH_POINTS=50 python -m pytest tests/benchmarks/test_bench_sweeps.py \
         --benchmark-enable
 
-Measured on branch sweeps-robust (store: SQLite record + fsynced CSV per chunk) on a
-machine shared with other agents (2 cores, load average 5-6.5): 400 points in 140 s on 2
-workers and 110 s on 1, i.e. contention-bound, not a valid scaling figure; an A/B of 100
-points on 2 workers, same load, alternated: main 139.5 s and 93.2 s, this branch 34.7 s
-and 14.8 s (no slowdown from the store).  The 2,500-point target (< 60 s on 2 workers,
->= 1.6x from 1 to 2) needs an idle machine to check.
+``extra_info`` of each sweep: ``points_per_second`` (wall, cluster start included),
+``extrapolated_2500_s`` (2,500 points at that rate), ``cpu_s`` (CPU of this process
+and of the worker processes, which are reaped when the cluster closes:
+``RUSAGE_CHILDREN``) and ``cpu_per_point_s``; a loaded machine inflates the wall figures
+far more than the CPU ones.  The point benchmark gives ``cpu_per_point_s`` of the point
+function alone (``time.process_time``).
 """
 
 import os
+import resource
+import time
 
 import pytest
 
@@ -24,18 +27,48 @@ from studies.sweeps.engine import run_sweep
 from studies.sweeps.registry import STUDIES
 
 N = int(os.environ.get("SWEEP_BENCH_POINTS", "3"))
+ST = STUDIES["velocity-bounds"]
+
+
+def _cpu() -> float:
+    ch = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return time.process_time() + ch.ru_utime + ch.ru_stime
 
 
 @pytest.mark.parametrize("workers", [1, 2])
 def test_bench_velocity_bounds_sweep(benchmark, tmp_path_factory, workers):
-    st = STUDIES["velocity-bounds"]
+    cpu = []
 
     def run():
         out = tmp_path_factory.mktemp(f"sweep{workers}")
-        return run_sweep("velocity-bounds", st.space(N), out, fn=st.fn, columns=st.columns,
-                         workers=workers, progress=False)
+        c0 = _cpu()
+        s = run_sweep("velocity-bounds", ST.space(N), out, fn=ST.fn, columns=ST.columns,
+                      settings=ST.settings, workers=workers, progress=False)
+        cpu.append(_cpu() - c0)
+        return s
 
     s = benchmark.pedantic(run, rounds=1, iterations=1)
-    benchmark.extra_info["points"] = s.total
-    benchmark.extra_info["points_per_second"] = s.written / s.seconds
     assert s.written == N * N and s.failed == 0
+    benchmark.extra_info.update(
+        points=s.total, workers=workers, seconds=s.seconds,
+        points_per_second=s.written / s.seconds,
+        extrapolated_2500_s=2500 * s.seconds / s.written,
+        cpu_s=cpu[0], cpu_per_point_s=cpu[0] / s.written)
+
+
+def test_bench_velocity_bounds_point(benchmark):
+    pts = ST.space(N).points()
+    ST.fn(pts[0], ST.settings)                    # imports, solver construction
+    it = iter(range(10 ** 9))
+    cpu = []
+
+    def one():
+        p = pts[next(it) % len(pts)]
+        c0 = time.process_time()
+        rows = ST.fn(p, ST.settings)
+        cpu.append(time.process_time() - c0)
+        return rows
+
+    rows = benchmark.pedantic(one, rounds=max(10, len(pts)), iterations=1)
+    assert len(rows) == 5 and [r["verified"] for r in rows].count(True) == 4
+    benchmark.extra_info.update(cpu_per_point_s=sum(cpu) / len(cpu), rounds=len(cpu))

@@ -1,0 +1,148 @@
+r"""The velocity-bounds sweep's one-solve toppra and casadi (velocity caps that hold between
+gridpoints): soundness on dense samples, second-order shortfall against the closed form,
+agreement of the two solvers with the caps' own time, fallbacks, failures, the rows."""
+
+import numpy as np
+import pytest
+
+from planning.bounds import JointBounds
+from planning.errors import InvalidInputError
+from planning.grids import gridpoints
+from planning.paths import CallablePath, PolynomialPath
+from planning.references.velocity import min_time_velocity
+from planning.results import Status
+from planning.solvers._common import grid_with_breakpoints, solver_path, velocity_caps
+from planning.solvers.casadi_fixed_path import fixed_path_min_time_velocity
+from planning.solvers.toppra_adapter import toppra_min_time_velocity
+from planning.verify import verify
+from planning.waypoints import hermite_path, waypoint_path
+from studies.sweeps import velocity_bounds
+from studies.sweeps.common import problem
+
+EXAM = problem().path
+RNG = np.random.default_rng(7)
+SPLINE = waypoint_path(RNG.uniform(-2, 2, (5, 3)))                  # C^2, s = chord length
+HERMITE = hermite_path(RNG.uniform(-1, 1, (4, 2)), RNG.uniform(-3, 3, (4, 2)))  # q'' jumps
+QUINTIC = PolynomialPath(RNG.uniform(-1, 1, (6, 2)), s_range=(2.0, 5.0))
+PATHS = {"exam": (EXAM, (1.7, 3.2)), "spline": (SPLINE, (1.0, np.inf, 0.4)),
+         "hermite": (HERMITE, (2.0, 0.5)), "quintic": (QUINTIC, (0.3, 3.0))}
+
+
+def _peak_ratio(P, u, b, v, per_interval=301):
+    r"""Largest |q_i'| sqrt(b) / V_i of the profile with b linear in u between the nodes,
+    on dense samples inside every interval (one-sided at its ends)."""
+    th = np.linspace(1e-12, 1 - 1e-12, per_interval)
+    uu = u[:-1, None] + np.diff(u)[:, None] * th
+    bb = b[:-1, None] * (1 - th) + b[1:, None] * th
+    fin = np.isfinite(bb).all(axis=1)
+    d1 = np.abs(P(uu[fin].ravel(), 1))
+    return float(np.max(d1 * np.sqrt(bb[fin].ravel())[:, None] / v))
+
+
+@pytest.mark.parametrize("name", sorted(PATHS))
+@pytest.mark.parametrize("n,grid", [(17, "uniform"), (120, "chebyshev")])
+def test_caps_hold_between_gridpoints_where_node_limits_do_not(name, n, grid):
+    path, V = PATHS[name]
+    v = np.asarray(V, float)
+    P = solver_path(path)
+    u = grid_with_breakpoints(gridpoints(n, grid), P.breakpoints)
+    caps = velocity_caps(P, u, v)
+    assert caps.shape == u.shape and np.all(caps > 0)
+    assert _peak_ratio(P, u, caps, v) <= 1 + 1e-12
+    # the limits at the nodes alone overshoot between them on the same samples
+    d1 = np.abs(np.concatenate([P(u[:1], 1), P(u[1:] - 1e-12 * np.diff(u), 1)]))
+    d1 = np.maximum(d1, np.abs(P(u, 1)))
+    with np.errstate(divide="ignore"):
+        node = np.min(np.where(np.isfinite(v), (v / d1) ** 2, np.inf), axis=1)
+    assert _peak_ratio(P, u, node, v) > 1 + 1e-6
+
+
+def _caps_time(r):
+    u, caps = r.details["gridpoints"], r.details["caps"].copy()
+    caps[0] = caps[-1] = 0.0
+    return float(np.sum(2 * np.diff(u) / (np.sqrt(caps[:-1]) + np.sqrt(caps[1:]))))
+
+
+@pytest.mark.parametrize("V", [(0.5, 0.5), (5.0, 5.0), (0.5, 5.0), (5.0, 0.5), (2.0, 3.0)])
+def test_one_solve_methods_verified_and_close_to_the_closed_form(V):
+    b = JointBounds(V)
+    ref = min_time_velocity(EXAM, b.v).T
+    bc = problem().boundary_conditions()
+    rt = toppra_min_time_velocity(EXAM, b, n=200)
+    rc = fixed_path_min_time_velocity(EXAM, b, n=200)
+    assert rt.status is Status.SUCCESS and rc.status is Status.OPTIMAL
+    for r in (rt, rc):
+        assert r.details["between"] == "caps"
+        rep = verify(r.trajectory, b, bc)
+        assert rep.feasible and rep.positions_ok and rep.max_violation == 0.0
+        assert ref < r.T <= ref * (1 + 3e-4)           # second-order shortfall, n = 200
+        # the optimum of the capped problem is the caps themselves: both solvers reach
+        # the time computed from the caps by plain arithmetic
+        assert abs(r.T / _caps_time(r) - 1) < 3e-8
+    assert abs(rt.T / rc.T - 1) < 3e-8
+    assert abs(rc.details["objective"] - rc.T) < 1e-9 * rc.T      # the NLP objective is T
+
+
+def test_shortfall_is_second_order_in_the_grid_step():
+    b = JointBounds((1.7, 3.2))
+    ref = min_time_velocity(EXAM, b.v).T
+    loss = [fixed_path_min_time_velocity(EXAM, b, n=n).T / ref - 1 for n in (100, 200, 400)]
+    assert all(x > 0 for x in loss)
+    assert 3.0 < loss[0] / loss[1] < 5.0 and 3.0 < loss[1] / loss[2] < 5.0
+
+
+def test_paths_without_caps_fall_back_to_the_repair():
+    b = JointBounds((1.0, 2.0))
+    stop = PolynomialPath([[0.0, 0.0], [0.0, 0.0], [0.0, 0.0], [1.0, 2.0]],
+                          s_range=(-1.0, 1.0))                 # q' = 0 to even order at s=0
+    assert solver_path(stop).stops
+    func = CallablePath(lambda s, k: EXAM(s, k), 2, (0.0, 1.0))
+    for path in (stop, func):
+        for fn in (toppra_min_time_velocity, fixed_path_min_time_velocity):
+            r = fn(path, b, n=60)
+            assert r.ok and r.details["between"] == "repair"
+            assert verify(r.trajectory, b).feasible
+
+
+def test_bad_bounds_and_solver_failure():
+    for fn in (toppra_min_time_velocity, fixed_path_min_time_velocity):
+        with pytest.raises(InvalidInputError, match="bounds"):
+            fn(EXAM, JointBounds((1.0, 1.0), (5.0, 5.0)))
+        with pytest.raises(InvalidInputError, match="bounds"):
+            fn(EXAM, JointBounds((1.0, 1.0, 1.0)))
+    r = fixed_path_min_time_velocity(EXAM, JointBounds((1.0, 1.0)), n=50,
+                                     ipopt={"ipopt.max_iter": 1})
+    assert r.status is Status.FAILED and r.T is None and "IPOPT" in r.message
+
+
+def test_point_rows_are_verified_and_report_the_error():
+    rows = velocity_bounds.point({"point": 0, "V1": 0.5, "V2": 5.0}, {})
+    by = {r["method"]: r for r in rows}
+    assert set(by) == {"fixed-path-velocity-closed-form", "exam-uniform-scaling",
+                       "uniform-scaling-cubic", "toppra-velocity",
+                       "casadi-fixed-path-velocity"}
+    ref = min_time_velocity(EXAM, (0.5, 5.0)).T
+    assert by["fixed-path-velocity-closed-form"]["T"] == ref
+    for m, r in by.items():
+        if m != "fixed-path-velocity-closed-form":
+            assert r["verified"] is True and r["worst_violation"] == 0.0, m
+            assert r["ratio"] == pytest.approx(r["T"] / ref, rel=1e-15)
+    for m in ("toppra-velocity", "casadi-fixed-path-velocity"):
+        assert 1.0 < by[m]["ratio"] < 1 + 3e-4
+    assert by["uniform-scaling-cubic"]["ratio"] > 1.2
+
+
+def test_named_run_puts_the_settings_into_the_identity(monkeypatch, tmp_path):
+    import studies.sweeps.run as run
+
+    seen = {}
+
+    def fake(name, space, out, **kw):
+        seen.update(kw)
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(run, "run_sweep", fake)
+    with pytest.raises(KeyboardInterrupt):
+        run.run_named("velocity-bounds", tmp_path, points=2)
+    assert seen["settings"] == velocity_bounds.SETTINGS == {
+        "n": 200, "between_gridpoints": "velocity caps"}
