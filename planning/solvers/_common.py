@@ -32,6 +32,7 @@ have the same even order and the same leading coefficient.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -506,6 +507,7 @@ CAP_PARTS = 2
 CAP_MARGIN = 1e-12
 
 
+@lru_cache(maxsize=16)
 def _bernstein_maps(degree: int, parts: int) -> np.ndarray:
     r"""Matrix taking ascending monomial coefficients on [0, 1] to the Bernstein
     coefficients of the same polynomial on each of ``parts`` equal sub-intervals
@@ -520,7 +522,9 @@ def _bernstein_maps(degree: int, parts: int) -> np.ndarray:
         sh = np.array([[comb(m, k) * a ** (m - k) * w ** k if k <= m else 0.0
                         for m in range(d + 1)] for k in range(d + 1)])
         out.append(to_b @ sh)
-    return np.vstack(out)
+    out = np.vstack(out)
+    out.setflags(write=False)                  # cached: shared by every caller
+    return out
 
 
 _SOLVER_PATHS: dict = {}
