@@ -20,7 +20,6 @@ from planning.solvers.toppra_adapter import toppra_min_time_velocity
 from planning.timing import cubic_law
 from planning.trajectory import PathTrajectory
 from studies.io import timed
-from studies.plotting import plt, save
 from studies.sweeps.common import (
     EXTRA,
     by_method,
@@ -69,6 +68,10 @@ def point(point, settings):
 
 def figures(rows, out: Path, baseline=None):
     r"""The figures and the summary table (Markdown) of the rows."""
+    # imported here, not at the top: the workers, which import this module for point(),
+    # never load matplotlib
+    from studies.plotting import plt, save
+
     figs = []
     methods = [m for m in by_method(rows) if m != "fixed-path-velocity-closed-form"]
     v1 = sorted({r["V1"] for r in rows})
