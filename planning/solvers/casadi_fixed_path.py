@@ -47,6 +47,7 @@ from ._common import (
     REPAIR_TRIGGER,
     RESIDUAL_TOL,
     cached_solver_path,
+    caps_profile,
     check_inputs,
     graded_grid,
     grid_with_breakpoints,
@@ -389,9 +390,7 @@ def fixed_path_min_time_velocity(path, bounds: JointBounds, *, n: int = 400,
                              iterations=iters, message=f"IPOPT: {status}", details=base)
     b = np.concatenate([[0.0], np.clip(np.array(sol["x"]).ravel(), 0.0, ub), [0.0]])
     sdot = np.sqrt(b) / lam
-    # no stop points: s = s0 + L u, so the profile is on the path itself (one layer less
-    # to evaluate); details keep u and du/dt
-    traj = ProfileTrajectory(path, P.s_of_u(u), P.length * sdot)
+    traj = caps_profile(path, P, u, sdot)
     return MinTimeResult(name, Status.OPTIMAL, traj.duration, traj,
                          time.perf_counter() - t1, iters,
                          f"IPOPT: {status}; {grid} grid of {ni} intervals, velocity caps that "

@@ -50,6 +50,7 @@ from ._common import (
     CALLABLE_NOTE,
     RESIDUAL_TOL,
     cached_solver_path,
+    caps_profile,
     check_inputs,
     graded_grid,
     grid_with_breakpoints,
@@ -427,7 +428,7 @@ def toppra_min_time_velocity(path, bounds: JointBounds, *, n: int = 400,
                     f"toppra returned no parametrization ({code})")
     # toppra's x = sd^2 may exceed a cap by its LP's rounding: clip to the caps
     sdot = np.minimum(np.maximum(np.asarray(sd, float), 0.0) / lam, np.sqrt(caps))
-    traj = ProfileTrajectory(path, P.s_of_u(g), P.length * sdot)     # no stops: s = s0 + L u
+    traj = caps_profile(path, P, g, sdot)
     return MinTimeResult(name, Status.SUCCESS, traj.duration, traj, time.perf_counter() - t0,
                          None, f"TOPP-RA, {grid} grid of {g.size - 1} intervals, "
                          f"ParametrizeConstAccel, velocity caps that hold between gridpoints "

@@ -146,3 +146,29 @@ def test_named_run_puts_the_settings_into_the_identity(monkeypatch, tmp_path):
         run.run_named("velocity-bounds", tmp_path, points=2)
     assert seen["settings"] == velocity_bounds.SETTINGS == {
         "n": 200, "between_gridpoints": "velocity caps"}
+
+
+@pytest.mark.parametrize("name", ["spline", "hermite", "quintic"])
+def test_one_solve_methods_on_piecewise_and_shifted_paths(name):
+    path, V = PATHS[name]
+    b = JointBounds(V)
+    ref = min_time_velocity(path, b.v).T
+    rt = toppra_min_time_velocity(path, b, n=200)
+    rc = fixed_path_min_time_velocity(path, b, n=200)
+    for r in (rt, rc):
+        assert r.ok and r.details["between"] == "caps"
+        assert verify(r.trajectory, b).feasible
+        assert ref < r.T < ref * 1.01 and abs(r.T / _caps_time(r) - 1) < 3e-8
+    assert abs(rt.T / rc.T - 1) < 3e-8
+
+
+@pytest.mark.xfail(strict=True, raises=InvalidInputError,
+                   reason="ProfileTrajectory.dof evaluates path(0.0), which a path whose "
+                          "s_range does not contain 0 rejects (planning/trajectory.py; the "
+                          "solvers avoid it: caps_profile falls back to the solver path)")
+def test_profile_trajectory_on_a_path_away_from_zero_knows_its_dof():
+    from planning.trajectory import ProfileTrajectory
+
+    s = np.linspace(2.0, 5.0, 11)
+    tr = ProfileTrajectory(QUINTIC, s, np.full(s.size, 1.0))
+    assert tr.dof == 2
