@@ -159,8 +159,12 @@ def _client(workers: int | None, scheduler: str | None):
         return Client(scheduler, timeout="10s"), None
     n = workers or max(1, os.cpu_count() or 1)
     # the workers' statistical profiler samples every thread each 10 ms and costs
-    # ~15 % of these CPU-bound points; the embedded cluster does not need it
-    with dask.config.set({"distributed.worker.profile.enabled": False}):
+    # ~15 % of these CPU-bound points; the embedded cluster does not need it.  Nor
+    # dask's MALLOC_TRIM_THRESHOLD_=65536 for the worker processes: setting it turns off
+    # glibc's adaptive mmap threshold, so every numpy array above 64 KiB is mmapped and
+    # unmapped again (measured: velocity-bounds point 104 -> 133 ms CPU with it)
+    with dask.config.set({"distributed.worker.profile.enabled": False,
+                          "distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None}):
         cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
                                dashboard_address=":0", silence_logs=40)
     return Client(cluster), cluster

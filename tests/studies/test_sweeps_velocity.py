@@ -172,3 +172,30 @@ def test_profile_trajectory_on_a_path_away_from_zero_knows_its_dof():
     s = np.linspace(2.0, 5.0, 11)
     tr = ProfileTrajectory(QUINTIC, s, np.full(s.size, 1.0))
     assert tr.dof == 2
+
+
+def test_embedded_cluster_workers_keep_the_adaptive_malloc_threshold():
+    # dask sets MALLOC_TRIM_THRESHOLD_=65536 in its workers, which costs ~28 % CPU on these
+    # numpy-heavy points; the engine's embedded cluster unsets it (a fresh interpreter:
+    # a LocalCluster made with dask's defaults leaves it in os.environ for later spawns)
+    import os
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[2]
+    code = ("import os\n"
+            "def env():\n"
+            "    import os\n"
+            "    return [os.environ.get(k) for k in ('MALLOC_TRIM_THRESHOLD_', "
+            "'OMP_NUM_THREADS')]\n"
+            "if __name__ == '__main__':\n"
+            "    from studies.sweeps.engine import _client, _close\n"
+            "    c, cl = _client(1, None)\n"
+            "    print(c.submit(env, pure=False).result())\n"
+            "    _close(c, cl)\n")
+    env = {k: v for k, v in os.environ.items() if k != "MALLOC_TRIM_THRESHOLD_"}
+    env["PYTHONPATH"] = str(root)
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         env=env, cwd=root, timeout=120)
+    assert out.stdout.strip().splitlines()[-1] == "[None, '1']", out.stderr[-2000:]
