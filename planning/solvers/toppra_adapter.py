@@ -41,7 +41,7 @@ import time
 import numpy as np
 
 from ..bounds import JointBounds
-from ..errors import SolverFailedError
+from ..errors import InvalidInputError, SolverFailedError
 from ..grids import gridpoints
 from ..paths import as_path
 from ..results import MinTimeResult, Status
@@ -391,8 +391,6 @@ def toppra_min_time_velocity(path, bounds: JointBounds, *, n: int = 400,
         ``bounds`` with an acceleration or jerk bound, or of another joint count.
     """
     import toppra.algorithm as algo
-
-    from ..errors import InvalidInputError
 
     path = check_inputs(path, bounds, "toppra, velocity only")
     if bounds.has_acceleration or np.any(np.isfinite(bounds.by_order(3))):
