@@ -15,6 +15,14 @@ and of the worker processes, which are reaped when the cluster closes:
 ``RUSAGE_CHILDREN``) and ``cpu_per_point_s``; a loaded machine inflates the wall figures
 far more than the CPU ones.  The point benchmark gives ``cpu_per_point_s`` of the point
 function alone (``time.process_time``).
+
+Measured on branch sweep (one-solve velocity caps, workers without dask's
+MALLOC_TRIM_THRESHOLD_) on the 2-core machine shared with 4-5 other agents (load
+3-5): 2,500 points in 328 s on 2 workers (294 s CPU, 0.118 s a point) and 349 s on 1
+(271 s CPU, 0.108 s a point); the other agents left the sweep about one core, so 1 -> 2
+workers (1.06x) is not a scaling figure.  The point alone: 0.091-0.095 s CPU (base
+10b9934: 0.38 s).  At 0.11 s CPU a point, 2 idle cores need ~140 s for 2,500 points:
+the < 60 s target is not met; 70 % of a point is planning.verify of its four trajectories.
 """
 
 import os
