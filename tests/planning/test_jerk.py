@@ -9,12 +9,14 @@ from planning.bounds import JointBounds
 from planning.errors import InvalidInputError
 from planning.paths import PolynomialPath, cubic_hermite_path
 from planning.references.jerk import (
+    DEFAULT_N,
     JerkTrajectory,
     fixed_path_jerk,
     jerk_convergence,
     richardson,
     va_warm_start,
 )
+from planning.references.jerk.solve import _node_times
 from planning.results import Status
 from planning.retime import retime
 from planning.solvers.ruckig_adapter import ruckig_path_timing
@@ -24,7 +26,9 @@ from planning.waypoints import waypoint_path
 EXAM = cubic_hermite_path([np.pi / 2, np.pi], [0, 0], [-2.5, 2.5], [-0.3, -0.1])
 B_EXAM = JointBounds((2.0, 3.0), (10.0, 10.0), (100.0, 100.0))
 T_VA_EXAM = 1.620280          # exact V+A optimum (phase plane)
-T_JERK_EXAM = 1.74055         # converged estimate (Richardson, N = 100..400)
+# converged estimate: Richardson on the refined grids N = 25, 50, 100, 200 (steady order
+# 1.5; the two triples agree to 4.5e-5 s); the uniform grids N = 50..400 agree with it
+T_JERK_EXAM = 1.74040
 PATH1 = PolynomialPath(np.array([[0.0], [1.0], [0.5], [-0.7]]), (0.0, 2.0))
 B1 = JointBounds((1.0,), (2.0,), (5.0,))
 
@@ -63,6 +67,34 @@ def test_exam_verified_and_bracketed(exam40):
     assert exam40.method == "fixed-path-jerk" and exam40.iterations > 0
 
 
+def test_refined_grid_beats_uniform_on_exam(exam40, exam_warm):
+    ref = fixed_path_jerk(EXAM, B_EXAM, n=40, warm=exam_warm, refine=1.0)
+    _verified(ref, EXAM, B_EXAM)
+    h_uni, h_ref = np.diff(exam40.trajectory.t), np.diff(ref.trajectory.t)
+    assert np.ptp(h_uni) < 1e-9 * h_uni.max()          # default, one piece: uniform in time
+    assert h_ref.max() > 2 * h_ref.min()               # refined: not uniform
+    assert T_JERK_EXAM < ref.T < exam40.T              # and closer to the optimum
+    assert ref.details["refine"] == 1.0 and exam40.details["refine"] == 0
+
+
+def test_node_times_equidistribute(exam_warm):
+    prof = exam_warm.profile
+    t_bp = np.array([0.0, 0.4, prof.duration])
+    Ni = np.array([7, 13])
+    for r in (0.0, 1.0, 3.0):
+        tn = _node_times(prof, 1.0, t_bp, Ni, r)
+        assert tn.size == Ni.sum() + 1 and np.all(np.diff(tn) > 0)
+        assert tn[0] == 0.0 and tn[-1] == prof.duration and abs(tn[7] - 0.4) < 1e-12
+    uni = _node_times(prof, 1.0, t_bp, Ni, 0.0)
+    np.testing.assert_allclose(np.diff(uni[:8]), 0.4 / 7)
+    # the refined grid is densest where the V+A acceleration jumps
+    ref = _node_times(prof, 1.0, t_bp[[0, 2]], np.array([40]), 1.0)
+    tm, h = 0.5 * (ref[1:] + ref[:-1]), np.diff(ref)
+    jumps = prof.t[1:][np.abs(np.diff(prof.sddot)) > 0.5 * np.abs(np.diff(prof.sddot)).max()]
+    near = np.min(np.abs(tm[:, None] - jumps[None, :]), axis=1) < 0.03 * prof.duration
+    assert near.any() and h[near].mean() < h[~near].mean()
+
+
 def test_chain_rule_consistency(exam40):
     tr = exam40.trajectory
     tb = np.asarray(tr.breakpoints)
@@ -91,6 +123,9 @@ def test_bounds_without_jerk_or_acceleration_rejected():
             fixed_path_jerk(EXAM, b)
     with pytest.raises(InvalidInputError, match="bounds"):
         fixed_path_jerk(EXAM, JointBounds((1.0,), (1.0,), (1.0,)))
+    for bad in (-1.0, "x", float("nan")):
+        with pytest.raises(InvalidInputError, match="refine"):
+            fixed_path_jerk(EXAM, B_EXAM, refine=bad)
 
 
 @pytest.mark.slow   # the V+A warm start (old reference + verify) is slow here
@@ -147,7 +182,17 @@ def test_six_joint_spline():
 
 
 @pytest.mark.slow
+def test_exam_refined_convergence(exam_warm):
+    conv = jerk_convergence(EXAM, B_EXAM, ns=(25, 50, 100), warm=exam_warm, refine=1.0)
+    assert all(r.ok for r in conv.results)
+    assert conv.T[0] > conv.T[1] > conv.T[2] > conv.T_extrapolated
+    assert 1.2 < conv.order < 2.0                       # steady order about 1.5
+    assert abs(conv.T_extrapolated / T_JERK_EXAM - 1) < 1e-4
+
+
+@pytest.mark.slow
 def test_exam_default_grid_within_gap(exam_warm):
     r = fixed_path_jerk(EXAM, B_EXAM, warm=exam_warm)
     _verified(r, EXAM, B_EXAM)
-    assert abs(r.T / T_JERK_EXAM - 1) < 0.002
+    assert r.details["n"] == DEFAULT_N
+    assert 0 < r.T / T_JERK_EXAM - 1 < 0.002

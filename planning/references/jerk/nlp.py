@@ -144,20 +144,20 @@ def solver(n_per_phase: tuple, dof: int, deg: int, nsub: int, nu: int, opts: dic
     phase = np.repeat(np.arange(len(Ni)), Ni)
     same = np.where(phase[1:] == phase[:-1])[0]
     nx = st * N + 3
-    npar = (deg + 1) * dof * N + N + 3 * dof + 3
+    npar = (deg + 1) * dof * N + N + 3 * dof + 3 + N
     x = ca.MX.sym("x", nx)
     p = ca.MX.sym("p", npar)
     nC = (deg + 1) * dof * N
     Cst = ca.reshape(p[:nC], deg + 1, dof * N)
     sa_row = ca.reshape(p[nC:nC + N], 1, N)
-    prm = p[nC + N:]
-    hs = 1.0 / N
+    prm = p[nC + N:nC + N + 3 * dof + 3]
+    hs = ca.reshape(p[nC + N + 3 * dof + 3:], 1, N)      # per-interval duration weights
     zidx = st * np.arange(N)[None, :] + np.arange(st + 3)[:, None]
     Z = ca.reshape(x[list(zidx.ravel(order="F"))], st + 3, N)
     margs = [Z, Cst, sa_row, prm, hs]
     hpos = st * np.arange(N) + 3 + nu
     g = ca.vertcat(ca.vec(G.map(N)(*margs)), x[list(hpos[same])] - x[list(hpos[same + 1])])
-    f = hs * ca.sum1(x[list(hpos)])
+    f = ca.dot(ca.vec(hs), x[list(hpos)])
     spJ, oJ = _scatter(ca, Jl.sparsity_out(0), N, m, st, (m * N, nx))
     Jmap = ca.MX(spJ, ca.vec(Jl.map(N)(*margs).nz[:])[oJ])
     ch = np.zeros((len(same), nx))

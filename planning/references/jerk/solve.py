@@ -5,8 +5,17 @@ Formulation
 -----------
 * **Phases**: one per polynomial piece of the path, so that inside a phase
   :math:`q(s)` is one smooth polynomial; the node between two phases is pinned
-  to the breakpoint.  Phase :math:`i` has :math:`N_i` intervals of equal free
-  duration, :math:`N_i` proportional to the warm start's time in the piece.
+  to the breakpoint.  Phase :math:`i` has :math:`N_i` intervals,
+  :math:`N_i` proportional to the warm start's time in the piece, and one free
+  time scale: the interval durations keep the ratios of the grid.
+* **Grid** (optional, ``refine > 0``): refined around the switches of the warm
+  start (where its path acceleration jumps), where the optimum changes its active
+  bound: the nodes equidistribute :math:`1 + r\,g(t)/\bar g` (:func:`_node_times`).
+  On the 2R benchmark path the refined grid at :math:`N` is about as accurate as
+  the uniform one at :math:`2N`, and its sequence over :math:`N` keeps a steady
+  order (about 1.5), which makes the Richardson estimate reliable; on paths whose
+  error comes from the smooth arcs it is worse than the uniform grid, hence off
+  by default.
 * **States** :math:`s, \dot s, \ddot s` at the nodes; the path jerk is linear in
   time on each interval (``jerk_order=1``, :math:`s` quartic; ``0``: constant,
   :math:`s` cubic); exact polynomial integration between nodes.
@@ -92,6 +101,52 @@ def _allocate(N: int, durations, nmin: int = 2) -> np.ndarray:
     return n
 
 
+#: Mesh refinement: the share of the node density put on the warm start's switches
+#: relative to a uniform grid (0: uniform in time within each phase).  Off by default:
+#: it helps where the error comes from the switches (2R benchmark path: N = 50 refined
+#: beats N = 100 uniform) and hurts where it comes from the smooth arcs (the one-joint
+#: test path, the UR5 problem), see the convergence study.
+REFINE = 0.0
+#: Width (standard deviation) of the refined zones, relative to the warm start's duration.
+REFINE_WIDTH = 0.06
+
+
+def _node_times(prof, alpha, t_bp, Ni, refine, width=None):
+    r"""Node times along the warm start: in each phase, equidistributed in the density
+
+    .. math:: \rho(t) = 1 + r\,g(t)/\bar g, \qquad
+              g = G_w * |\mathrm{d}\ddot s_{warm}|,
+
+    the variation of the warm start's path acceleration (its switches: jumps of
+    the V+A optimum) smoothed by a Gaussian of width ``width`` (relative to the
+    duration), :math:`\bar g` its mean over the phase; ``refine = r = 0`` is the
+    uniform grid.  Only the grid depends on this; every interval keeps its
+    enclosures, so the answer is verified whatever the density.
+    """
+    Tw = float(t_bp[-1])
+    w = (REFINE_WIDTH if width is None else width) * Tw
+    if refine > 0:
+        tf = np.linspace(0.0, Tw, 4001)
+        var = np.abs(np.diff(prof.at(tf, alpha)[2]))
+        tm = 0.5 * (tf[1:] + tf[:-1])
+        g = np.exp(-0.5 * ((tm[:, None] - tm[None, :]) / w) ** 2) @ var
+    parts = [np.zeros(1)]
+    for p in range(len(Ni)):
+        a, b = float(t_bp[p]), float(t_bp[p + 1])
+        x = np.arange(1, Ni[p] + 1) / Ni[p]
+        m = (tm > a) & (tm < b) if refine > 0 else np.zeros(1, bool)
+        if m.sum() > 2 and g[m].mean() > 0:
+            dens = 1.0 + refine * g[m] / g[m].mean()
+            edges = np.concatenate([[a], 0.5 * (tm[m][1:] + tm[m][:-1]), [b]])
+            cum = np.concatenate([[0.0], np.cumsum(dens * np.diff(edges))])
+            parts.append(np.interp(x * cum[-1], cum, edges))
+        else:
+            parts.append(a + (b - a) * x)
+    tn = np.maximum.accumulate(np.concatenate(parts))
+    tn[-1] = Tw
+    return tn
+
+
 def _check(path, bounds):
     if not isinstance(bounds, JointBounds):
         raise InvalidInputError(f"bounds: expected JointBounds, got {type(bounds).__name__}")
@@ -121,7 +176,7 @@ def _warm_profile(path, warm, bounds, T_ub):
 
 def fixed_path_jerk(path, bounds: JointBounds, *, n: int | None = None, warm=None,
                     ipopt: dict | None = None, nsub: int = 1,
-                    jerk_order: int = 1) -> MinTimeResult:
+                    jerk_order: int = 1, refine: float | None = None) -> MinTimeResult:
     r"""Minimum-time rest-to-rest motion along ``path`` with :math:`|\dot q_j| \le V_j`,
     :math:`|\ddot q_j| \le A_j`, :math:`|\dddot q_j| \le J_j` everywhere.
 
@@ -142,6 +197,9 @@ def fixed_path_jerk(path, bounds: JointBounds, *, n: int | None = None, warm=Non
         Bernstein sub-intervals per interval (larger: less conservative, more rows).
     jerk_order : {1, 0}
         Path jerk linear (default) or constant on each interval.
+    refine : float, optional
+        Grid refinement around the warm start's switches (default :data:`REFINE`;
+        0: uniform in time within each piece).
 
     Returns
     -------
@@ -160,9 +218,12 @@ def fixed_path_jerk(path, bounds: JointBounds, *, n: int | None = None, warm=Non
     t_start = time.perf_counter()
     path, pieces = _check(path, bounds)
     dof, N0 = path.dof, DEFAULT_N if n is None else int(n)
-    if N0 < 1 or jerk_order not in (0, 1) or nsub < 1:
-        raise InvalidInputError(f"n, nsub, jerk_order: need n >= 1, nsub >= 1, jerk_order "
-                                f"0 or 1, got {n!r}, {nsub!r}, {jerk_order!r}")
+    refine = REFINE if refine is None else refine
+    if (N0 < 1 or jerk_order not in (0, 1) or nsub < 1
+            or not isinstance(refine, (int, float)) or not refine >= 0):
+        raise InvalidInputError(f"n, nsub, jerk_order, refine: need n >= 1, nsub >= 1, "
+                                f"jerk_order 0 or 1, refine >= 0, got {n!r}, {nsub!r}, "
+                                f"{jerk_order!r}, {refine!r}")
     V, A, J = bounds.v, bounds.a, bounds.j
     s0, s1 = path.s_range
     L = s1 - s0
@@ -192,10 +253,12 @@ def fixed_path_jerk(path, bounds: JointBounds, *, n: int | None = None, warm=Non
     d1 = np.max([np.abs(derivative_coefficients(c, 1)).sum(axis=0) for c in coefs], axis=0)
     xv, xa, xu = (1.0 / max(float(np.max(d1 * sc[k * dof:(k + 1) * dof])), 1e-300)
                   for k in range(3))
-    hs = 1.0 / N
+    # node times of the warm start: per phase, equidistributed in the mesh density
+    tn = _node_times(prof, alpha, t_bp, Ni, refine)
+    hs = np.maximum(np.diff(tn) / T0, 1e-9)              # duration weights (sum ~ 1)
     pvec = np.concatenate([np.hstack([coefs[p] for p in phase]).ravel(order="F"),
                            (np.array([pc.s_a for pc in pieces])[phase] - s0) / L,
-                           sc, [xv, xa, xu]])
+                           sc, [xv, xa, xu], hs])
     opts = {**IPOPT_DEFAULTS, **(ipopt or {})}
     S = nlp.solver(tuple(Ni), dof, deg, nsub, nu, opts)
     t_built = time.perf_counter()
@@ -210,18 +273,17 @@ def fixed_path_jerk(path, bounds: JointBounds, *, n: int | None = None, warm=Non
     lbV[[0, -1]] = ubV[[0, -1]] = lbA[[0, -1]] = ubA[[0, -1]] = 0.0
     T_lo = (0.5 * T_va if T_va else 1e-3 * T_ub) / T0
     T_hi = 2.0 * max(T_ub, Tw) / T0
-    lbx = np.concatenate([lbS, lbV, lbA, np.full(nu * N, -np.inf), np.full(N, 1e-6 * T_lo)])
-    ubx = np.concatenate([ubS, ubV, ubA, np.full(nu * N, np.inf), T_hi / Ni[phase]])
-    tn = np.concatenate([[0.0]] + [t_bp[p] + (t_bp[p + 1] - t_bp[p]) * np.arange(1, Ni[p] + 1)
-                                   / Ni[p] for p in range(P)])
+    w_phase = np.bincount(phase, hs, P)[phase]            # a phase's weight sum
+    lbx = np.concatenate([lbS, lbV, lbA, np.full(nu * N, -np.inf), 1e-6 * T_lo * hs])
+    ubx = np.concatenate([ubS, ubV, ubA, np.full(nu * N, np.inf), T_hi * hs / w_phase])
     ws, wsd, wsdd = prof.at(tn, alpha)
     ws = (ws - s0) / L
     ws[ends] = bps
     wsd, wsdd = np.maximum(wsd * T0 / L, 0.0), wsdd * T0**2 / L
     wsd[[0, -1]] = wsdd[[0, -1]] = 0.0
-    hk = np.maximum(np.diff(t_bp) / Ni / T0, 1e-6)[phase]
+    hk = hs
     xscale = np.concatenate([np.ones(n1), np.full(n1, xv), np.full(n1, xa),
-                             np.full(nu * N, xu), np.full(N, hs)])
+                             np.full(nu * N, xu), hs])
     x0b = np.concatenate([ws, wsd, wsdd, np.diff(wsdd) / hk, np.zeros((nu - 1) * N), hk])
     x0, lo, hi = np.empty_like(x0b), np.empty_like(x0b), np.empty_like(x0b)
     x0[S.pos], lo[S.pos], hi[S.pos] = x0b / xscale, lbx / xscale, ubx / xscale
@@ -234,7 +296,7 @@ def fixed_path_jerk(path, bounds: JointBounds, *, n: int | None = None, warm=Non
     details = {"n": N, "n_per_piece": tuple(int(x) for x in Ni), "T_va": T_va,
                "T_upper": T_ub, "warm": note, "build_time_s": t_built - t_start,
                "objective_unverified": float(sol["f"]) * T0, "nsub": nsub,
-               "jerk_order": jerk_order}
+               "jerk_order": jerk_order, "refine": refine}
 
     def out(status, T=None, traj=None, message=msg):
         return MinTimeResult(METHOD, status, T, traj, time.perf_counter() - t_start, iters,
