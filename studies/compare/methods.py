@@ -16,7 +16,8 @@ from kinematics.robots import planar_2r
 from planning.bounds import JointBounds
 from planning.grids import gridpoints
 from planning.references.bang_bang import bang_bang_bound
-from planning.references.jerk import DEFAULT_N, jerk_convergence
+from planning.references.jerk import DEFAULT_N, jerk_convergence, va_warm_start
+from planning.references.jerk import fixed_path_jerk as fixed_path_jerk_solve
 from planning.references.phase_plane import phase_plane
 from planning.references.uniform_scaling import min_uniform_time, scale_to_bounds
 from planning.references.velocity import min_time_velocity
@@ -245,13 +246,19 @@ def ruckig(c: Context):
                 note="straight joint path: ignores the Cartesian tangents")
 
 
+#: Grids of the converged estimate: the refined grid (steady order, about 2 from N = 100
+#: on the exam path), the last triple extrapolated, the previous one its error estimate.
+JERK_CONVERGENCE_NS = (50, 100, 200, 400)
+
+
 def fixed_path_jerk(c: Context):
     r"""The jerk-limited optimum along the exam path at the default grid; its note
-    gives the converged estimate (Richardson on N, 2N with N/2)."""
+    gives the converged estimate (Richardson on the refined grids
+    :data:`JERK_CONVERGENCE_NS`, the row's reference) and the gap to it."""
     p = c.prob
-    conv, t = timed(lambda: jerk_convergence(p.path, c.VAJ, ns=(DEFAULT_N // 2, DEFAULT_N,
-                                                                  2 * DEFAULT_N)), 1)
-    r = conv.results[1]
+    warm = va_warm_start(p.path, c.VAJ)
+    r, t = timed(lambda: fixed_path_jerk_solve(p.path, c.VAJ, warm=warm), 1)
+    conv = jerk_convergence(p.path, c.VAJ, ns=JERK_CONVERGENCE_NS, warm=warm, refine=1.0)
     est = conv.T_extrapolated
     key = P_VAJ
     if est is not None:                      # the row's reference: the converged estimate
@@ -260,9 +267,10 @@ def fixed_path_jerk(c: Context):
     gap = "" if est is None or r.T is None else f", gap {100 * (r.T / est - 1):.3f} %"
     yield Entry("fixed-path-jerk", EXAM_PATH, f"IPOPT direct transcription, N={DEFAULT_N}",
                 r, key, c.VAJ, solve_time=r.solve_time_s,
-                note=f"converged estimate {est:.6g} s (Richardson on N = {conv.ns}, fitted "
-                     f"order {conv.order:.2f}, error estimate {conv.error_estimate:.1g})"
-                     f"{gap}; V+A lower bound {c.pp.T:.6g} s" if est is not None else
+                note=f"converged estimate {est:.6g} s (Richardson on refined grids N = "
+                     f"{conv.ns}, fitted order {conv.order:.2f}, error estimate "
+                     f"{conv.error_estimate:.1g}){gap}; V+A lower bound {c.pp.T:.6g} s"
+                     if est is not None else
                      "no converged estimate (the N-sequence did not converge)")
 
 

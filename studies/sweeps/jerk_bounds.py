@@ -31,8 +31,8 @@ DESCRIPTION = ("J from 10 to 1e5 rad/s^3 (log grid, --points values; UR5: the st
 PROBLEMS = ("exam", "ur5")
 
 
-#: grid of the sweep's jerk-limited solves: the curve's shape at half the default N (within
-#: about 0.5 % of the converged optimum on the exam path; the comparison uses the default)
+#: grid of the sweep's jerk-limited solves: the curve's shape at half the default N (0.52 %
+#: above the converged optimum 1.74052 s on the exam path; the comparison uses the default)
 SWEEP_N = 50
 
 

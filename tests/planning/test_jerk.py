@@ -26,9 +26,10 @@ from planning.waypoints import waypoint_path
 EXAM = cubic_hermite_path([np.pi / 2, np.pi], [0, 0], [-2.5, 2.5], [-0.3, -0.1])
 B_EXAM = JointBounds((2.0, 3.0), (10.0, 10.0), (100.0, 100.0))
 T_VA_EXAM = 1.620280          # exact V+A optimum (phase plane)
-# converged estimate: Richardson on the refined grids N = 25, 50, 100, 200 (steady order
-# 1.5; the two triples agree to 4.5e-5 s); the uniform grids N = 50..400 agree with it
-T_JERK_EXAM = 1.74040
+# converged estimate: Richardson on the refined grids N = 100, 200, 400 (T = 1.741266,
+# 1.740708, 1.740569; order 2.00) gives 1.740523; the uniform grids N = 200, 400 (1.741159,
+# 1.740700) with order 2 give 1.740547; the triple 50, 100, 200 (order 1.5) gives 1.740405
+T_JERK_EXAM = 1.74052
 PATH1 = PolynomialPath(np.array([[0.0], [1.0], [0.5], [-0.7]]), (0.0, 2.0))
 B1 = JointBounds((1.0,), (2.0,), (5.0,))
 
@@ -117,6 +118,32 @@ def test_failed_solve_returns_no_number(exam_warm):
     assert r.message == "Maximum_Iterations_Exceeded"
 
 
+def test_failed_first_attempt_retried_from_quintic(monkeypatch, exam_warm):
+    import dataclasses
+
+    import planning.references.jerk.solve as sv
+
+    calls, solve = [], sv._solve
+
+    def first_fails(*args):
+        r = solve(*args)
+        calls.append(r.details["warm"])
+        if len(calls) == 1:
+            return dataclasses.replace(r, status=Status.FAILED, T=None, trajectory=None,
+                                       message="forced")
+        return r
+
+    monkeypatch.setattr(sv, "_solve", first_fails)
+    r = fixed_path_jerk(EXAM, B_EXAM, n=20, warm=exam_warm)
+    assert len(calls) == 2 and "quintic" in calls[1] and "quintic" not in calls[0]
+    assert r.details["first_attempt"]["message"] == "forced"
+    _verified(r, EXAM, B_EXAM)
+    assert r.details["T_va"] == exam_warm.T_va
+    calls.clear()
+    r = fixed_path_jerk(EXAM, B_EXAM, n=20, warm=exam_warm, retry=False)
+    assert len(calls) == 1 and r.status == Status.FAILED and r.T is None
+
+
 def test_bounds_without_jerk_or_acceleration_rejected():
     for b in (JointBounds((2.0, 3.0), (10.0, 10.0)), JointBounds((2.0, 3.0), None, (1.0, 1.0))):
         with pytest.raises(InvalidInputError, match="bounds"):
@@ -183,10 +210,10 @@ def test_six_joint_spline():
 
 @pytest.mark.slow
 def test_exam_refined_convergence(exam_warm):
-    conv = jerk_convergence(EXAM, B_EXAM, ns=(25, 50, 100), warm=exam_warm, refine=1.0)
-    assert all(r.ok for r in conv.results)
+    conv = jerk_convergence(EXAM, B_EXAM, ns=(50, 100, 200), warm=exam_warm, refine=1.0)
+    assert all(r.ok and "first_attempt" not in r.details for r in conv.results)
     assert conv.T[0] > conv.T[1] > conv.T[2] > conv.T_extrapolated
-    assert 1.2 < conv.order < 2.0                       # steady order about 1.5
+    assert 1.2 < conv.order < 2.2                       # 1.5 here, 2.0 from N = 100
     assert abs(conv.T_extrapolated / T_JERK_EXAM - 1) < 1e-4
 
 

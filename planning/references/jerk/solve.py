@@ -54,7 +54,7 @@ References
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -169,14 +169,15 @@ def _warm_profile(path, warm, bounds, T_ub):
             "warm start: previous result"
     ws = warm if isinstance(warm, WarmStart) else va_warm_start(path, bounds)
     if ws.profile is None or ws.T_va is None:
-        return quintic_profile(path, T_ub), 1.0, None, ws.note + "; quintic warm start"
+        return quintic_profile(path, T_ub), 1.0, ws.T_va, ws.note + "; quintic warm start"
     stretch = max(1.1, float(np.sqrt(T_ub / ws.T_va)))
     return ws.profile, stretch, ws.T_va, ws.note
 
 
 def fixed_path_jerk(path, bounds: JointBounds, *, n: int | None = None, warm=None,
                     ipopt: dict | None = None, nsub: int = 1,
-                    jerk_order: int = 1, refine: float | None = None) -> MinTimeResult:
+                    jerk_order: int = 1, refine: float | None = None,
+                    retry: bool = True) -> MinTimeResult:
     r"""Minimum-time rest-to-rest motion along ``path`` with :math:`|\dot q_j| \le V_j`,
     :math:`|\ddot q_j| \le A_j`, :math:`|\dddot q_j| \le J_j` everywhere.
 
@@ -200,6 +201,10 @@ def fixed_path_jerk(path, bounds: JointBounds, *, n: int | None = None, warm=Non
     refine : float, optional
         Grid refinement around the warm start's switches (default :data:`REFINE`;
         0: uniform in time within each piece).
+    retry : bool
+        If IPOPT fails (not infeasible) from a V+A or previous-result warm start,
+        solve once more from the quintic law (feasible, slower); the first
+        attempt is kept in ``details["first_attempt"]``.
 
     Returns
     -------
@@ -207,7 +212,8 @@ def fixed_path_jerk(path, bounds: JointBounds, *, n: int | None = None, warm=Non
         ``method="fixed-path-jerk"``; ``trajectory`` a :class:`JerkTrajectory`;
         ``details``: ``n``, ``n_per_piece``, ``T_va`` (lower bound), ``T_upper``
         (quintic law), ``check`` (dense check: peak/bound - 1 per order),
-        ``build_time_s``, ``warm``, ``objective_unverified``.
+        ``build_time_s``, ``warm``, ``objective_unverified``, ``first_attempt``
+        (only after a retry: its warm start, message and iterations).
 
     Raises
     ------
@@ -215,6 +221,20 @@ def fixed_path_jerk(path, bounds: JointBounds, *, n: int | None = None, warm=Non
         A path without polynomial pieces, bounds of another joint count, or bounds
         without acceleration or jerk (the message names ``bounds``).
     """
+    res = _solve(path, bounds, n, warm, ipopt, nsub, jerk_order, refine)
+    if res.status != Status.FAILED or not retry or "quintic" in res.details.get("warm", ""):
+        return res
+    again = _solve(path, bounds, n, WarmStart(res.details.get("T_va"), None,
+                                              f"retry after {res.message}"),
+                   ipopt, nsub, jerk_order, refine)
+    again.details["first_attempt"] = {"warm": res.details.get("warm"),
+                                      "message": res.message, "iterations": res.iterations}
+    return replace(again, solve_time_s=res.solve_time_s + again.solve_time_s,
+                   iterations=(res.iterations or 0) + (again.iterations or 0))
+
+
+def _solve(path, bounds, n, warm, ipopt, nsub, jerk_order, refine) -> MinTimeResult:
+    r"""One IPOPT solve of :func:`fixed_path_jerk` from one warm start."""
     t_start = time.perf_counter()
     path, pieces = _check(path, bounds)
     dof, N0 = path.dof, DEFAULT_N if n is None else int(n)
