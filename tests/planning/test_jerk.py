@@ -11,6 +11,7 @@ from planning.paths import PolynomialPath, cubic_hermite_path
 from planning.references.jerk import (
     DEFAULT_N,
     JerkTrajectory,
+    WarmStart,
     fixed_path_jerk,
     jerk_convergence,
     richardson,
@@ -223,3 +224,19 @@ def test_exam_default_grid_within_gap(exam_warm):
     _verified(r, EXAM, B_EXAM)
     assert r.details["n"] == DEFAULT_N
     assert 0 < r.T / T_JERK_EXAM - 1 < 0.002
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="the NLP is not convex: on the UR5 problem at J = 215 "
+                   "(joint 1; N = 50) the V+A warm start ends at T = 1.564283 s and the quintic "
+                   "start at 1.563909 s, two verified local optima 2.4e-4 apart; the answer "
+                   "depends on the initial point beyond the 1e-4 target")
+def test_ur5_answer_independent_of_warm_start():
+    from studies.compare.ur5 import ur5_problem
+
+    path, _, _, VA, VAJ, _ = ur5_problem()
+    B = JointBounds(VA.velocity, VA.acceleration, tuple(215.443469 * VAJ.j / VAJ.j[0]))
+    va = fixed_path_jerk(path, B, n=50)
+    quintic = fixed_path_jerk(path, B, n=50, warm=WarmStart(va.details["T_va"], None))
+    assert va.ok and quintic.ok
+    assert abs(va.T / quintic.T - 1) < 1e-6
