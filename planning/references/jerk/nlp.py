@@ -3,15 +3,17 @@ r"""The transcribed NLP of the jerk-limited motion along a path, built once per 
 Variables (all dimensionless, O(1)): per node the path parameter, speed and
 acceleration :math:`(S, V, A)_k`; per interval the path-jerk polynomial
 coefficients :math:`U_k` (degree ``jerk_order`` in :math:`\sigma = \tau/h_k`) and
-the duration :math:`H_k`.  Per interval: three defects of the exact polynomial
+the scaled duration :math:`H_k` (:math:`h_k = w_k H_k`, the weight :math:`w_k` a
+parameter: the grid).  Per interval: three defects of the exact polynomial
 integration, the interior Bernstein coefficients of :math:`\dot s` (:math:`\ge 0`)
 and the Bernstein coefficients of every joint's :math:`\dot q, \ddot q, \dddot q`
 divided by its bound (:math:`|\cdot| \le 1`).  Inside a phase (a path piece) the
-durations are equal.
+:math:`H_k` are equal: the durations keep the ratios of the weights (uniform or
+refined grid), scaled by one free factor per phase.
 
 The structure depends only on the intervals per phase, the joint count, the path
-degree, ``nsub`` and ``jerk_order``; the path coefficients, the bounds and the
-variable scales are NLP *parameters*.  :func:`solver` caches the compiled
+degree, ``nsub`` and ``jerk_order``; the path coefficients, the bounds, the
+variable scales and the grid weights are NLP *parameters*.  :func:`solver` caches the compiled
 ``nlpsol`` per structure, so repeated solves (grids of bounds, sweeps) skip the
 construction.  Derivatives: exact Jacobian and Hessian of the small per-interval
 function, mapped over the intervals and scattered into the global pattern.

@@ -275,7 +275,10 @@ def _solve(path, bounds, n, warm, ipopt, nsub, jerk_order, refine) -> MinTimeRes
                   for k in range(3))
     # node times of the warm start: per phase, equidistributed in the mesh density
     tn = _node_times(prof, alpha, t_bp, Ni, refine)
-    hs = np.maximum(np.diff(tn) / T0, 1e-9)              # duration weights (sum ~ 1)
+    # duration weights (sum ~ 1); a uniform phase gets exactly equal ones, so that its
+    # nodes fall on a uniform time grid without rounding
+    hs = (np.maximum(np.diff(t_bp) / Ni / T0, 1e-9)[phase] if refine == 0
+          else np.maximum(np.diff(tn) / T0, 1e-9))
     pvec = np.concatenate([np.hstack([coefs[p] for p in phase]).ravel(order="F"),
                            (np.array([pc.s_a for pc in pieces])[phase] - s0) / L,
                            sc, [xv, xa, xu], hs])
