@@ -297,7 +297,7 @@ def _solve(path, bounds, n, warm, ipopt, nsub, jerk_order, refine) -> MinTimeRes
     T_lo = (0.5 * T_va if T_va else 1e-3 * T_ub) / T0
     T_hi = 2.0 * max(T_ub, Tw) / T0
     w_phase = np.bincount(phase, hs, P)[phase]            # a phase's weight sum
-    lbx = np.concatenate([lbS, lbV, lbA, np.full(nu * N, -np.inf), 1e-6 * T_lo * hs])
+    lbx = np.concatenate([lbS, lbV, lbA, np.full(nu * N, -np.inf), 1e-6 * T_lo * N * hs])
     ubx = np.concatenate([ubS, ubV, ubA, np.full(nu * N, np.inf), T_hi * hs / w_phase])
     ws, wsd, wsdd = prof.at(tn, alpha)
     ws = (ws - s0) / L
