@@ -9,12 +9,15 @@ from planning.bounds import JointBounds
 from planning.errors import InvalidInputError
 from planning.paths import PolynomialPath, cubic_hermite_path
 from planning.references.jerk import (
+    DEFAULT_N,
     JerkTrajectory,
+    WarmStart,
     fixed_path_jerk,
     jerk_convergence,
     richardson,
     va_warm_start,
 )
+from planning.references.jerk.solve import _node_times
 from planning.results import Status
 from planning.retime import retime
 from planning.solvers.ruckig_adapter import ruckig_path_timing
@@ -24,7 +27,10 @@ from planning.waypoints import waypoint_path
 EXAM = cubic_hermite_path([np.pi / 2, np.pi], [0, 0], [-2.5, 2.5], [-0.3, -0.1])
 B_EXAM = JointBounds((2.0, 3.0), (10.0, 10.0), (100.0, 100.0))
 T_VA_EXAM = 1.620280          # exact V+A optimum (phase plane)
-T_JERK_EXAM = 1.74055         # converged estimate (Richardson, N = 100..400)
+# converged estimate: Richardson on the refined grids N = 100, 200, 400 (T = 1.741266,
+# 1.740708, 1.740569; order 2.00) gives 1.740523; the uniform grids N = 200, 400 (1.741159,
+# 1.740700) with order 2 give 1.740547; the triple 50, 100, 200 (order 1.5) gives 1.740405
+T_JERK_EXAM = 1.74052
 PATH1 = PolynomialPath(np.array([[0.0], [1.0], [0.5], [-0.7]]), (0.0, 2.0))
 B1 = JointBounds((1.0,), (2.0,), (5.0,))
 
@@ -63,6 +69,34 @@ def test_exam_verified_and_bracketed(exam40):
     assert exam40.method == "fixed-path-jerk" and exam40.iterations > 0
 
 
+def test_refined_grid_beats_uniform_on_exam(exam40, exam_warm):
+    ref = fixed_path_jerk(EXAM, B_EXAM, n=40, warm=exam_warm, refine=1.0)
+    _verified(ref, EXAM, B_EXAM)
+    h_uni, h_ref = np.diff(exam40.trajectory.t), np.diff(ref.trajectory.t)
+    assert np.ptp(h_uni) < 1e-9 * h_uni.max()          # default, one piece: uniform in time
+    assert h_ref.max() > 2 * h_ref.min()               # refined: not uniform
+    assert T_JERK_EXAM < ref.T < exam40.T              # and closer to the optimum
+    assert ref.details["refine"] == 1.0 and exam40.details["refine"] == 0
+
+
+def test_node_times_equidistribute(exam_warm):
+    prof = exam_warm.profile
+    t_bp = np.array([0.0, 0.4, prof.duration])
+    Ni = np.array([7, 13])
+    for r in (0.0, 1.0, 3.0):
+        tn = _node_times(prof, 1.0, t_bp, Ni, r)
+        assert tn.size == Ni.sum() + 1 and np.all(np.diff(tn) > 0)
+        assert tn[0] == 0.0 and tn[-1] == prof.duration and abs(tn[7] - 0.4) < 1e-12
+    uni = _node_times(prof, 1.0, t_bp, Ni, 0.0)
+    np.testing.assert_allclose(np.diff(uni[:8]), 0.4 / 7)
+    # the refined grid is densest where the V+A acceleration jumps
+    ref = _node_times(prof, 1.0, t_bp[[0, 2]], np.array([40]), 1.0)
+    tm, h = 0.5 * (ref[1:] + ref[:-1]), np.diff(ref)
+    jumps = prof.t[1:][np.abs(np.diff(prof.sddot)) > 0.5 * np.abs(np.diff(prof.sddot)).max()]
+    near = np.min(np.abs(tm[:, None] - jumps[None, :]), axis=1) < 0.03 * prof.duration
+    assert near.any() and h[near].mean() < h[~near].mean()
+
+
 def test_chain_rule_consistency(exam40):
     tr = exam40.trajectory
     tb = np.asarray(tr.breakpoints)
@@ -85,12 +119,41 @@ def test_failed_solve_returns_no_number(exam_warm):
     assert r.message == "Maximum_Iterations_Exceeded"
 
 
+def test_failed_first_attempt_retried_from_quintic(monkeypatch, exam_warm):
+    import dataclasses
+
+    import planning.references.jerk.solve as sv
+
+    calls, solve = [], sv._solve
+
+    def first_fails(*args):
+        r = solve(*args)
+        calls.append(r.details["warm"])
+        if len(calls) == 1:
+            return dataclasses.replace(r, status=Status.FAILED, T=None, trajectory=None,
+                                       message="forced")
+        return r
+
+    monkeypatch.setattr(sv, "_solve", first_fails)
+    r = fixed_path_jerk(EXAM, B_EXAM, n=20, warm=exam_warm)
+    assert len(calls) == 2 and "quintic" in calls[1] and "quintic" not in calls[0]
+    assert r.details["first_attempt"]["message"] == "forced"
+    _verified(r, EXAM, B_EXAM)
+    assert r.details["T_va"] == exam_warm.T_va
+    calls.clear()
+    r = fixed_path_jerk(EXAM, B_EXAM, n=20, warm=exam_warm, retry=False)
+    assert len(calls) == 1 and r.status == Status.FAILED and r.T is None
+
+
 def test_bounds_without_jerk_or_acceleration_rejected():
     for b in (JointBounds((2.0, 3.0), (10.0, 10.0)), JointBounds((2.0, 3.0), None, (1.0, 1.0))):
         with pytest.raises(InvalidInputError, match="bounds"):
             fixed_path_jerk(EXAM, b)
     with pytest.raises(InvalidInputError, match="bounds"):
         fixed_path_jerk(EXAM, JointBounds((1.0,), (1.0,), (1.0,)))
+    for bad in (-1.0, "x", float("nan")):
+        with pytest.raises(InvalidInputError, match="refine"):
+            fixed_path_jerk(EXAM, B_EXAM, refine=bad)
 
 
 @pytest.mark.slow   # the V+A warm start (old reference + verify) is slow here
@@ -147,7 +210,33 @@ def test_six_joint_spline():
 
 
 @pytest.mark.slow
+def test_exam_refined_convergence(exam_warm):
+    conv = jerk_convergence(EXAM, B_EXAM, ns=(50, 100, 200), warm=exam_warm, refine=1.0)
+    assert all(r.ok and "first_attempt" not in r.details for r in conv.results)
+    assert conv.T[0] > conv.T[1] > conv.T[2] > conv.T_extrapolated
+    assert 1.2 < conv.order < 2.2                       # 1.5 here, 2.0 from N = 100
+    assert abs(conv.T_extrapolated / T_JERK_EXAM - 1) < 1e-4
+
+
+@pytest.mark.slow
 def test_exam_default_grid_within_gap(exam_warm):
     r = fixed_path_jerk(EXAM, B_EXAM, warm=exam_warm)
     _verified(r, EXAM, B_EXAM)
-    assert abs(r.T / T_JERK_EXAM - 1) < 0.002
+    assert r.details["n"] == DEFAULT_N
+    assert 0 < r.T / T_JERK_EXAM - 1 < 0.002
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="the NLP is not convex: on the UR5 problem at J = 215 "
+                   "(joint 1; N = 50) the V+A warm start ends at T = 1.564283 s and the quintic "
+                   "start at 1.563909 s, two verified local optima 2.4e-4 apart; the answer "
+                   "depends on the initial point beyond the 1e-4 target")
+def test_ur5_answer_independent_of_warm_start():
+    from studies.compare.ur5 import ur5_problem
+
+    path, _, _, VA, VAJ, _ = ur5_problem()
+    B = JointBounds(VA.velocity, VA.acceleration, tuple(215.443469 * VAJ.j / VAJ.j[0]))
+    va = fixed_path_jerk(path, B, n=50)
+    quintic = fixed_path_jerk(path, B, n=50, warm=WarmStart(va.details["T_va"], None))
+    assert va.ok and quintic.ok
+    assert abs(va.T / quintic.T - 1) < 1e-6
