@@ -50,3 +50,13 @@ def test_bench_phase_plane_7dof_spline(benchmark):
     path = waypoint_path(rng.normal(size=(5, 7)))
     r = benchmark(phase_plane, path, _bounds7(rng))
     assert r.status == "optimal"
+
+
+def test_bench_reference_ur5(benchmark):
+    # the UR5 problem's reference (6-DoF, 5-waypoint spline, retime): target < 50 ms
+    from planning.retime import retime
+    from studies.compare.ur5 import ur5_problem
+
+    path, _, _, bva, _, _ = ur5_problem()
+    r = benchmark(retime, path, bva, method="reference")
+    assert r.status == "optimal" and r.T > 0 and r.trajectory.duration == r.T

@@ -259,27 +259,13 @@ def _check_problem(pb):
     return abs(r.T - o.T) / r.T
 
 
-#: an open defect, measured: T = 6.77e5 s (bounds 1e-3 scale); the trajectory's velocity
-#: disagrees with its positions by 2e-5 of the bound (s(t) inverted from t(s) loses digits
-#: at such times); T itself agrees with the oracle
-KNOWN_INCONSISTENT = {"s11_5_spline_dof3"}
-
-
-@pytest.mark.parametrize("pb", [pytest.param(pb, marks=pytest.mark.xfail(
-    strict=True, reason="s(t) precision at T ~ 1e6 s")) if pb.name in KNOWN_INCONSISTENT
-    else pb for pb in _random_set(11, 8)], ids=lambda pb: pb.name)
+@pytest.mark.parametrize("pb", _random_set(11, 8), ids=lambda pb: pb.name)
 def test_random_problems_vs_oracle(pb):
     _check_problem(pb)
 
 
-#: open defect: "no admissible continuation" at s = 3.0254 on a 3-DoF monotone-stop path
-KNOWN_NO_CONTINUATION = {"s23_17_stop_monotone_dof3"}
-
-
 @pytest.mark.slow
-@pytest.mark.parametrize("pb", [pytest.param(pb, marks=pytest.mark.xfail(
-    strict=True, reason="no admissible continuation")) if pb.name in KNOWN_NO_CONTINUATION
-    else pb for pb in _random_set(23, 24)], ids=lambda pb: pb.name)
+@pytest.mark.parametrize("pb", _random_set(23, 24), ids=lambda pb: pb.name)
 def test_random_problems_vs_oracle_slow(pb):
     _check_problem(pb)
 
@@ -400,15 +386,18 @@ def test_stress_random_problems(block):
         _stress_check(seed, with_oracle=seed % 5 == 0)
 
 
-#: Seeds of the slow stress set that still fail (open defects, not yet diagnosed):
-#: 1110 (2r: verify() finds the acceleration inconsistent with the positions),
-#: 1184 (spline: acceleration 220 % over its bound, T 1.9 % below the oracle),
-#: 1196 (spline: "no admissible continuation" just after s = 0).
-STRESS_KNOWN_FAILING = (1110, 1184, 1196)
+#: Seeds of the slow stress set that once failed, kept as regression cases (each with the
+#: oracle): 1110 (2r: the event where a forward arc meets the ceiling, from the expanded
+#: meet polynomial, was 2e-10 off next to a zero of q_0', leaving a jump of b), 1184
+#: (spline clamped at both ends: arcs next to the rest point at the end lost 7 digits to
+#: cancellation, a joint's acceleration event was missed: 220 % over the bound), 1196
+#: (clamped spline: a cross term 1e-6 from its double zero at the stop read as zero, the
+#: wrong side sign made a ceiling negative: "no admissible continuation").
+STRESS_REGRESSIONS = (1110, 1184, 1196)
 
 
 #: blocks of 20 seeded problems in the slow stress set (CI time); the session that wrote it
-#: ran 10 blocks (200 problems): the seeds of STRESS_KNOWN_FAILING were the failures
+#: ran 10 blocks (200 problems): the seeds of STRESS_REGRESSIONS were the failures
 STRESS_BLOCKS = int(os.environ.get("STRESS_BLOCKS", "2"))
 
 
@@ -417,12 +406,9 @@ STRESS_BLOCKS = int(os.environ.get("STRESS_BLOCKS", "2"))
 def test_stress_random_problems_slow(block):
     """20 seeded random problems per block, all verified, oracle on every 4th."""
     for seed in range(1000 + 20 * block, 1000 + 20 * block + 20):
-        if seed not in STRESS_KNOWN_FAILING:
-            _stress_check(seed, with_oracle=seed % 4 == 0)
+        _stress_check(seed, with_oracle=seed % 4 == 0)
 
 
-@pytest.mark.slow
-@pytest.mark.xfail(reason="open phase-plane defects, see STRESS_KNOWN_FAILING", strict=True)
-@pytest.mark.parametrize("seed", STRESS_KNOWN_FAILING)
-def test_stress_known_failing(seed):
+@pytest.mark.parametrize("seed", STRESS_REGRESSIONS)
+def test_stress_regressions(seed):
     _stress_check(seed, with_oracle=True)

@@ -39,6 +39,15 @@ A stop point is a parameter where every moving joint has :math:`q_i' = 0`
   closed forms.  (This is the physical optimum: :math:`q(t)` does not see the
   parametrisation's stationary point.)
 
+Accuracy next to stops and zero-inertia points: every polynomial near which the passes
+work is kept in a form that does not cancel there.  A piece with a stop at its right end
+gets its local coordinate origin there (:math:`x \in [-1, 0]`; a piece with stops at both
+ends is halved), so that :math:`q'` and its products keep their relative accuracy next to
+the stop; the numerator of an acceleration arc is stored about the point it starts from
+(:math:`N = w_j + 2\sigma A_j (q_j - q_j(x_0))`, exact at the state), and
+:math:`D = q_j'^2` is evaluated as a square.  The point where a forward arc meets the
+ceiling is polished by Newton steps on the accurate :math:`b_c - b_u`.
+
 Breakpoints where :math:`q'` jumps: ``corner="continuous"`` keeps :math:`\dot s`
 continuous and feasible on both sides (the impulsive acceleration at the jump is
 ignored); ``corner="stop"`` forces rest at every such corner.  Pieces on which no joint

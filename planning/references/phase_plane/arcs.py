@@ -38,11 +38,12 @@ import numpy as np
 from .polynomials import (
     _EXP,
     first_significant,
-    laurent,
+    laurent_shifted,
     laurent_value,
     padd,
     pval,
     shift,
+    shift_rows,
     side_signs,
     stack,
 )
@@ -59,12 +60,59 @@ EVENT_ZERO = 1e-10
 class Curve:
     """A rational curve b = N/D on one piece, with what it is (kind, joint, sign, pair)."""
 
-    __slots__ = ("N", "D", "kind", "joint", "sigma", "pair", "useg", "cst", "key")
+    __slots__ = ("N", "D", "kind", "joint", "sigma", "pair", "useg", "cst", "key", "x0",
+                 "nloc", "dp")
 
     def __init__(self, N, D, kind, joint=-1, sigma=0.0, pair=None, useg=None, cst=0.0,
-                 key=None):
+                 key=None, x0=None, nloc=None, dp=None):
         self.N, self.D, self.kind, self.joint, self.sigma = N, D, kind, joint, sigma
         self.pair, self.useg, self.cst, self.key = pair, useg, cst, key
+        #: N as Taylor coefficients about its anchor x0, the point the curve was started
+        #: from: free arcs have N = w_j + 2 sigma A_j (q_j(x) - q_j(x0)), which is small
+        #: next to a rest point, where the global form cst + 2 sigma A_j q_j(x) cancels
+        #: (relative error ~1e-8 at 1e-4 from the rest point); anchored, N is exact at
+        #: the state and accurate around it.  Other curves: anchor 0, nloc = N.
+        if nloc is None:
+            x0, nloc = 0.0, N
+        self.x0, self.nloc = x0, nloc
+        #: q_j' where D = q_j'^2 (acceleration and velocity arcs of joint j): D is then
+        #: evaluated as a square, without the cancellation of its expanded coefficients
+        #: next to a zero of q_j' (relative error ~1e-10 where |q_j'| ~ 1e-3 max|q_j'|)
+        self.dp = dp
+
+    def d_at(self, x: float) -> float:
+        """D at x."""
+        if self.dp is not None:
+            return pval(self.dp, x) ** 2
+        return pval(self.D, x)
+
+    def d_series(self, x: float) -> np.ndarray:
+        """Taylor coefficients of D about x."""
+        if self.dp is not None:
+            p = shift(self.dp, x)
+            return np.convolve(p, p)
+        return shift(self.D, x)
+
+    def n_series(self, x: float) -> np.ndarray:
+        """Taylor coefficients of N about x."""
+        return self.nloc.copy() if x == self.x0 else shift(self.nloc, x - self.x0)
+
+    def n_at(self, x: float) -> float:
+        """N at x."""
+        return pval(self.nloc, x - self.x0)
+
+
+def curve_series(c: Curve, x0: float):
+    """Laurent series of c's b = N/D at x0 (:func:`laurent`) from the anchored N."""
+    return laurent_shifted(c.n_series(x0), c.d_series(x0))
+
+
+def curve_n_at(c: Curve, x0: float) -> tuple[float, float]:
+    """N and dN/dx at x0 (from the anchored N)."""
+    v = x0 - c.x0
+    nl = c.nloc
+    nx = pval(nl[1:] * _EXP[1:len(nl)], v) if len(nl) > 1 else 0.0
+    return pval(nl, v), nx
 
 
 class Segment:
@@ -77,20 +125,36 @@ class Segment:
 
 
 class CandidateSet:
-    """The maximum-velocity-curve candidates on one side of a point, with stacked N, D."""
+    """The maximum-velocity-curve candidates on one side of a point, as stacked N, D rows
+    (``Nm``, ``Dm``) with what each row is (``kinds``, ``joints``, ``pairs``); the
+    :class:`Curve` objects are made only when asked for (:meth:`curve`)."""
 
-    __slots__ = ("curves", "Nm", "Dm", "Dscale", "events")
+    __slots__ = ("Nm", "Dm", "Dscale", "events", "kinds", "joints", "pairs", "dps", "_curves",
+                 "n")
 
-    def __init__(self, curves):
-        self.curves = curves
-        if curves:
-            self.Nm, self.Dm = stack([c.N for c in curves]), stack([c.D for c in curves])
-            self.Dscale = np.abs(self.Dm).max(axis=1)
+    def __init__(self, Nm, Dm, kinds, joints, pairs, dps):
+        self.Nm, self.Dm = Nm, Dm
+        self.kinds, self.joints, self.pairs, self.dps = kinds, joints, pairs, dps
+        self.n = len(kinds)
+        self.Dscale = np.abs(Dm).max(axis=1) if self.n else np.zeros(0)
+        self._curves = [None] * self.n
         self.events = {}
+
+    def curve(self, r: int) -> Curve:
+        """Candidate r as a :class:`Curve`."""
+        c = self._curves[r]
+        if c is None:
+            c = self._curves[r] = Curve(self.Nm[r], self.Dm[r], self.kinds[r], self.joints[r],
+                                        0.0, self.pairs[r], dp=self.dps[r])
+        return c
+
+    @property
+    def curves(self) -> list:
+        return [self.curve(r) for r in range(self.n)]
 
     def values(self, x: float) -> np.ndarray:
         """b of every candidate at x (inf where undefined)."""
-        if not self.curves:
+        if not self.n:
             return np.zeros(0)
         n, m = self.Nm.shape[1], self.Dm.shape[1]
         dv = self.Dm @ (x ** _EXP[:m])
@@ -98,16 +162,16 @@ class CandidateSet:
         with np.errstate(all="ignore"):
             out = nv / dv
         for r in np.nonzero(np.abs(dv) <= D_ZERO * self.Dscale)[0]:
-            out[r] = curve_value(self.curves[r], x)
+            out[r] = curve_value(self.curve(r), x)
         return out
 
 
 def curve_value(c: Curve, x: float) -> float:
     """b = N/D at x, with the exact limit where D vanishes."""
-    dv = pval(c.D, x)
+    dv = c.d_at(x)
     if abs(dv) > D_ZERO * np.abs(c.D).max():
-        return pval(c.N, x) / dv
-    L = laurent(c.N, c.D, x)
+        return c.n_at(x) / dv
+    L = curve_series(c, x)
     return math.inf if L is None else laurent_value(L)
 
 
@@ -116,43 +180,101 @@ def signs(pc: Piece, x0: float, d: int) -> np.ndarray:
     return side_signs(pc.sign_batch, pc.sign_bound, x0, d)
 
 
+def free_curve(pc: Piece, A, x0: float, w, d: int, sp: float, j: int) -> Curve:
+    """The maximum acceleration (d > 0) / deceleration (d < 0) arc of joint j (side sign
+    ``sp`` of q_j') through the state w at x0, anchored there."""
+    sig = sp if d > 0 else -sp
+    N0 = pc.cache.get(("N0", j, sig))
+    if N0 is None:
+        N0 = pc.cache[("N0", j, sig)] = 2.0 * sig * A[j] * pc.Q[j]
+    q0 = pval(pc.Q[j], x0)
+    cst = w[j] - 2.0 * sig * A[j] * q0
+    N = N0.copy()
+    N[0] += cst
+    nloc = shift(N0, x0)
+    nloc[0] = w[j]                            # = cst + 2 sig A_j q_j(x0), without rounding
+    return Curve(N, pc.D[j], "accel" if d > 0 else "decel", j, sig, cst=cst,
+                 x0=x0, nloc=nloc, dp=pc.P[j])
+
+
 def free_curves(pc: Piece, A, x0: float, w, d: int, sg) -> list:
     """Maximum acceleration (d > 0) / deceleration (d < 0) arcs through the state w."""
-    out = []
-    for n, j in enumerate(pc.act):
-        sp = sg[n]
-        if sp == 0.0:
-            continue
-        sig = sp if d > 0 else -sp
-        N0 = pc.cache.get(("N0", j, sig))
-        if N0 is None:
-            N0 = pc.cache[("N0", j, sig)] = 2.0 * sig * A[j] * pc.Q[j]
-        cst = w[j] - 2.0 * sig * A[j] * pval(pc.Q[j], x0)
-        N = N0.copy()
-        N[0] += cst
-        out.append(Curve(N, pc.D[j], "accel" if d > 0 else "decel", j, sig, cst=cst))
-    return out
+    return [free_curve(pc, A, x0, w, d, sg[n], j) for n, j in enumerate(pc.act)
+            if sg[n] != 0.0]
+
+
+def free_slopes(pc: Piece, A, x0: float, b0: float, d: int, sg):
+    r"""Slopes db/dx at x0 of the free arcs through the state (x0, b0), all moving joints
+    at once, for the side signs ``sg``: with :math:`p = q_j'(x_0)`,
+    :math:`N = q_j'^2 b_0 + 2\sigma A_j (q_j - q_j(x_0))`, :math:`D = q_j'^2`,
+    :math:`b' = (N' D - N D')/D^2`.  Returns ``(slopes, joints_n)`` (indices into
+    ``pc.act`` with a nonzero side sign), or None where some such joint has
+    :math:`D(x_0)` near zero (its arc's value there is a 0/0 limit: series needed)."""
+    Pm, dPm, Dmax, nP = pc.free_base()
+    na = len(pc.act)
+    pw = x0 ** _EXP[:nP]
+    p = Pm @ pw
+    dpx = dPm @ pw[:dPm.shape[1]]
+    sp = sg[:na]
+    nz = np.nonzero(sp != 0.0)[0]
+    p, dpx, sp = p[nz], dpx[nz], sp[nz]
+    dv = p * p
+    if np.any(dv <= D_ZERO * Dmax[nz]):
+        return None
+    sig = sp if d > 0 else -sp
+    Aj = np.asarray(A)[np.asarray(pc.act)[nz]]
+    w = dv * b0
+    nx = 2.0 * sig * Aj * p * pc.L            # dN/dx = 2 sigma A_j dq_j/dx
+    dx = 2.0 * p * dpx
+    return (nx * dv - w * dx) / (dv * dv), nz
+
+
+def _mvc_base(pc: Piece, A, V):
+    """Sign-independent parts of the candidate rows of a piece (cached)."""
+    got = pc.cache.get("mvc_base")
+    if got is not None:
+        return got
+    pos = {j: n for n, j in enumerate(pc.act)}
+    vj = list(pc.vfin)
+    npair = len(pc.pairs)
+    rows = [pc.D[j] for j in vj] + [den for (_, _, den) in pc.pairs]
+    wd = max([len(r) for r in rows] + [1])
+    wn = max([len(pc.P[j]) for j in pc.act] + [1])
+    Dv = np.zeros((len(vj), wd))
+    for r, j in enumerate(vj):
+        Dv[r, :len(pc.D[j])] = pc.D[j]
+    Nv = np.zeros((len(vj), wn))
+    Nv[:, 0] = [V[j] ** 2 for j in vj]
+    M1, M2, DEN = np.zeros((npair, wn)), np.zeros((npair, wn)), np.zeros((npair, wd))
+    for n, (i, j, den) in enumerate(pc.pairs):
+        M1[n, :len(pc.P[j])] = A[i] * pc.P[j]
+        M2[n, :len(pc.P[i])] = A[j] * pc.P[i]
+        DEN[n, :len(den)] = den
+    pi = np.array([pos[i] for (i, _, _) in pc.pairs], int)
+    pj = np.array([pos[j] for (_, j, _) in pc.pairs], int)
+    got = pc.cache["mvc_base"] = (vj, Nv, Dv, M1, M2, DEN, pi, pj)
+    return got
 
 
 def mvc_candidates(pc: Piece, A, V, sg) -> CandidateSet:
-    """Velocity curves and pair acceleration curves with the side signs ``sg`` (cached)."""
-    na = len(pc.act)
+    """Velocity curves and pair acceleration curves with the side signs ``sg`` (cached):
+    :math:`N = A_i s_j q_j' + A_j s_i q_i'`, :math:`D = s_d (q_i'' q_j' - q_j'' q_i')`."""
     key = ("mvc", sg.tobytes())
     cs = pc.cache.get(key)
     if cs is not None:
         return cs
-    out = []
-    for j in pc.vfin:
-        out.append(Curve(np.array([V[j] ** 2]), pc.D[j], "velocity", j))
-    pos = {j: n for n, j in enumerate(pc.act)}
-    for n, (i, j, den) in enumerate(pc.pairs):
-        sd = sg[na + n]
-        if sd == 0.0:
-            continue
-        si, sj = sg[pos[i]], sg[pos[j]]
-        N = padd(A[i] * sj * pc.P[j], A[j] * si * pc.P[i])
-        out.append(Curve(N, sd * den, "mvc", -1, 0.0, (i, j)))
-    cs = pc.cache[key] = CandidateSet(out)
+    vj, Nv, Dv, M1, M2, DEN, pi, pj = _mvc_base(pc, A, V)
+    na = len(pc.act)
+    sd = sg[na:na + len(pi)]
+    keep = np.nonzero(sd != 0.0)[0]
+    si, sj = sg[pi[keep]], sg[pj[keep]]
+    Nm = np.concatenate([Nv, sj[:, None] * M1[keep] + si[:, None] * M2[keep]])
+    Dm = np.concatenate([Dv, sd[keep, None] * DEN[keep]])
+    kinds = ["velocity"] * len(vj) + ["mvc"] * len(keep)
+    joints = list(vj) + [-1] * len(keep)
+    pairs = [None] * len(vj) + [pc.pairs[n][:2] for n in keep]
+    dps = [pc.P[j] for j in vj] + [None] * len(keep)
+    cs = pc.cache[key] = CandidateSet(Nm, Dm, kinds, joints, pairs, dps)
     return cs
 
 
@@ -168,50 +290,61 @@ def curve_w(pc: Piece, c: Curve, x: float) -> np.ndarray:
     """Limits of q_j'^2 N/D at x (finite at a pass-through stop where b -> inf)."""
     w = np.zeros(pc.dof)
     for j in pc.act:
-        L = laurent(np.convolve(pc.D[j], c.N), c.D, x)
+        pj = shift(pc.P[j], x)
+        L = laurent_shifted(np.convolve(np.convolve(pj, pj), c.n_series(x)), c.d_series(x))
         w[j] = laurent_value(L) if L is not None else math.inf
     return w
 
 
 def _free_event_parts(pc: Piece, A, V, i: int, sigma: float):
-    """Event batch of an acceleration arc of joint i as M0 + C * M1 (C its constant)."""
+    """Event batch of an acceleration arc of joint i as Mb + N * Mm (N its numerator,
+    ``*`` the product of polynomials), cached per joint and sign."""
     key = ("free", i, sigma)
     got = pc.cache.get(key)
     if got is not None:
         return got
-    N0 = 2.0 * sigma * A[i] * pc.Q[i]
     Pi2 = pc.D[i]
     Pi3 = pc.p_cubed(i)
-    r0, r1 = [], []
+    rb, rm = [], []
     for m in pc.act:
         if m == i:
             continue
         X = pc.cross(m, i)                    # q_m'' q_i' - q_i'' q_m'
-        base0 = padd(sigma * A[i] * np.convolve(pc.P[m], Pi2), np.convolve(N0, X))
+        base = sigma * A[i] * np.convolve(pc.P[m], Pi2)
         am = A[m] * Pi3
-        r0 += [padd(base0, -am), padd(base0, am)]
-        r1 += [X, X]
+        rb += [padd(base, -am), padd(base, am)]
+        rm += [X, X]
     for m in pc.vfin:
         if m == i:
-            r0.append(padd(N0, np.array([-V[m] ** 2])))
-            r1.append(np.array([1.0]))
+            rb.append(np.array([-V[m] ** 2]))
+            rm.append(np.array([1.0]))
         else:
-            r0.append(padd(np.convolve(pc.D[m], N0), -V[m] ** 2 * Pi2))
-            r1.append(pc.D[m])
-    if not r0:
+            rb.append(-V[m] ** 2 * Pi2)
+            rm.append(pc.D[m])
+    if not rb:
         got = (np.zeros((0, 2)), np.zeros((0, 2)))
     else:
-        M = stack(r0 + r1)
-        got = (M[:len(r0)], M[len(r0):])
+        got = (stack(rb), stack(rm))
     pc.cache[key] = got
     return got
 
 
 def free_events(pc: Piece, A, V, c: Curve) -> np.ndarray:
-    """Batch of event polynomials along an acceleration arc: |q_m_ddot| = A_m for the
-    other joints, |q_m_dot| = V_m."""
-    M0, M1 = _free_event_parts(pc, A, V, c.joint, c.sigma)
-    return M0 + c.cst * M1
+    r"""Batch of event polynomials along an acceleration arc, as Taylor coefficients about
+    the arc's anchor ``c.x0``: :math:`|\ddot q_m| = A_m` for the other joints,
+    :math:`|\dot q_m| = V_m`.  Built from the anchored numerator, so that they keep their
+    accuracy next to rest points (where the global form of N cancels)."""
+    Mb, Mm = _free_event_parts(pc, A, V, c.joint, c.sigma)
+    if Mb.shape[0] == 0:
+        return Mb
+    x0 = c.x0
+    B = shift_rows(Mb, x0)
+    Mn = conv_rows(c.nloc, shift_rows(Mm, x0))
+    n = max(B.shape[1], Mn.shape[1])
+    out = np.zeros((B.shape[0], n))
+    out[:, :B.shape[1]] = B
+    out[:, :Mn.shape[1]] += Mn
+    return out
 
 
 def curve_events(pc: Piece, A, V, c: Curve) -> np.ndarray:
@@ -262,8 +395,9 @@ def follow_events(pc: Piece, A, V, c: Curve, cset: CandidateSet) -> np.ndarray:
     got = cset.events.get(key)
     if got is not None:
         return got
-    keep = [r for r, c2 in enumerate(cset.curves)
-            if not (c2.kind == c.kind and c2.joint == c.joint and c2.pair == c.pair)]
+    keep = [r for r in range(cset.n)
+            if not (cset.kinds[r] == c.kind and cset.joints[r] == c.joint
+                    and cset.pairs[r] == c.pair)]
     parts = [curve_events(pc, A, V, c), pc.sign_batch]
     if keep:
         a = conv_rows(c.N, cset.Dm[keep])
@@ -290,6 +424,7 @@ def meet_polynomial(c: Curve, cu: Curve) -> np.ndarray:
     return padd(np.convolve(c.N, cu.D), -np.convolve(cu.N, c.D))
 
 
-__all__ = ["Curve", "Segment", "CandidateSet", "curve_value", "signs", "free_curves",
+__all__ = ["Curve", "curve_series", "curve_n_at", "Segment", "CandidateSet", "curve_value",
+           "signs", "free_curve", "free_curves", "free_slopes",
            "mvc_candidates", "state_w", "curve_w", "free_events", "curve_events",
            "follow_events", "meet_polynomial", "first_significant", "shift"]

@@ -33,17 +33,21 @@ from .arcs import (
     Curve,
     Segment,
     curve_events,
+    curve_n_at,
+    curve_series,
     curve_value,
     curve_w,
     follow_events,
+    free_curve,
     free_curves,
     free_events,
+    free_slopes,
     meet_polynomial,
     mvc_candidates,
     signs,
     state_w,
 )
-from .polynomials import _EXP, compare, earliest_root, laurent, laurent_value, pval
+from .polynomials import _EXP, compare, earliest_root, laurent_value, pval
 
 #: Relative agreement of a candidate's value with the current b to count as passing
 #: through the current point (event points are polished to ~1e-12 relative).
@@ -73,12 +77,12 @@ def _free_matches(cands, x0, b0, inf_state):
     fast = not inf_state and b0 != 0
     for c in cands:
         if fast:
-            dv = pval(c.D, x0)
+            dv = c.d_at(x0)
             if abs(dv) > D_ZERO * np.abs(c.D).max():
-                if abs(pval(c.N, x0) / dv - b0) <= MATCH_REL * abs(b0):
+                if abs(curve_n_at(c, x0)[0] / dv - b0) <= MATCH_REL * abs(b0):
                     out.append(c)
                 continue
-        L = laurent(c.N, c.D, x0)
+        L = curve_series(c, x0)
         if L is None:
             continue
         v = laurent_value(L)
@@ -95,6 +99,12 @@ def _free_matches(cands, x0, b0, inf_state):
 
 def _snap_to_zero_velocity(pc, x):
     """x moved onto a nearby simple zero of a moving joint's q_j' (see SNAP_REL)."""
+    Pm, _, _, nP = pc.free_base()
+    pmax = pc.cache.get("pmax")
+    if pmax is None:
+        pmax = pc.cache["pmax"] = np.abs(Pm).max(axis=1)
+    if not np.any(np.abs(Pm @ (x ** _EXP[:nP])) <= SNAP_REL * pmax):
+        return x                              # no joint near a zero of q_j' (one product)
     for j in pc.act:
         P = pc.P[j]
         if len(P) < 2:
@@ -110,19 +120,23 @@ def _snap_to_zero_velocity(pc, x):
             if dv == 0.0:
                 break
             xs -= pval(P, xs) / dv
-        if abs(xs - x) <= SNAP_X and 0.0 <= xs <= 1.0 and abs(pval(P, xs)) <= abs(v):
+        if abs(xs - x) <= SNAP_X and pc.x_lo <= xs <= pc.x_hi and abs(pval(P, xs)) <= abs(v):
             return xs
     return x
 
 
 def _slope(c, x0):
     """db/dx of curve c at x0, or None where D(x0) is (nearly) zero."""
-    dv = pval(c.D, x0)
+    dv = c.d_at(x0)
     if abs(dv) <= D_ZERO * np.abs(c.D).max():
         return None
-    nx = pval(c.N[1:] * _EXP[1:len(c.N)], x0) if len(c.N) > 1 else 0.0
-    dx = pval(c.D[1:] * _EXP[1:len(c.D)], x0) if len(c.D) > 1 else 0.0
-    return (nx * dv - pval(c.N, x0) * dx) / (dv * dv)
+    n0, nx = curve_n_at(c, x0)
+    if c.dp is not None:
+        dx = 2.0 * pval(c.dp, x0) * (pval(c.dp[1:] * _EXP[1:len(c.dp)], x0)
+                                     if len(c.dp) > 1 else 0.0)
+    else:
+        dx = pval(c.D[1:] * _EXP[1:len(c.D)], x0) if len(c.D) > 1 else 0.0
+    return (nx * dv - n0 * dx) / (dv * dv)
 
 
 def _screen_by_slope(curves, x0, d):
@@ -142,6 +156,27 @@ def _screen_by_slope(curves, x0, d):
     return None
 
 
+def _polish_meet(c, cu, x, t, d, steps: int = 3):
+    """The step t to where curve c meets the ceiling curve cu, refined by Newton steps on
+    b_c - b_u evaluated from the curves' accurate forms (anchored N, D as a square): the
+    root of the expanded meet polynomial N_c D_u - N_u D_c can be off by ~1e-10 next to
+    a zero of q_j' (2e-10 seen), and the forward pass must then find the two curves tied
+    there (a correction over 1e-7 is not a polish: the root is kept)."""
+    xm = x + d * t
+    for _ in range(steps):
+        sc, su = _slope(c, xm), _slope(cu, xm)
+        if sc is None or su is None or sc == su:
+            break
+        dx = (curve_value(c, xm) - curve_value(cu, xm)) / (sc - su)
+        if not math.isfinite(dx) or abs(dx) > 1e-7:
+            break                            # a polish, not a new search
+        xm -= dx
+        if dx == 0.0:
+            break
+    tn = d * (xm - x)
+    return tn if tn > 0.0 else t
+
+
 def _lowest(curves, x0, d, best=None, ties=False):
     """The curve lying lowest beyond x0 (ties to the later with ``ties``), as (series,
     curve); series are computed only when there is a choice to make."""
@@ -150,8 +185,8 @@ def _lowest(curves, x0, d, best=None, ties=False):
             best = (None, c)
             continue
         if best[0] is None:
-            best = (laurent(best[1].N, best[1].D, x0), best[1])
-        L = laurent(c.N, c.D, x0)
+            best = (curve_series(best[1], x0), best[1])
+        L = curve_series(c, x0)
         r = compare(L, best[0], d)
         if r < 0 or (ties and r == 0):
             best = (L, c)
@@ -169,48 +204,83 @@ class Solver:
         """Split the ceiling candidates into (lowest value below b0, ties with b0)."""
         pc = self.pcs[k]
         ties = []
-        curves = ceil.curves if isinstance(ceil, CandidateSet) else ceil
+        is_set = isinstance(ceil, CandidateSet)
         if not np.isfinite(b0):
+            curves = ceil.curves if is_set else ceil
             jd = int(np.argmax(w))
             for c in curves:
-                L = laurent(c.N, c.D, x0)
+                L = curve_series(c, x0)
                 if L is None or laurent_value(L) != math.inf:
                     continue
                 wc = curve_w(pc, c, x0)
                 if abs(wc[jd] - w[jd]) <= MATCH_REL * w[jd]:
                     ties.append(c)
             return None, ties
-        vals = ceil.values(x0) if isinstance(ceil, CandidateSet) else \
-            np.array([curve_value(c, x0) for c in curves])
+        vals = ceil.values(x0) if is_set else np.array([curve_value(c, x0) for c in ceil])
         fin = np.isfinite(vals)
         below = fin & (vals < b0 * (1 - CLIP_REL) - 1e-300)
         if below.any():
             return float(vals[below].min()), []
         near = fin & (np.abs(vals - b0) <= MATCH_REL * max(abs(b0), 1e-300))
         for r in np.nonzero(near)[0]:
-            if np.abs(curves[r].D).max() > 0:
-                ties.append(curves[r])
+            c = ceil.curve(r) if is_set else ceil[r]
+            if np.abs(c.D).max() > 0:
+                ties.append(c)
         return None, ties
 
     def decide(self, k, x0, b0, w, d, ceil, sg):
         """The curve followed from (x0, b0) in direction d, and the (possibly clipped) state."""
         pc = self.pcs[k]
         for _attempt in range(2):
-            free = _free_matches(free_curves(pc, self.A, x0, w, d, sg), x0, b0,
-                                 not np.isfinite(b0))
             clip_to, ties = self._ceiling_ties(k, x0, b0, w, ceil)
             if clip_to is not None:
                 b0 = clip_to
                 w = state_w(pc, x0, b0)
                 continue
             break
+        if np.isfinite(b0) and b0 != 0:
+            c = self._decide_by_slopes(pc, x0, b0, w, d, sg, ties)
+            if c is not None:
+                return c, b0, w
+        free = _free_matches(free_curves(pc, self.A, x0, w, d, sg), x0, b0,
+                             not np.isfinite(b0))
         fast = _screen_by_slope(free + ties, x0, d) if np.isfinite(b0) else None
         choice = (None, fast) if fast is not None else \
             _lowest(ties, x0, d, _lowest(free, x0, d), ties=True)
         if choice is None:
             raise InfeasibleBoundsError(f"phase plane: no admissible continuation at "
-                                        f"s={pc.s_a + x0 * pc.L!r}")
+                                        f"s={pc.s_at(x0)!r}")
         return choice[1], b0, w
+
+    def _decide_by_slopes(self, pc, x0, b0, w, d, sg, ties):
+        """:func:`_screen_by_slope` over the free arcs (all joints at once, without making
+        their curves) and the ceiling ties: the curve lowest beyond x0, or None where the
+        slopes do not decide (or a free arc's value there is a 0/0 limit).  Every free arc
+        passes through a state with finite b0 > 0 and D(x0) > 0 (N(x0) = w_j exactly)."""
+        got = free_slopes(pc, self.A, x0, b0, d, sg)
+        if got is None:
+            return None
+        sl, nz = got
+        if ties:
+            st = [_slope(c, x0) for c in ties]
+            if any(v is None for v in st):
+                return None
+            sl = np.concatenate([sl, st])
+        if sl.size == 0:
+            return None
+        key = sl * d
+        if sl.size == 1:
+            r = 0
+        else:
+            order = np.argsort(key)
+            a, b = key[order[0]], key[order[1]]
+            if not b - a > SLOPE_GAP * (abs(a) + abs(b)) + 1e-300:
+                return None
+            r = int(order[0])
+        if r < nz.size:
+            n = int(nz[r])
+            return free_curve(pc, self.A, x0, w, d, sg[n], pc.act[n])
+        return ties[r - nz.size]
 
     def rest_state(self, k, x0, d):
         """b at a rest point: the lowest zero-velocity arc (b may be > 0 at a cusp)."""
@@ -218,34 +288,44 @@ class Solver:
         w = np.zeros(pc.dof)
         sg = signs(pc, x0, d)
         vals = [laurent_value(L) for c in free_curves(pc, self.A, x0, w, d, sg)
-                if (L := laurent(c.N, c.D, x0)) is not None]
+                if (L := curve_series(c, x0)) is not None]
         return (min(vals) if vals else 0.0), w
 
     def _step_free(self, pc, k, x, d, span, c, useg):
         """Length of the step along a free arc: first event or meeting the ceiling U."""
-        t = earliest_root(free_events(pc, self.A, self.V, c), x, d, span, True)
+        assert c.x0 == x                      # free arcs are anchored where they start
+        t = earliest_root(free_events(pc, self.A, self.V, c), x, d, span, True, local=True)
         if useg is None:
             return t
         tlim = min(t, span)
+        meet = None
         for us in useg[k]:
             lo, hi = x, x + tlim
             if us.xb <= lo + 1e-15 or us.xa >= hi - 1e-15:
                 continue
-            tt = earliest_root(meet_polynomial(c, us.curve)[None, :], x, d,
-                               min(hi, us.xb) - x, False)
-            if tt < math.inf and x + tt >= us.xa - 1e-12:
-                t = min(t, tt)
+            mp = meet_polynomial(c, us.curve)[None, :]
+            tt = earliest_root(mp, x, d, min(hi, us.xb) - x, False)
+            if tt < math.inf and x + tt < us.xa - 1e-12:
+                # a meeting with the curve's extension before the segment: search the
+                # segment itself
+                t2 = earliest_root(mp, us.xa, d, min(hi, us.xb) - us.xa, False)
+                tt = (us.xa - x) + t2 if t2 < math.inf else math.inf
+            if tt < math.inf and x + tt >= us.xa - 1e-12 and tt < t:
+                t, meet = tt, us
+                break                         # segments in increasing x: the earliest
+        if meet is not None:
+            t = _polish_meet(c, meet.curve, x, t, d)
         return t
 
     def run(self, d, k0, k1, useg=None):
         """d = -1: backward pass over pieces k1..k0 under the MVC; d = +1: forward pass over
         k0..k1 under the ceiling ``useg`` ({piece: [Segment]}).  Returns the segments."""
         segs = []
-        k, x = (k0, 0.0) if d > 0 else (k1, 1.0)
+        k, x = (k0, self.pcs[k0].x_lo) if d > 0 else (k1, self.pcs[k1].x_hi)
         b0, w = self.rest_state(k, x, d)
         for _it in range(MAX_EVENTS):
             pc = self.pcs[k]
-            xe = 1.0 if d > 0 else 0.0
+            xe = pc.x_hi if d > 0 else pc.x_lo
             sg = signs(pc, x, d)
             if useg is not None:
                 u = _find_u(useg, k, x)
@@ -292,7 +372,7 @@ class Solver:
                 if (d > 0 and k == k1) or (d < 0 and k == k0):
                     break
                 k += d
-                x = 0.0 if d > 0 else 1.0
+                x = self.pcs[k].x_lo if d > 0 else self.pcs[k].x_hi
                 if np.isfinite(b0):
                     w = state_w(self.pcs[k], x, b0)
         else:
@@ -315,7 +395,8 @@ def _find_u(useg, k, x):
     if best is None:
         return None
     c = best.curve
-    return Curve(c.N, c.D, c.kind, c.joint, c.sigma, c.pair, best, c.cst)
+    return Curve(c.N, c.D, c.kind, c.joint, c.sigma, c.pair, best, c.cst, x0=c.x0,
+                 nloc=c.nloc, dp=c.dp)
 
 
 def solve_segments(pieces, btype, A, V):

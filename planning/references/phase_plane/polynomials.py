@@ -127,14 +127,47 @@ def first_significant(c: np.ndarray, tol: float = TAYLOR_ZERO) -> int:
     return int(np.argmax(ac > tol * m))
 
 
+#: A Taylor coefficient between ``TAYLOR_ZERO`` and the given tolerance (relative to the
+#: largest) counts as the residue of a zero at the point only if a simple or double zero
+#: lies within ``ROOT_NEAR`` (in x) of it: :math:`|c_m/c_{m+k}|^{1/k} \le` ROOT_NEAR for
+#: k = 1 or 2.  Event points are simple roots polished to ~1e-12 or double roots
+#: (tangencies) located to ~1e-8; a point 1e-6 away from a double root (e.g. next to a
+#: curved stop, where the pair cross terms vanish quadratically) has a small but genuine
+#: value, whose sign is the side sign and which is no root.  Below ``TAYLOR_ZERO`` the
+#: coefficient is rounding (zeros of higher multiplicity at rest points).
+ROOT_NEAR = 1e-7
+
+
+def lead_zeros(c: np.ndarray, tol: float = SIGN_ZERO) -> int:
+    """Number of leading Taylor coefficients of ``c`` that are zeros of the polynomial at
+    the expansion point to rounding (see ``ROOT_NEAR``); len(c) if all are."""
+    ac = np.abs(c)
+    sc = ac.max()
+    n = len(c)
+    if sc == 0.0:
+        return n
+    m = 0
+    while m < n and ac[m] <= tol * sc:
+        if ac[m] > TAYLOR_ZERO * sc:
+            near = (m + 1 < n and ac[m] <= ROOT_NEAR * ac[m + 1]) or \
+                (m + 2 < n and ac[m] <= ROOT_NEAR ** 2 * ac[m + 2])
+            if not near:
+                break
+        m += 1
+    return m
+
+
 def laurent(N: np.ndarray, D: np.ndarray, x0: float, K: int = N_LAURENT):
     r"""Laurent expansion of :math:`N/D` at :math:`x_0`.
 
     Returns ``(p, c)`` with :math:`N/D = v^p \sum_k c_k v^k`, or ``None`` if
     :math:`D \equiv 0`.  An identically zero numerator gives ``p = 10**6``.
     """
-    n = shift(N, x0)
-    d = shift(D, x0)
+    return laurent_shifted(shift(N, x0), shift(D, x0), K)
+
+
+def laurent_shifted(n: np.ndarray, d: np.ndarray, K: int = N_LAURENT):
+    """:func:`laurent` from the Taylor coefficients ``n``, ``d`` about the point."""
     i_d = first_significant(d)
     if i_d >= len(d):
         return None
@@ -189,7 +222,7 @@ def side_sign(P: np.ndarray, x0: float, d: int) -> float:
         # |shifted coefficients| <= sum |a_k| 2^k on [0, 1]: v is the leading term
         return math.copysign(1.0, v)
     c = shift(P, x0)
-    m = first_significant(c, SIGN_ZERO)
+    m = lead_zeros(c, SIGN_ZERO)
     if m >= len(c):
         return 0.0
     s = math.copysign(1.0, c[m])
@@ -233,7 +266,7 @@ def _newton(Cr: np.ndarray, t: np.ndarray, steps: int = 2) -> np.ndarray:
     tp = Cr.shape[1]
     dC = Cr[:, 1:] * _EXP[1:tp]
     for _ in range(steps):
-        pw = t[:, None] ** _EXP[:tp]
+        pw = np.vander(t, tp, increasing=True)
         f = np.einsum("ij,ij->i", Cr, pw)
         g = np.einsum("ij,ij->i", dC, pw[:, :tp - 1])
         with np.errstate(all="ignore"):
@@ -242,27 +275,80 @@ def _newton(Cr: np.ndarray, t: np.ndarray, steps: int = 2) -> np.ndarray:
     return t
 
 
-def _first_root_batch(C: np.ndarray, off: float, hi_t: float) -> float:
-    """Smallest real root in (T_MIN, hi_t] of rows of ``C`` (variable t - off)."""
+#: Newton moves a root by at most 1e-3 (1 + |t|) per step (two steps): candidates further
+#: than this above the smallest cannot become the earliest root, and are polished only if
+#: none of the nearer ones is a valid root.
+POLISH_MARGIN = 5e-3
+
+
+def _real_roots(C: np.ndarray, off: float, hi_t: float):
+    """Candidate real roots in about (T_MIN, hi_t] of the rows of ``C`` (variable t - off),
+    as ``(rows, roots)`` (one row of coefficients per root), or None.
+
+    All rows go to one batched eigenvalue call: a row of lower degree d has its companion
+    matrix in the leading d x d block and zeros elsewhere (a block-diagonal matrix: the
+    padding adds exact zero eigenvalues, isolated by LAPACK's balancing, which are
+    dropped; a genuine root at exactly 0 was divided out before)."""
     A_ = np.abs(C)
     sig = A_ > 1e-14 * A_.max(axis=1, keepdims=True)
     top = C.shape[1] - np.argmax(sig[:, ::-1], axis=1)
+    keep = top >= 2
+    if not keep.any():
+        return None
+    C, top = C[keep], top[keep]
+    n = int(top.max())
+    Ct = C[:, :n]
+    m, D = Ct.shape[0], n - 1
+    deg = top - 1
+    if D == 1:
+        r = (-Ct[:, 0] / Ct[:, 1])[:, None].astype(complex)
+    else:
+        k = np.arange(D)
+        lead = Ct[np.arange(m), deg]
+        src = np.clip(deg[:, None] - 1 - k[None, :], 0, n - 1)
+        valid = k[None, :] < deg[:, None]
+        comp = np.zeros((m, D, D))
+        comp[:, 0, :] = np.where(valid, -np.take_along_axis(Ct, src, axis=1), 0.0) \
+            / lead[:, None]
+        idx = np.arange(D - 1)
+        comp[:, idx + 1, idx] = (idx[None, :] < (deg - 1)[:, None])
+        with np.errstate(all="ignore"):
+            r = np.linalg.eigvals(comp)
+    ok = np.isfinite(r) & (np.abs(r.imag) <= IMAG_TOL * (1 + np.abs(r.real))) & (r != 0)
+    ok &= (r.real + off > T_MIN - 1e-6) & (r.real + off <= hi_t + 1e-6)
+    if not ok.any():
+        return None
+    rows, cols = np.nonzero(ok)
+    return Ct[rows], r.real[rows, cols]
+
+
+def _polish_min(cands: list, off: float, hi_t: float) -> float:
+    """The smallest valid root (in (T_MIN, hi_t] after Newton polish) among candidates
+    ``[(rows, roots), ...]``, polishing the nearest first (see ``POLISH_MARGIN``)."""
     best = math.inf
-    for tp in np.unique(top):
-        if tp < 2:
-            continue
-        Ct = C[top == tp, :tp]
-        r = _roots_rows(Ct)
-        ok = np.isfinite(r) & (np.abs(r.imag) <= IMAG_TOL * (1 + np.abs(r.real)))
-        ok &= (r.real + off > T_MIN - 1e-6) & (r.real + off <= hi_t + 1e-6)
-        if not ok.any():
-            continue
-        rows, cols = np.nonzero(ok)
-        tt = _newton(Ct[rows], r.real[rows, cols]) + off
-        tt = tt[(tt > T_MIN) & (tt <= hi_t)]
-        if tt.size:
-            best = min(best, float(tt.min()))
+    while cands:
+        r0 = min(float(t.min()) for _, t in cands)
+        lim = r0 + POLISH_MARGIN * (1 + abs(r0))
+        rest = []
+        for Cr, t in cands:
+            near = t <= lim
+            if near.any():
+                tt = _newton(Cr[near], t[near]) + off
+                tt = tt[(tt > T_MIN) & (tt <= hi_t)]
+                if tt.size:
+                    best = min(best, float(tt.min()))
+            if not near.all():
+                rest.append((Cr[~near], t[~near]))
+        if best < math.inf:
+            break
+        cands = rest
     return best
+
+
+def _first_root_batch(C: np.ndarray, off: float, hi_t: float) -> float:
+    """Smallest real root in (T_MIN, hi_t] of rows of ``C`` (variable t - off)."""
+    got = _real_roots(C, off, hi_t)
+    return math.inf if got is None else _polish_min([got], off, hi_t)
 
 
 def _bernstein_matrix(n: int) -> np.ndarray:
@@ -315,7 +401,7 @@ def _deflate_far(C: np.ndarray, xe: float) -> np.ndarray:
 
 
 def earliest_root(C: np.ndarray, x0: float, d: int, span: float,
-                  deflate_far: bool = True) -> float:
+                  deflate_far: bool = True, local: bool = False) -> float:
     r"""Smallest :math:`t \in (0, span]`, :math:`t = d (x - x_0)`, at which some row of the
     batch ``C`` (shape ``(m, n)``) vanishes; ``inf`` if none.
 
@@ -324,20 +410,25 @@ def earliest_root(C: np.ndarray, x0: float, d: int, span: float,
     to :math:`x_0` (and reflected for ``d < 0``), exact zeros at the current point
     (leading zero coefficients) are divided out, rows without a root on the interval are
     screened out (:func:`_no_root_screen`), the rest go to the batched eigenvalues.
+    With ``local`` the rows are given as Taylor coefficients about :math:`x_0` already.
     """
     if span <= 0.0 or C.shape[0] == 0 or C.shape[1] < 2:
         return math.inf
     if deflate_far:
         xe = x0 + d * span
-        xe = 0.0 if abs(xe) <= 1e-15 else (1.0 if abs(xe - 1.0) <= 1e-15 else xe)
-        C = _deflate_far(C, xe)
+        xr = round(xe)                        # a piece end: -1, 0 or 1, exactly
+        xe = float(xr) if abs(xe - xr) <= 1e-15 else xe
+        C = _deflate_far(C, xe - x0 if local else xe)
         if C.shape[0] == 0:
             return math.inf
     n = C.shape[1]
-    C = shift_rows(C, x0)
+    if not local:
+        C = shift_rows(C, x0)
     if d < 0:
         C = C * (-1.0) ** _EXP[:n]
     i0 = _lead_index(C, SIGN_ZERO)
+    for r in np.nonzero(i0)[0]:               # small, but not a zero at the point
+        i0[r] = lead_zeros(C[r], SIGN_ZERO)
     keep = i0 < n - 1
     C, i0 = C[keep], i0[keep]
     if i0.any():                              # divide out the zeros at the current point

@@ -8,7 +8,15 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ...results import Status
-from .polynomials import first_significant, laurent, laurent_value, pder, pval, pvals, shift
+from .polynomials import (
+    first_significant,
+    laurent_shifted,
+    laurent_value,
+    pder,
+    pval,
+    pvals,
+    shift,
+)
 
 #: |D| below this fraction of max|D| at an evaluation point: b and b' are replaced by
 #: their exact Laurent limits (zero-inertia and rest points, 0/0).
@@ -41,22 +49,26 @@ class Arc:
     def __init__(self, pc, seg, A, V):
         c = seg.curve
         self.pc = pc
-        self.s_a = pc.s_a + seg.xa * pc.L
-        self.s_b = pc.s_a + seg.xb * pc.L if seg.xb < 1.0 else pc.s_b
+        self.s_a = pc.s_at(seg.xa)
+        self.s_b = pc.s_at(seg.xb)
         self.xa, self.xb = seg.xa, seg.xb
         self.kind = c.kind
         self.joint = c.joint if c.kind in ("accel", "decel", "velocity") else None
         self.sign = int(c.sigma) if c.kind in ("accel", "decel") else 0
         self.pair = c.pair
         self.N, self.D = c.N, c.D
-        self.Nx, self.Dx = pder(c.N), pder(c.D)
+        # N is evaluated about its anchor (see arcs.Curve): accurate next to rest points
+        self.x_anc, self.nl = c.x0, c.nloc
+        self.nlx, self.Dx = pder(c.nloc), pder(c.D)
+        self.dp = c.dp                       # D = dp^2 (evaluated as a square), or None
+        self.dpx = pder(c.dp) if c.dp is not None else None
         self.A, self.V = A, V
         self.cross = None
-        self.ends = [_deflated(c.N, c.D, x0) for x0 in (self.xa, self.xb)
-                     if first_significant(shift(c.D, x0)) > 0]
+        self.ends = [_deflated(c.n_series(x0), c.d_series(x0), x0) for x0 in (self.xa, self.xb)
+                     if first_significant(c.d_series(x0)) > 0]
         self.n_ends = []
         for x0 in (self.xa, self.xb):
-            n = shift(c.N, x0)
+            n = c.n_series(x0)
             i0 = first_significant(n)
             if 0 < i0 < len(n):              # a rest or zero-inertia end: N vanishes there
                 n[:i0] = 0.0
@@ -71,20 +83,39 @@ class Arc:
         return (f"Arc({self.kind}{j}{sg}, s=[{self.s_a:.6g}, {self.s_b:.6g}], "
                 f"dt={self.duration:.6g})")
 
+    def n_vals(self, x):
+        """N at local coordinates x (from the anchored coefficients)."""
+        return pvals(self.nl, np.asarray(x, float) - self.x_anc)
+
+    def d_vals(self, x):
+        """D at local coordinates x (a square where D = q_j'^2)."""
+        if self.dp is not None:
+            return pvals(self.dp, x) ** 2
+        return pvals(self.D, x)
+
+    def d_der_vals(self, x):
+        """dD/dx at local coordinates x."""
+        if self.dp is not None:
+            return 2.0 * pvals(self.dp, x) * pvals(self.dpx, x)
+        return pvals(self.Dx, x)
+
     def x_of(self, s):
         """Piece-local coordinate of s."""
-        return (np.asarray(s, float) - self.pc.s_a) / self.pc.L
+        return (np.asarray(s, float) - self.pc.s_o) / self.pc.L
 
     def _limits(self, x, out, order, which):
         """Replace 0/0 values (zero-inertia / rest points) by the exact Laurent limit
         (points next to a deflated end are accurate already)."""
-        bad = ~np.isfinite(out) | (np.abs(pvals(self.D, x)) <= EVAL_D_ZERO * np.abs(self.D).max())
+        bad = ~np.isfinite(out) | (np.abs(self.d_vals(x)) <= EVAL_D_ZERO * np.abs(self.D).max())
         bad &= which < 0
         if not np.any(bad):
             return out
         out = np.array(out, float, copy=True)
         for n in np.nonzero(bad)[0]:
-            L = laurent(self.N, self.D, float(x[n]))
+            xn = float(x[n])
+            dn = shift(self.dp, xn) if self.dp is not None else None
+            L = laurent_shifted(shift(self.nl, xn - self.x_anc),
+                                np.convolve(dn, dn) if dn is not None else shift(self.D, xn))
             if L is None:
                 continue
             p, c = L
@@ -107,7 +138,7 @@ class Arc:
         """b = sdot^2 at s (vectorised)."""
         x = np.atleast_1d(self.x_of(s))
         with np.errstate(all="ignore"):
-            out = pvals(self.N, x) / pvals(self.D, x)
+            out = self.n_vals(x) / self.d_vals(x)
         which = self._near_end(x)
         for k, (x0, p, nn, dd, _, _) in enumerate(self.ends):
             m = which == k
@@ -121,8 +152,9 @@ class Arc:
         """db/ds at s (vectorised)."""
         x = np.atleast_1d(self.x_of(s))
         with np.errstate(all="ignore"):
-            D = pvals(self.D, x)
-            out = (pvals(self.Nx, x) * D - pvals(self.N, x) * pvals(self.Dx, x)) / (D * D)
+            D = self.d_vals(x)
+            out = (pvals(self.nlx, x - self.x_anc) * D - self.n_vals(x) * self.d_der_vals(x)) \
+                / (D * D)
         which = self._near_end(x)
         for k, (x0, p, nn, dd, nnx, ddx) in enumerate(self.ends):
             m = which == k
@@ -139,7 +171,7 @@ class Arc:
 
     def n_of(self, x):
         """N at x, with the exact zero of N at a rest end (no sqrt-amplified round-off)."""
-        N = pvals(self.N, x)
+        N = self.n_vals(x)
         half = 0.5 * (self.xb - self.xa)
         for x0, n in self.n_ends:
             m = np.abs(x - x0) <= half
@@ -170,7 +202,7 @@ class Arc:
         gx, gw = np.polynomial.legendre.leggauss(GL_NODES)
         h = (x.reshape(-1, 1) - self.xa) / 2
         xs = self.xa + h * (gx + 1)
-        bb = pvals(self.N, xs) / pvals(self.D, xs)
+        bb = self.n_vals(xs) / self.d_vals(xs)
         return (np.sum(gw * pc.L / np.sqrt(bb), axis=1) * h[:, 0]).reshape(x.shape)
 
 
@@ -202,23 +234,28 @@ class Arc:
         return np.where(tl >= self.duration, self.xb, np.where(tl <= 0, self.xa, x))
 
     def _residual(self, x, tl):
-        """t(x) - tl (or the position form on velocity arcs) and its x-derivative."""
+        """t(x) - tl and its x-derivative (on velocity arcs from the saturating joint's
+        position, |q_j(x) - q_j(x_a)|/V_j - tl: a time, like the tolerance it is tested
+        against; the position difference itself would be accepted at 1/V_j times the time
+        tolerance, which lost digits at small V_j)."""
         pc = self.pc
         if self.kind == "velocity":
             Qj, j = pc.Q[self.joint], self.joint
             q0 = pval(Qj, self.xa)
             orient = 1.0 if pval(Qj, self.xb) >= q0 else -1.0
-            return (orient * (pvals(Qj, x) - q0) - self.V[j] * tl,
-                    orient * pvals(pc.P[j], x) * pc.L)
+            Vj = self.V[j]
+            return (orient * (pvals(Qj, x) - q0) / Vj - tl,
+                    orient * pvals(pc.P[j], x) * pc.L / Vj)
         with np.errstate(all="ignore"):
-            slope = pc.L / np.sqrt(np.maximum(self.b(pc.s_a + x * pc.L), 0.0))
+            slope = pc.L / np.sqrt(np.maximum(self.b(pc.s_o + x * pc.L), 0.0))
         return self.t_local(x) - tl, slope
 
 
-def _deflated(N, D, x0):
+def _deflated(n, d, x0):
     """N/D about a zero x0 of D as v^p nn(v)/dd(v), v = x - x0, with the common (and the
-    rounding-level) leading zeros divided out: b stays accurate next to x0."""
-    n, d = shift(N, x0), shift(D, x0)
+    rounding-level) leading zeros divided out: b stays accurate next to x0.  ``n``, ``d``
+    are N's and D's Taylor series about x0."""
+    n, d = np.asarray(n, float), np.asarray(d, float)
     i_n, i_d = first_significant(n), first_significant(d)
     nn = n[i_n:] if i_n < len(n) else np.zeros(1)
     dd = d[i_d:]
@@ -321,7 +358,7 @@ class PhasePlaneResult:
         for pc in self.pieces:
             m = (flat >= pc.s_a) & (flat <= pc.s_b)
             if np.any(m):
-                out[m] = np.minimum(out[m], _mvc_piece(pc, A, V, (flat[m] - pc.s_a) / pc.L))
+                out[m] = np.minimum(out[m], _mvc_piece(pc, A, V, (flat[m] - pc.s_o) / pc.L))
         return np.sqrt(out).reshape(s.shape)
 
     def trajectory(self):

@@ -55,14 +55,23 @@ class Piece:
     per joint, the moving joints ``act`` and the curved joint pairs with their cross
     term :math:`q_i'' q_j' - q_j'' q_i'` (``pairs``), plus caches used by the passes."""
 
-    def __init__(self, s_a, s_b, coef_u, A, V):
+    def __init__(self, s_a, s_b, coef_u, A, V, origin: int = 0):
         self.cache = {}
         self.s_a, self.s_b = float(s_a), float(s_b)
         L = self.s_b - self.s_a
         self.L = L
         coef_u = np.asarray(coef_u, float)
+        # origin 0: x = (s - s_a)/L in [0, 1]; origin 1: x = (s - s_b)/L in [-1, 0].  The
+        # coefficients are Taylor coefficients about x = 0, so polynomials that vanish
+        # there (q' at a stop) keep their relative accuracy next to it: a stop at the
+        # right end is put at the origin of its piece (see preprocess).
+        self.origin = origin
+        self.x_lo, self.x_hi = (0.0, 1.0) if origin == 0 else (-1.0, 0.0)
+        self.s_o = self.s_a if origin == 0 else self.s_b
         sc = L ** np.arange(coef_u.shape[0])
-        self.Q = [coef_u[:, j] * sc for j in range(coef_u.shape[1])]
+        cu = coef_u if origin == 0 else np.array([shift(coef_u[:, j], L)
+                                                  for j in range(coef_u.shape[1])]).T
+        self.Q = [cu[:, j] * sc for j in range(cu.shape[1])]
         self.P = [pder(q) / L for q in self.Q]
         self.R = [pder(p) / L for p in self.P]
         self.dof = len(self.Q)
@@ -84,6 +93,29 @@ class Piece:
         polys = [self.P[j] for j in self.act] + [den for (_, _, den) in self.pairs]
         self.sign_batch = stack(polys)
         self.sign_bound = np.abs(self.sign_batch) @ _POW2[:self.sign_batch.shape[1]]
+
+    def free_base(self):
+        """Moving joints' q' and d(q')/dx as stacked rows, max |D_j|, row length (cached)."""
+        got = self.cache.get("free_base")
+        if got is None:
+            n = max(len(self.P[j]) for j in self.act)
+            Pm = np.zeros((len(self.act), n))
+            dPm = np.zeros((len(self.act), max(n - 1, 1)))
+            for r, j in enumerate(self.act):
+                Pm[r, :len(self.P[j])] = self.P[j]
+                dp = pder(self.P[j])
+                dPm[r, :len(dp)] = dp
+            Dmax = np.array([np.abs(self.D[j]).max() for j in self.act])
+            got = self.cache["free_base"] = (Pm, dPm, Dmax, n)
+        return got
+
+    def s_at(self, x: float) -> float:
+        """Path parameter at local coordinate x (the piece ends exactly)."""
+        if x == self.x_lo:
+            return self.s_a
+        if x == self.x_hi:
+            return self.s_b
+        return self.s_o + x * self.L
 
     def cross(self, i: int, j: int) -> np.ndarray:
         r""":math:`q_i'' q_j' - q_j'' q_i'` (cached)."""
@@ -171,7 +203,8 @@ def interior_stops(pc: Piece) -> list[float]:
     if len(pj) <= 1:
         return []
     rts = sorted(r.real for r in np.roots(pj[::-1])
-                 if abs(r.imag) < ROOT_CLUSTER and -ROOT_CLUSTER < r.real < 1 + ROOT_CLUSTER)
+                 if abs(r.imag) < ROOT_CLUSTER
+                 and pc.x_lo - ROOT_CLUSTER < r.real < pc.x_hi + ROOT_CLUSTER)
     clusters = []
     for r in rts:
         if clusters and r - clusters[-1][-1] < ROOT_CLUSTER:
@@ -181,16 +214,21 @@ def interior_stops(pc: Piece) -> list[float]:
     cuts = []
     for cl in clusters:
         z = _refine_stop(pc, float(np.mean(cl)), len(cl))
-        if 1e-9 < z < 1 - 1e-9 and _is_stop(pc, z, len(cl)):
-            cuts.append(z)
+        if pc.x_lo + 1e-9 < z < pc.x_hi - 1e-9 and _is_stop(pc, z, len(cl)):
+            cuts.append(z - pc.x_lo)
     return sorted(set(round(c, 14) for c in cuts))
 
 
+def _zero_speed_at(pc: Piece, x: float) -> bool:
+    """Every moving joint has q' = 0 at x (to END_ZERO relative)."""
+    return all(abs(pval(pc.P[j], x)) <= END_ZERO * np.abs(pc.P[j]).max() for j in pc.act)
+
+
 def _boundary_type(L_: Piece, R_: Piece, corner: str) -> str:
-    zl = all(abs(pval(L_.P[j], 1.0)) <= END_ZERO * np.abs(L_.P[j]).max() for j in L_.act)
-    zr = all(abs(pval(R_.P[j], 0.0)) <= END_ZERO * np.abs(R_.P[j]).max() for j in R_.act)
+    zl = _zero_speed_at(L_, L_.x_hi)
+    zr = _zero_speed_at(R_, R_.x_lo)
     if zl and zr:
-        il, ir = stop_info(L_, 1.0), stop_info(R_, 0.0)
+        il, ir = stop_info(L_, L_.x_hi), stop_info(R_, R_.x_lo)
         if il is None or ir is None:
             return "rest"
         (kl, cl, stl), (_, cr, str_) = il, ir
@@ -201,8 +239,8 @@ def _boundary_type(L_: Piece, R_: Piece, corner: str) -> str:
     if zl or zr:
         return "rest"
     if corner == "stop":
-        pl = np.array([pval(L_.P[j], 1.0) for j in range(L_.dof)])
-        pr = np.array([pval(R_.P[j], 0.0) for j in range(R_.dof)])
+        pl = np.array([pval(L_.P[j], L_.x_hi) for j in range(L_.dof)])
+        pr = np.array([pval(R_.P[j], R_.x_lo) for j in range(R_.dof)])
         if np.linalg.norm(pl - pr) > CORNER_TOL * max(np.linalg.norm(pl), np.linalg.norm(pr)):
             return "rest"
     return "regular"
@@ -213,7 +251,7 @@ def preprocess(pieces, A, V, corner: str):
 
     Returns ``(pieces, btype)`` with ``btype[k]`` the type of the boundary before piece
     ``k`` (``btype[0]`` and ``btype[n]`` are ``"rest"``)."""
-    split = []
+    parts = []                                # (s_a, s_b, coefficients in s - s_a)
     for p in pieces:
         sa, sb = float(p.s_a), float(p.s_b)
         coef = np.asarray(p.coef, float)
@@ -226,14 +264,33 @@ def preprocess(pieces, A, V, corner: str):
             continue
         cuts = interior_stops(pc)
         if not cuts:
-            split.append(pc)
+            parts.append((sa, sb, coef, pc))
             continue
         u_cuts = [0.0] + [c * pc.L for c in cuts] + [pc.L]
         for a_, b_ in zip(u_cuts[:-1], u_cuts[1:]):
             if b_ - a_ <= 1e-14 * pc.L:
                 continue
             cs = np.array([shift(coef[:, j], a_) for j in range(coef.shape[1])]).T
-            split.append(Piece(sa + a_, sa + b_ if b_ < pc.L else sb, cs, A, V))
+            parts.append((sa + a_, sa + b_ if b_ < pc.L else sb, cs, None))
+    split = []
+    for sa, sb, cs, pc in parts:
+        # every stop at the origin of its piece's coordinate: a piece with a stop at its
+        # right end gets origin 1; one with stops at both ends is halved
+        if pc is None:
+            pc = Piece(sa, sb, cs, A, V)
+        if not pc.act:
+            continue
+        zl, zr = _zero_speed_at(pc, 0.0), _zero_speed_at(pc, 1.0)
+        if not zr:
+            split.append(pc)
+            continue
+        if not zl:
+            split.append(Piece(sa, sb, cs, A, V, 1))
+            continue
+        h = 0.5 * (sb - sa)
+        split.append(Piece(sa, sa + h, cs, A, V, 0))
+        ch = np.array([shift(cs[:, j], h) for j in range(cs.shape[1])]).T
+        split.append(Piece(sa + h, sb, ch, A, V, 1))
     split = [p for p in split if p.act]
     n = len(split)
     btype = ["rest"] + [_boundary_type(split[k - 1], split[k], corner) for k in range(1, n)]

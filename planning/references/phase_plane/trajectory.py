@@ -69,7 +69,7 @@ class PhasePlaneTrajectory(Trajectory):
         for i in np.unique(idx):
             m = idx == i
             a = arcs[i]
-            s[m] = a.pc.s_a + a.x_of_t(tl[m]) * a.pc.L
+            s[m] = a.pc.s_o + a.x_of_t(tl[m]) * a.pc.L
         return s, idx, tl
 
     def __call__(self, t, order: int = 0):
@@ -92,21 +92,21 @@ class PhasePlaneTrajectory(Trajectory):
 def _eval_q(a, s, order, tl):
     """q, qdot or qddot at the path parameters s (times tl into the arc) of arc a."""
     pc = a.pc
-    x = np.clip((s - pc.s_a) / pc.L, a.xa, a.xb)
+    x = np.clip((s - pc.s_o) / pc.L, a.xa, a.xb)
     if order == 0:
         return np.stack([pvals(pc.Q[j], x) for j in range(pc.dof)], axis=-1)
     if a.kind in ("accel", "decel", "velocity"):
         return _exact_qd(a, x, order, tl)
     with np.errstate(all="ignore"):
-        b = pvals(a.N, x) / pvals(a.D, x)
-        db = a.db(pc.s_a + x * pc.L)
+        b = a.n_vals(x) / a.d_vals(x)
+        db = a.db(pc.s_o + x * pc.L)
     bad = ~(np.isfinite(b) & np.isfinite(db))
     if np.any(bad):
         w = a.xb - a.xa
         x = np.where(bad, np.clip(x, a.xa + 1e-9 * w, a.xb - 1e-9 * w), x)
         with np.errstate(all="ignore"):
-            b = pvals(a.N, x) / pvals(a.D, x)
-            db = a.db(pc.s_a + x * pc.L)
+            b = a.n_vals(x) / a.d_vals(x)
+            db = a.db(pc.s_o + x * pc.L)
     b = np.maximum(b, 0.0)
     out = np.empty(x.shape + (pc.dof,))
     for j in range(pc.dof):
@@ -160,7 +160,7 @@ def _closed_form(a, xs, order, cross, tl=None):
 def _generic(a, xb_, order):
     """q' sdot, q'' b + q' b'/2 with the exact limits of b and b'."""
     pc = a.pc
-    sb = pc.s_a + xb_ * pc.L
+    sb = pc.s_o + xb_ * pc.L
     bb, dbb = a.b(sb), a.db(sb)
     gen = np.zeros((len(xb_), pc.dof))
     for m in range(pc.dof):
