@@ -207,9 +207,10 @@ def free_slopes(pc: Piece, A, x0: float, b0: float, d: int, sg):
     r"""Slopes db/dx at x0 of the free arcs through the state (x0, b0), all moving joints
     at once, for the side signs ``sg``: with :math:`p = q_j'(x_0)`,
     :math:`N = q_j'^2 b_0 + 2\sigma A_j (q_j - q_j(x_0))`, :math:`D = q_j'^2`,
-    :math:`b' = (N' D - N D')/D^2`.  Returns ``(slopes, joints_n)`` (indices into
-    ``pc.act`` with a nonzero side sign), or None where some such joint has
-    :math:`D(x_0)` near zero (its arc's value there is a 0/0 limit: series needed)."""
+    :math:`b' = (N' D - N D')/D^2`.  Returns ``(slopes, joints_n, degenerate_n)``:
+    indices into ``pc.act`` of the joints with a nonzero side sign and :math:`D(x_0)`
+    clear of zero, and of those where :math:`D(x_0)` is near zero (their arc's value there
+    is a 0/0 limit: to be matched through its series)."""
     Pm, dPm, Dmax, nP = pc.free_base()
     na = len(pc.act)
     pw = x0 ** _EXP[:nP]
@@ -219,14 +220,17 @@ def free_slopes(pc: Piece, A, x0: float, b0: float, d: int, sg):
     nz = np.nonzero(sp != 0.0)[0]
     p, dpx, sp = p[nz], dpx[nz], sp[nz]
     dv = p * p
-    if np.any(dv <= D_ZERO * Dmax[nz]):
-        return None
+    deg = dv <= D_ZERO * Dmax[nz]
+    degen = nz[deg]
+    if deg.any():
+        ok = ~deg
+        nz, p, dpx, sp, dv = nz[ok], p[ok], dpx[ok], sp[ok], dv[ok]
     sig = sp if d > 0 else -sp
     Aj = np.asarray(A)[np.asarray(pc.act)[nz]]
     w = dv * b0
     nx = 2.0 * sig * Aj * p * pc.L            # dN/dx = 2 sigma A_j dq_j/dx
     dx = 2.0 * p * dpx
-    return (nx * dv - w * dx) / (dv * dv), nz
+    return (nx * dv - w * dx) / (dv * dv), nz, degen
 
 
 def _mvc_base(pc: Piece, A, V):

@@ -47,7 +47,15 @@ from .arcs import (
     signs,
     state_w,
 )
-from .polynomials import _EXP, compare, earliest_root, laurent_value, pval
+from .polynomials import (
+    _EXP,
+    compare,
+    earliest_root,
+    earliest_roots_each,
+    laurent_value,
+    pval,
+    stack,
+)
 
 #: Relative agreement of a candidate's value with the current b to count as passing
 #: through the current point (event points are polished to ~1e-12 relative).
@@ -255,12 +263,15 @@ class Solver:
     def _decide_by_slopes(self, pc, x0, b0, w, d, sg, ties):
         """:func:`_screen_by_slope` over the free arcs (all joints at once, without making
         their curves) and the ceiling ties: the curve lowest beyond x0, or None where the
-        slopes do not decide (or a free arc's value there is a 0/0 limit).  Every free arc
-        passes through a state with finite b0 > 0 and D(x0) > 0 (N(x0) = w_j exactly)."""
-        got = free_slopes(pc, self.A, x0, b0, d, sg)
-        if got is None:
-            return None
-        sl, nz = got
+        slopes do not decide (or a free arc whose value there is a 0/0 limit passes
+        through the state).  Every free arc with D(x0) > 0 passes through a state with
+        finite b0 > 0 (N(x0) = w_j exactly); one with D(x0) = 0 only if its limit is b0
+        (tested on its series, as in :func:`_free_matches`)."""
+        sl, nz, degen = free_slopes(pc, self.A, x0, b0, d, sg)
+        for n in degen:                      # a 0/0 arc through the state: series needed
+            if _free_matches([free_curve(pc, self.A, x0, w, d, sg[n], pc.act[n])], x0, b0,
+                             False):
+                return None
         if ties:
             st = [_slope(c, x0) for c in ties]
             if any(v is None for v in st):
@@ -298,23 +309,20 @@ class Solver:
         if useg is None:
             return t
         tlim = min(t, span)
-        meet = None
-        for us in useg[k]:
-            lo, hi = x, x + tlim
-            if us.xb <= lo + 1e-15 or us.xa >= hi - 1e-15:
-                continue
-            mp = meet_polynomial(c, us.curve)[None, :]
-            tt = earliest_root(mp, x, d, min(hi, us.xb) - x, False)
-            if tt < math.inf and x + tt < us.xa - 1e-12:
-                # a meeting with the curve's extension before the segment: search the
-                # segment itself
-                t2 = earliest_root(mp, us.xa, d, min(hi, us.xb) - us.xa, False)
-                tt = (us.xa - x) + t2 if t2 < math.inf else math.inf
-            if tt < math.inf and x + tt >= us.xa - 1e-12 and tt < t:
-                t, meet = tt, us
-                break                         # segments in increasing x: the earliest
-        if meet is not None:
-            t = _polish_meet(c, meet.curve, x, t, d)
+        hi = x + tlim
+        segs = [us for us in useg[k] if us.xb > x + 1e-15 and us.xa < hi - 1e-15]
+        if not segs:
+            return t
+        assert d > 0                          # the forward pass runs under the ceiling
+        # where the arc meets each ceiling segment, inside that segment (one batch);
+        # segments in increasing x: the first that is met is the earliest
+        mp = stack([meet_polynomial(c, us.curve) for us in segs])
+        lo_r = np.array([max(us.xa - x, 0.0) for us in segs])
+        hi_r = np.array([min(hi, us.xb) - x for us in segs])
+        tt = earliest_roots_each(mp, x, lo_r, hi_r)
+        hit = np.nonzero(np.isfinite(tt))[0]
+        if hit.size and tt[hit[0]] < t:
+            t = _polish_meet(c, segs[hit[0]].curve, x, float(tt[hit[0]]), d)
         return t
 
     def run(self, d, k0, k1, useg=None):

@@ -281,7 +281,7 @@ def _newton(Cr: np.ndarray, t: np.ndarray, steps: int = 2) -> np.ndarray:
 POLISH_MARGIN = 5e-3
 
 
-def _real_roots(C: np.ndarray, off: float, hi_t: float):
+def _real_roots(C: np.ndarray, off: float, hi_t: float, index: bool = False):
     """Candidate real roots in about (T_MIN, hi_t] of the rows of ``C`` (variable t - off),
     as ``(rows, roots)`` (one row of coefficients per root), or None.
 
@@ -295,6 +295,7 @@ def _real_roots(C: np.ndarray, off: float, hi_t: float):
     keep = top >= 2
     if not keep.any():
         return None
+    kept = np.nonzero(keep)[0]
     C, top = C[keep], top[keep]
     n = int(top.max())
     Ct = C[:, :n]
@@ -319,6 +320,8 @@ def _real_roots(C: np.ndarray, off: float, hi_t: float):
     if not ok.any():
         return None
     rows, cols = np.nonzero(ok)
+    if index:
+        return Ct[rows], r.real[rows, cols], kept[rows]
     return Ct[rows], r.real[rows, cols]
 
 
@@ -440,6 +443,45 @@ def earliest_root(C: np.ndarray, x0: float, d: int, span: float,
         return math.inf
     best = _first_root_batch(C, 0.0, hi_t)
     return min(best, span) if best < math.inf else math.inf
+
+
+def earliest_roots_each(C: np.ndarray, x0: float, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
+    r"""Per row r of ``C``: the smallest :math:`t = x - x_0` in :math:`(0, hi_r]` with
+    :math:`t \ge lo_r` at which the row vanishes (``inf`` if none): :func:`earliest_root`
+    (direction +1, no far-end deflation) for many rows with their own intervals at once."""
+    m, n = C.shape
+    out = np.full(m, math.inf)
+    if m == 0 or n < 2:
+        return out
+    C = shift_rows(C, x0)
+    i0 = _lead_index(C, SIGN_ZERO)
+    for r in np.nonzero(i0)[0]:
+        i0[r] = lead_zeros(C[r], SIGN_ZERO)
+    keep = np.nonzero(i0 < n - 1)[0]
+    C, i0 = C[keep], i0[keep]
+    if i0.any():
+        cols = _EXP[None, :n] + i0[:, None]
+        C = np.where(cols < n, np.take_along_axis(C, np.minimum(cols, n - 1), axis=1), 0.0)
+    hi_t = hi[keep] * (1 + 1e-12) + 1e-14
+    lo_t = lo[keep] - 1e-12
+    B = (C * hi_t[:, None] ** _EXP[:n]) @ _bernstein_matrix(n)
+    tol = 1e-14 * np.abs(B).max(axis=1)
+    scr = np.all(B > tol[:, None], axis=1) | np.all(B < -tol[:, None], axis=1)
+    if scr.all():
+        return out
+    live = np.nonzero(~scr)[0]
+    got = _real_roots(C[live], 0.0, float(hi_t[live].max()), index=True)
+    if got is None:
+        return out
+    Cr, t, ri = got
+    tt = _newton(Cr, t)
+    row = live[ri]
+    ok = (tt > T_MIN) & (tt <= hi_t[row]) & (tt >= lo_t[row])
+    best = np.full(len(keep), math.inf)
+    np.minimum.at(best, row[ok], tt[ok])
+    out[keep] = np.minimum(best, hi[keep])
+    out[keep[~np.isfinite(best)]] = math.inf
+    return out
 
 
 def stack(polys) -> np.ndarray:
