@@ -281,6 +281,17 @@ def _newton(Cr: np.ndarray, t: np.ndarray, steps: int = 2) -> np.ndarray:
 POLISH_MARGIN = 5e-3
 
 
+_SUBDIAG: dict = {}
+
+
+def _subdiagonal(D: int) -> np.ndarray:
+    """D x D matrix with ones on the subdiagonal (cached)."""
+    M = _SUBDIAG.get(D)
+    if M is None:
+        M = _SUBDIAG[D] = np.eye(D, k=-1)
+    return M
+
+
 def _real_roots(C: np.ndarray, off: float, hi_t: float, index: bool = False):
     """Candidate real roots in about (T_MIN, hi_t] of the rows of ``C`` (variable t - off),
     as ``(rows, roots)`` (one row of coefficients per root), or None.
@@ -296,13 +307,19 @@ def _real_roots(C: np.ndarray, off: float, hi_t: float, index: bool = False):
     if not keep.any():
         return None
     kept = np.nonzero(keep)[0]
-    C, top = C[keep], top[keep]
+    if kept.size < C.shape[0]:
+        C, top = C[keep], top[keep]
     n = int(top.max())
     Ct = C[:, :n]
     m, D = Ct.shape[0], n - 1
     deg = top - 1
     if D == 1:
         r = (-Ct[:, 0] / Ct[:, 1])[:, None].astype(complex)
+    elif deg.min() == D:                      # one degree: the plain companion matrices
+        comp = np.broadcast_to(_subdiagonal(D), (m, D, D)).copy()
+        comp[:, 0, :] = -Ct[:, -2::-1] / Ct[:, -1:]
+        with np.errstate(all="ignore"):
+            r = np.linalg.eigvals(comp)
     else:
         k = np.arange(D)
         lead = Ct[np.arange(m), deg]
