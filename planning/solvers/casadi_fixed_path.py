@@ -27,7 +27,7 @@ bounds of the offending intervals tightened by the measured ratio, until every
 interval holds.  ``details["raw"]`` keeps the unrepaired result.
 
 Default grid with acceleration bounds: adaptive (as toppra's, from a coarse solve with
-the rows at the interval ends, see :func:`~planning.solvers._common.mixed_grid`), 2500
+the rows at the interval ends, see :func:`~planning.solvers._grids.mixed_grid`), 2500
 intervals; the NLP holds only the row sets imposed, and the repair re-solves start
 from the previous primal-dual point.
 
@@ -45,28 +45,32 @@ from ..errors import InvalidInputError
 from ..grids import gridpoints
 from ..results import MinTimeResult, Status
 from ..trajectory import ProfileTrajectory
+from ._caps import (
+    cached_solver_path,
+    caps_profile,
+    velocity_caps,
+)
 from ._casadi_common import IPOPT_DEFAULTS, _casadi, _stats
 from ._common import (
-    ADAPT_COARSE,
-    ADAPT_MIN,
     CALLABLE_NOTE,
     REPAIR_MARGIN,
     REPAIR_TRIGGER,
     RESIDUAL_TOL,
-    cached_solver_path,
-    caps_profile,
     check_inputs,
-    graded_grid,
     grid_with_breakpoints,
     interval_ratios,
-    mixed_grid,
-    refine_grid,
-    reversal_points_u,
     solver_path,
     tighten,
     time_scale,
-    velocity_caps,
     worst_rows,
+)
+from ._grids import (
+    ADAPT_COARSE,
+    ADAPT_MIN,
+    graded_grid,
+    mixed_grid,
+    refine_grid,
+    reversal_points_u,
 )
 
 _SOLVER_CACHE: dict = {}
@@ -84,7 +88,7 @@ WARM_OPTIONS = {"ipopt.warm_start_init_point": "yes", "ipopt.warm_start_bound_pu
                 "ipopt.warm_start_mult_bound_push": 1e-9, "ipopt.mu_init": 1e-6}
 #: Cutting-plane rows per interval that repair may add (then it tightens the bounds).
 #: Unused rows still cost IPOPT time, but 1 slot is too few: repair then fails on the
-#: 7-DoF reversal s3_2 and on the exam path with bounds scaled by 1e3 (n = 200).
+#: 7-DoF reversal s3_2 and on the 2-DoF test cubic with bounds scaled by 1e3 (n = 200).
 CUTS = 3
 
 
@@ -123,7 +127,7 @@ def _fixed_path_solver(n: int, d: int, acc: bool, ipopt: dict, cuts: int = 0,
         p += [al, be, ga] if acc else [be, ga]
         g.append((al * a if acc else 0) + be * b[:-1] + ga * b[1:])
     nlp = {"x": x, "p": ca.vertcat(*p), "f": J, "g": ca.vertcat(*g)}
-    # mu_strategy adaptive: 68 instead of 113 IPOPT iterations on the exam path at n = 2500
+    # mu_strategy adaptive: 68 instead of 113 IPOPT iterations on the 2-DoF test cubic at n = 2500
     # (V+A only: the velocity-only NLP is left as it was)
     opts = {**IPOPT_DEFAULTS, "ipopt.bound_relax_factor": 0.0,
             **({"ipopt.mu_strategy": "adaptive"} if acc else {}), **ipopt}
@@ -172,10 +176,10 @@ def fixed_path_min_time(path, bounds: JointBounds, *, n: int | None = None,
         "adaptive": a raw solve with the rows at the interval ends on a coarse
         Chebyshev grid, then a grid of a quarter Chebyshev nodes and
         three quarters where that solution loses time
-        (:func:`~planning.solvers._common.mixed_grid`).  The repaired (feasible)
+        (:func:`~planning.solvers._grids.mixed_grid`).  The repaired (feasible)
         constant-:math:`\ddot u` profile is first order in h whatever the rows (the
         active row varies linearly across an interval), so accuracy needs nodes where
-        that loss is large: on the exam path (V+A) +3.3e-5 with 2500 adaptive
+        that loss is large: on the 2-DoF test cubic (V+A) +3.3e-5 with 2500 adaptive
         intervals, against +3.76e-4 with 400 and +1.44e-4 with 1000 Chebyshev ones.
     acc_at : {"midpoint", "ends", "ends+midpoint"}
         Where the acceleration rows are imposed.  "midpoint" (default) is second
@@ -191,7 +195,7 @@ def fixed_path_min_time(path, bounds: JointBounds, *, n: int | None = None,
     refine : bool
         Experimental (default off): nodes at the stop points and bisection of the
         intervals longer than a quarter of the local length scale |q'|/|q''|
-        (:func:`~planning.solvers._common.refine_grid`).  Measured on the 1-DoF
+        (:func:`~planning.solvers._grids.refine_grid`).  Measured on the 1-DoF
         Hermite problem s5_15 (C^1, q'' jumps 20x at a breakpoint): the raw casadi
         optimum goes from +24 % to +1e-4, but neither the repaired output nor toppra
         improves yet (+27 to +33 %), and on a 2R cubic benchmark path it only adds nodes.
@@ -412,10 +416,10 @@ def fixed_path_min_time_velocity(path, bounds: JointBounds, *, n: int = 400,
     gridpoints by construction, solved once by IPOPT.
 
     The constraint on :math:`b_k` is the cap of
-    :func:`~planning.solvers._common.velocity_caps`: with it the constant-:math:`\ddot u`
+    :func:`~planning.solvers._caps.velocity_caps`: with it the constant-:math:`\ddot u`
     profile keeps every joint velocity within its bound on the whole interval (proof
     there), so no repair re-solve is needed; the cost is a second-order shortfall against
-    the exact limit (+1.4e-4 to +2.6e-4 of the closed form on the exam path at
+    the exact limit (+1.4e-4 to +2.6e-4 of the closed form on the 2-DoF test cubic at
     ``n=200``).  Every constraint is a variable bound, which IPOPT never violates
     (``bound_relax_factor`` 0).  Where the caps are not available (a path without
     polynomial pieces or with monotone stop points) this is :func:`fixed_path_min_time`

@@ -30,7 +30,7 @@ Grid strategy: Chebyshev spacing :math:`s_k = (1 - \cos(\pi k/N))/2` clusters
 points near the rest-to-rest ends where the optimal :math:`\ddot s` changes fast;
 for the same N it is 4x more accurate than a uniform grid on a 2R cubic benchmark path.
 The default output with acceleration bounds uses an adaptive grid instead
-(``grid="adaptive"``, :func:`~planning.solvers._common.mixed_grid`): a feasible
+(``grid="adaptive"``, :func:`~planning.solvers._grids.mixed_grid`): a feasible
 constant-:math:`\ddot s` profile is first order in the step wherever an acceleration
 bound is active (the active row varies linearly across an interval), so the nodes go
 where that loss is large, estimated from a coarse solve.
@@ -51,25 +51,29 @@ from ..grids import gridpoints
 from ..paths import as_path
 from ..results import MinTimeResult, Status
 from ..trajectory import ProfileTrajectory
+from ._caps import (
+    cached_solver_path,
+    caps_profile,
+    velocity_caps,
+)
 from ._common import (
     CALLABLE_NOTE,
     RESIDUAL_TOL,
-    cached_solver_path,
-    caps_profile,
     check_inputs,
-    coarse_grid,
-    graded_grid,
     grid_with_breakpoints,
     interval_ratios,
-    mixed_grid,
     node_factors,
-    refine_grid,
-    reversal_points_u,
     solver_path,
     spread_to_neighbours,
     tighten,
     time_scale,
-    velocity_caps,
+)
+from ._grids import (
+    coarse_grid,
+    graded_grid,
+    mixed_grid,
+    refine_grid,
+    reversal_points_u,
 )
 
 #: Cap of toppra's x = wdot^2 where no velocity bound applies (w scaled: x = O(1)).
@@ -236,8 +240,8 @@ def _solve_once(tp, g_w, bounds: JointBounds, fv_nodes, fa_nodes, mid=None):
 
 def _adaptive_grid(P, bounds: JointBounds, n: int) -> np.ndarray | None:
     r"""The adaptive grid of about ``n`` intervals from a raw solve on
-    :func:`~planning.solvers._common.coarse_grid` (see
-    :func:`~planning.solvers._common.mixed_grid`).  None if the coarse solve fails."""
+    :func:`~planning.solvers._grids.coarse_grid` (see
+    :func:`~planning.solvers._grids.mixed_grid`).  None if the coarse solve fails."""
     g0 = coarse_grid(P, n)
     lam = time_scale(P, bounds, g0)
     ones = np.ones(g0.size)
@@ -271,10 +275,10 @@ def toppra_min_time(path, bounds: JointBounds, *, n: int | None = None,
         monotone stop (the default output); "chebyshev" otherwise.  "adaptive":
         a raw solve on a Chebyshev grid of ``max(100, n / 10)`` intervals, then a grid
         of ``n / 4`` Chebyshev nodes merged with that coarse grid's intervals split in
-        proportion to their estimated loss (:func:`~planning.solvers._common.mixed_grid`):
+        proportion to their estimated loss (:func:`~planning.solvers._grids.mixed_grid`):
         the nodes go where an acceleration bound is active and the exact
         :math:`\dot u^2` is curved, at switches, and on velocity-limited arcs.  The
-        feasible constant-:math:`\ddot u` profile is first order in h; on the exam path
+        feasible constant-:math:`\ddot u` profile is first order in h; on the 2-DoF test cubic
         a Chebyshev grid of 1400 intervals lost 8e-5 of its total 1.0e-4 on the last
         braking arc.  Measured there (raw): 1425 adaptive intervals +5.6e-5, 1425
         Chebyshev +1.0e-4; default (2375 adaptive, repaired) +3.9e-5.
@@ -295,7 +299,7 @@ def toppra_min_time(path, bounds: JointBounds, *, n: int | None = None,
     refine : bool
         Experimental (default off): nodes at the stop points and bisection of the
         intervals longer than a quarter of the local length scale |q'|/|q''|
-        (:func:`~planning.solvers._common.refine_grid`).  Measured on the 1-DoF
+        (:func:`~planning.solvers._grids.refine_grid`).  Measured on the 1-DoF
         Hermite problem s5_15 (C^1, q'' jumps 20x at a breakpoint): the raw casadi
         optimum goes from +24 % to +1e-4, but neither the repaired output nor toppra
         improves yet (+27 to +33 %), and on a 2R cubic benchmark path it only adds nodes.
@@ -425,10 +429,10 @@ def toppra_min_time_velocity(path, bounds: JointBounds, *, n: int = 400,
     gridpoints that hold between them by construction.
 
     The bound at each gridpoint is the cap of
-    :func:`~planning.solvers._common.velocity_caps` (toppra's constant-:math:`\ddot s`
+    :func:`~planning.solvers._caps.velocity_caps` (toppra's constant-:math:`\ddot s`
     profile then keeps every joint velocity within its bound on the whole interval;
     proof there), so no repair re-solve is needed; the cost is a second-order shortfall
-    against the exact limit (+1.4e-4 to +2.6e-4 of the closed form on the exam path at
+    against the exact limit (+1.4e-4 to +2.6e-4 of the closed form on the 2-DoF test cubic at
     ``n=200``).  Where the caps are not available (a path without polynomial pieces or
     with monotone stop points) this is :func:`toppra_min_time` with its repair
     (``details["between"]`` says which).

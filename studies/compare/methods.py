@@ -56,6 +56,7 @@ class Context:
     T_vel: object = None
     pp: object = None
     t_pp: float = 0.0
+    jerk: object = None
 
     def __post_init__(self):
         path = self.prob.path
@@ -235,6 +236,29 @@ def casadi_free_path(c: Context):
                 note="velocity bounded at nodes and interval midpoints")
 
 
+def jerk_default(c: Context):
+    r"""The ``fixed-path-jerk`` solve at the default grid, computed once per context
+    (the ``fixed-path-jerk`` row and the piecewise ruckig row's states)."""
+    if c.jerk is None:
+        warm = va_warm_start(c.prob.path, c.VAJ)
+        c.jerk = (warm, fixed_path_jerk_solve(c.prob.path, c.VAJ, warm=warm))
+    return c.jerk
+
+
+def piecewise_note(r, ref) -> str:
+    r"""The note of a ``ruckig-path-piecewise`` row: which candidate won, against what."""
+    d = r.details or {}
+    pw = d.get("piecewise") or {}
+    if r.T is None:
+        return f"failed: {r.message}"
+    if d.get("candidate") != "piecewise" or ref is None or ref.T is None:
+        return f"fell back to the one-profile candidate ({pw.get('note', 'not certified')})"
+    return (f"piecewise ruckig profiles on {pw.get('segments')} segments between the "
+            f"fixed-path-jerk states slowed by {pw.get('slowdown'):.4g}, certified by "
+            f"interval enclosures; {r.T / ref.T:.3f}x the fixed-path-jerk T "
+            f"{ref.T:.6g} s; solve time excludes the reference's")
+
+
 def ruckig(c: Context):
     p = c.prob
     r, t = timed(lambda: ruckig_path_timing(p.path, c.VAJ), c.repeats)
@@ -242,6 +266,11 @@ def ruckig(c: Context):
                 solve_time=t,
                 note="path limits derived from the joint bounds (provably feasible, "
                      "conservative)")
+    ref = jerk_default(c)[1]
+    r, t = timed(lambda: ruckig_path_timing(p.path, c.VAJ, reference=ref), 1)
+    yield Entry("ruckig-path-piecewise", EXAM_PATH, "ruckig s(t) between states of "
+                "fixed-path-jerk", r, P_VAJ, c.VAJ, solve_time=t,
+                note=piecewise_note(r, ref))
     r, t = timed(lambda: ruckig_joint_space(p.q_A, p.q_B, c.VAJ), c.repeats)
     yield Entry("ruckig-joint-space", "STRAIGHT joint path (ignores tangents)",
                 "ruckig, phase synchronisation", r, P_VAJ, c.VAJ, solve_time=t,
@@ -258,8 +287,7 @@ def fixed_path_jerk(c: Context):
     gives the converged estimate (Richardson on the refined grids
     :data:`JERK_CONVERGENCE_NS`, the row's reference) and the gap to it."""
     p = c.prob
-    warm = va_warm_start(p.path, c.VAJ)
-    r, t = timed(lambda: fixed_path_jerk_solve(p.path, c.VAJ, warm=warm), 1)
+    warm, r = jerk_default(c)
     conv = jerk_convergence(p.path, c.VAJ, ns=JERK_CONVERGENCE_NS, warm=warm, refine=1.0)
     est = conv.T_extrapolated
     key = P_VAJ

@@ -26,6 +26,7 @@ from planning.retime import retime
 from planning.trajectory import FunctionTrajectory
 from planning.verify import BoundaryConditions, verify
 from planning.waypoints import waypoint_path
+from studies.compare.methods import piecewise_note
 from studies.io import timed
 
 PROBLEM = "ur5-waypoints"
@@ -146,13 +147,11 @@ def run_ur5(repeats: int = 3, jerk: bool = True):
     add("ruckig-path", r, ref.T, P_VAJ, VAJ, t,
         "ratio to the V+A reference, a lower bound of any jerk-limited motion")
     if jerk:
-        try:
-            r, t = timed(lambda: retime(path, VAJ, "reference"), 1)
-        except ImportError:            # the jerk-limited reference is not installed yet
-            r = None
-        if r is not None:
-            add("fixed-path-jerk", r, ref.T, P_VAJ, VAJ, t,
-                "jerk-limited optimum along the path; ratio to the V+A reference")
+        rj, t = timed(lambda: retime(path, VAJ, "reference"), 1)
+        add("fixed-path-jerk", rj, ref.T, P_VAJ, VAJ, t,
+            "jerk-limited optimum along the path; ratio to the V+A reference")
+        r, t = timed(lambda: retime(path, VAJ, "ruckig", reference=rj), 1)
+        add("ruckig-path-piecewise", r, ref.T, P_VAJ, VAJ, t, piecewise_note(r, rj))
     positions = robot.position(path(np.linspace(*path.s_range, 201)))
     data = {"problem": PROBLEM, "rows": rows, "velocity": list(V.v), "accel": list(VA.a),
             "jerk": list(VAJ.j), "references": refs, "waypoints": WAYPOINTS.tolist(),

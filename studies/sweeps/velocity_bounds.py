@@ -1,7 +1,7 @@
 r"""Sweep ``velocity-bounds``: the V1 x V2 grid; fixed-path methods against the closed form.
 
 toppra and casadi run once per point with the velocity caps of
-:func:`planning.solvers._common.velocity_caps` (the bounds hold between gridpoints by
+:func:`planning.solvers._caps.velocity_caps` (the bounds hold between gridpoints by
 construction, no repair re-solve): :func:`~planning.solvers.toppra_adapter.toppra_min_time_velocity`
 and :func:`~planning.solvers.casadi_fixed_path.fixed_path_min_time_velocity`.  Their
 shortfall against the closed form is second order in the grid step (``ratio`` column).

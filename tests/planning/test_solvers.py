@@ -185,7 +185,9 @@ def test_ruckig_path_declares_path_breakpoint_crossings():
 
 
 def test_adaptive_grid_splits_by_loss_and_keeps_nodes():
-    from planning.solvers._common import adaptive_grid
+    from planning.solvers._grids import (
+    adaptive_grid,
+)
     u = np.linspace(0.0, 1.0, 11)
     e_acc = np.zeros(10)
     e_acc[3] = 4e-4                     # one first-order interval, 4x the next

@@ -58,3 +58,16 @@ def test_verdicts(data):
         assert m + "-raw" in rows, m                          # the cost of repair is shown
         assert rows[m]["T"] >= rows[m + "-raw"]["T"] - 1e-12, m
     assert rows["casadi-free-path"]["T"] >= rows["bang-bang-bound"]["T"]
+
+
+def test_jerk_rows_bracketed(data):
+    r"""fixed-path-jerk between the V+A time and ruckig; the piecewise ruckig row verified,
+    slower than the jerk optimum and within 25 % of its converged estimate (issue 12)."""
+    rows = {r["method"]: r for r in data.json["rows"]}
+    jerk, one, pw = rows["fixed-path-jerk"], rows["ruckig-path"], rows["ruckig-path-piecewise"]
+    va = rows["fixed-path-phase-plane"]["T"]
+    assert jerk["verified"] and one["verified"] and pw["verified"]
+    assert va < jerk["T"] < pw["T"] <= one["T"]
+    assert jerk["reference"] <= jerk["T"] < 1.002 * jerk["reference"]   # default N: < 0.2 %
+    assert pw["T"] <= 1.25 * jerk["reference"], pw["note"]
+    assert "certified" in pw["note"]

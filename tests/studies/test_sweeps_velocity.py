@@ -11,7 +11,13 @@ from planning.grids import gridpoints
 from planning.paths import CallablePath, PolynomialPath
 from planning.references.velocity import min_time_velocity
 from planning.results import Status
-from planning.solvers._common import grid_with_breakpoints, solver_path, velocity_caps
+from planning.solvers._caps import (
+    velocity_caps,
+)
+from planning.solvers._common import (
+    grid_with_breakpoints,
+    solver_path,
+)
 from planning.solvers.casadi_fixed_path import fixed_path_min_time_velocity
 from planning.solvers.toppra_adapter import toppra_min_time_velocity
 from planning.verify import verify
