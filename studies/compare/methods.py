@@ -42,6 +42,11 @@ P_FREE, P_VAJ = "free path V+A (lower bound)", "V+A+J (lower bound: fixed-path V
 P_JERK = "fixed-path V+A+J (converged estimate)"
 
 
+#: Grids of the converged estimate: the refined grid (steady order, about 2 from N = 100
+#: on the exam path), the last triple extrapolated, the previous one its error estimate.
+JERK_CONVERGENCE_NS = (50, 100, 200, 400)
+
+
 @dataclass
 class Context:
     r"""The problem every method solves, its bounds, boundary conditions and references."""
@@ -57,6 +62,7 @@ class Context:
     pp: object = None
     t_pp: float = 0.0
     jerk: object = None
+    jerk_ns: tuple = JERK_CONVERGENCE_NS
 
     def __post_init__(self):
         path = self.prob.path
@@ -277,9 +283,6 @@ def ruckig(c: Context):
                 note="straight joint path: ignores the Cartesian tangents")
 
 
-#: Grids of the converged estimate: the refined grid (steady order, about 2 from N = 100
-#: on the exam path), the last triple extrapolated, the previous one its error estimate.
-JERK_CONVERGENCE_NS = (50, 100, 200, 400)
 
 
 def fixed_path_jerk(c: Context):
@@ -288,7 +291,7 @@ def fixed_path_jerk(c: Context):
     :data:`JERK_CONVERGENCE_NS`, the row's reference) and the gap to it."""
     p = c.prob
     warm, r = jerk_default(c)
-    conv = jerk_convergence(p.path, c.VAJ, ns=JERK_CONVERGENCE_NS, warm=warm, refine=1.0)
+    conv = jerk_convergence(p.path, c.VAJ, ns=c.jerk_ns, warm=warm, refine=1.0)
     est = conv.T_extrapolated
     key = P_VAJ
     if est is not None:                      # the row's reference: the converged estimate

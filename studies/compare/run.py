@@ -19,7 +19,14 @@ from pathlib import Path
 
 from planning.bounds import JointBounds
 from planning.verify import verify
-from studies.compare.methods import CONE_SETTINGS, DEFAULT_CONE, METHODS, Context, Entry
+from studies.compare.methods import (
+    CONE_SETTINGS,
+    DEFAULT_CONE,
+    JERK_CONVERGENCE_NS,
+    METHODS,
+    Context,
+    Entry,
+)
 from studies.exam.data import EX3
 from studies.exam.tangent import tangent_problem
 from studies.io import write_json
@@ -76,11 +83,14 @@ def _row(e: Entry, c: Context) -> tuple[dict, tuple | None]:
 
 
 def run_comparison(accel=DEFAULT_ACCEL, jerk=DEFAULT_JERK, repeats: int = 5,
-                   cones=CONE_SETTINGS, prob=None, methods=METHODS) -> Comparison:
-    r"""Every method of ``methods`` on ``prob`` (default: the exam's exercise 3)."""
+                   cones=CONE_SETTINGS, prob=None, methods=METHODS,
+                   jerk_ns=JERK_CONVERGENCE_NS) -> Comparison:
+    r"""Every method of ``methods`` on ``prob`` (default: the exam's exercise 3);
+    ``jerk_ns``: the grids of the fixed-path-jerk convergence (its converged estimate)."""
     prob = tangent_problem() if prob is None else prob
     c = Context(prob, JointBounds(EX3["V"]), JointBounds(EX3["V"], accel),
-                JointBounds(EX3["V"], accel, jerk), repeats=repeats, cones=tuple(cones))
+                JointBounds(EX3["V"], accel, jerk), repeats=repeats, cones=tuple(cones),
+                jerk_ns=tuple(jerk_ns))
     rows, trajs = [], {}
     for m in methods:
         for entry in m.run(c):

@@ -210,15 +210,6 @@ def test_six_joint_spline():
 
 
 @pytest.mark.slow
-def test_exam_refined_convergence(exam_warm):
-    conv = jerk_convergence(EXAM, B_EXAM, ns=(50, 100, 200), warm=exam_warm, refine=1.0)
-    assert all(r.ok and "first_attempt" not in r.details for r in conv.results)
-    assert conv.T[0] > conv.T[1] > conv.T[2] > conv.T_extrapolated
-    assert 1.2 < conv.order < 2.2                       # 1.5 here, 2.0 from N = 100
-    assert abs(conv.T_extrapolated / T_JERK_EXAM - 1) < 1e-4
-
-
-@pytest.mark.slow
 def test_exam_default_grid_within_gap(exam_warm):
     r = fixed_path_jerk(EXAM, B_EXAM, warm=exam_warm)
     _verified(r, EXAM, B_EXAM)

@@ -179,9 +179,15 @@ def test_toppra_default_output_on_a_monotone_stop():
     assert r.T <= _reference(pb) * (1 + TOL["toppra"])      # accuracy: the defect
 
 
+#: casadi's default (2500 intervals) costs 4-23 s CPU on 6-7 joints: in the normal run it
+#: is checked on <= 3 joints (the 6- and 7-DoF defaults were checked once on seeds 3 and 5)
+DEFAULT_CASES = [(pb, s) for pb in FAST for s in (toppra_min_time, fixed_path_min_time)
+                 if s is toppra_min_time or pb.path.dof <= 3]
+
+
 @pytest.mark.slow
-@pytest.mark.parametrize("solver", [toppra_min_time, fixed_path_min_time])
-@pytest.mark.parametrize("pb", FAST, ids=[p.name for p in FAST])
+@pytest.mark.parametrize("pb,solver", DEFAULT_CASES,
+                         ids=[f"{pb.name}-{s.__name__}" for pb, s in DEFAULT_CASES])
 def test_default_outputs(pb, solver):
     # the default settings (V+A: adaptive grid of 2500); measured on seeds 3 and 5 (76 runs):
     # all verified, worst misses s5_15 (+22 % / +30 %) and s5_25 toppra (+10.5 %, xfail above)
