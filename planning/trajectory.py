@@ -22,6 +22,37 @@ from .timing import TimingLaw
 T_SLACK = 1e-9
 
 
+def compose(c: np.ndarray, w: np.ndarray) -> np.ndarray:
+    r"""Coefficients of :math:`q(w(x))`, batched over pieces.
+
+    ``c``: ``(n, m, dof)`` ascending coefficients of :math:`q` in its variable;
+    ``w``: ``(n, r)`` ascending coefficients of :math:`w(x)`.  Returns
+    ``(n, (m - 1)(r - 1) + 1, dof)`` ascending in :math:`x` (Horner in polynomials).
+    """
+    n, m, dof = c.shape
+    r = w.shape[1]
+    out = np.zeros((n, (m - 1) * (r - 1) + 1, dof))
+    out[:, 0] = c[:, m - 1]
+    deg = 0
+    for j in range(m - 2, -1, -1):
+        new = np.zeros_like(out)
+        for i in range(r):
+            new[:, i:i + deg + 1] += out[:, :deg + 1] * w[:, i, None, None]
+        new[:, 0] += c[:, j]
+        out, deg = new, deg + r - 1
+    return out
+
+
+def _piece_coefficients(pieces, idx: np.ndarray) -> np.ndarray:
+    r"""The path pieces ``idx`` as one ``(n, m, dof)`` array (zero-padded)."""
+    m = max(p.coef.shape[0] for p in pieces)
+    dof = pieces[0].coef.shape[1]
+    table = np.zeros((len(pieces), m, dof))
+    for k, p in enumerate(pieces):
+        table[k, :p.coef.shape[0]] = p.coef
+    return table[idx]
+
+
 class Trajectory:
     r"""Base class: ``duration`` [s], ``breakpoints`` [s], ``max_order``, ``__call__``."""
 
@@ -115,6 +146,44 @@ class PathTrajectory(_FixedDuration):
             p = pieces[min(int(np.searchsorted(ends, s_mid)), len(pieces) - 1)]
             u = (law * L + (s0 - p.s_a))(scale)                      # the piece's local variable
             out.append((a, b, p.joint(joint, 0)(u)))
+        return out
+
+    def time_pieces(self):
+        r"""Exact pieces of :math:`q(t)` when the path has polynomial pieces, else None.
+
+        ``(t_a, t_b, C)``: on :math:`[t_a[k], t_b[k]]`,
+        :math:`q(t) = \sum_j C[k, j] (t - t_a[k])^j` (``C`` of shape
+        ``(pieces, degree + 1, dof)``): the law's piece, Taylor-shifted to the piece's
+        start, composed with the path's piece.  Computed once per trajectory.
+        """
+        hit = self.__dict__.get("_time_pieces")
+        if hit is not None:
+            return hit
+        pieces = getattr(self.path, "pieces", None)
+        if pieces is None:
+            return None
+        s0, s1 = self._range
+        L = s1 - s0
+        bps = np.asarray(self.breakpoints)
+        ta, tb = bps[:-1], bps[1:]
+        keep = tb > ta
+        ta, tb = ta[keep], tb[keep]
+        mid = 0.5 * (ta + tb) / self.T
+        law_idx = np.atleast_1d(self.timing._piece_index(mid))
+        ends = np.array([p.s_b for p in pieces])
+        s_mid = s0 + L * np.atleast_1d(self.timing(mid))
+        idx = np.minimum(np.searchsorted(ends, s_mid), len(pieces) - 1)
+        r = max(len(p.coef) for p in self.timing.pieces)
+        w = np.zeros((ta.size, r))
+        for k in range(ta.size):
+            law = self.timing.pieces[int(law_idx[k])]
+            x0, fact, d = ta[k] / self.T, 1.0, law
+            for j in range(len(law.coef)):      # Taylor at x0, in t - t_a: d^j/j! T^-j
+                w[k, j] = L * float(d(x0)) / (fact * self.T ** j)
+                d, fact = d.deriv(), fact * (j + 1)
+            w[k, 0] += s0 - pieces[int(idx[k])].s_a
+        out = (ta, tb, compose(_piece_coefficients(pieces, idx), w))
+        object.__setattr__(self, "_time_pieces", out)
         return out
 
     def __call__(self, t, order: int = 0) -> np.ndarray:
@@ -216,7 +285,87 @@ class ProfileTrajectory(Trajectory):
 
     @property
     def dof(self) -> int:
-        return int(np.asarray(self.path(0.0)).shape[-1])
+        d = getattr(self.path, "dof", None)
+        if d is None:                            # a bare callable: evaluate inside its range
+            d = np.asarray(self.path(self.s[0])).shape[-1]
+        return int(d)
+
+    def _intervals(self):
+        r"""The profile's intervals split at the path's breakpoints, or None (no pieces).
+
+        ``(t_a, t_b, s_a, s_b, sdot_a, sddot, piece)`` per interval: on
+        :math:`[t_a, t_b]`, :math:`s = s_a + \dot s_a \tau + \ddot s \tau^2 / 2`
+        (:math:`\tau = t - t_a`) stays on path piece ``piece``.  Computed once.
+        """
+        hit = self.__dict__.get("_split")
+        if hit is not None:
+            return hit
+        pieces = getattr(self.path, "pieces", None)
+        if pieces is None:
+            return None
+        ends = np.array([p.s_b for p in pieces])
+        ta, tb, sa, sb = self._t[:-1], self._t[1:], self.s[:-1], self.s[1:]
+        sd, u = self.sdot[:-1], self._u
+        tol = 1e-12 * max(1.0, float(np.max(np.abs(self.s))))
+        # path breakpoints strictly inside an interval (beyond rounding): split there
+        lo = np.searchsorted(ends, sa + tol, side="left")
+        hi = np.searchsorted(ends, sb - tol, side="left")
+        if np.any(hi > lo):
+            one = np.flatnonzero(hi == lo)
+            cols = [list(x[one]) for x in (ta, tb, sa, sb, sd, u)]
+            for k in np.flatnonzero(hi > lo):
+                t0, s0, v = ta[k], sa[k], sd[k]
+                for bp in list(ends[lo[k]:hi[k]]) + [None]:
+                    if bp is None:
+                        t1, s1 = tb[k], sb[k]
+                    else:                       # s0 + v dt + u dt^2 / 2 = bp, stable root
+                        d = bp - s0
+                        dt = 2 * d / (v + np.sqrt(max(v * v + 2 * u[k] * d, 0.0)))
+                        t1, s1 = t0 + dt, bp
+                    for col, x in zip(cols, (t0, t1, s0, s1, v, u[k])):
+                        col.append(x)
+                    if bp is not None:
+                        t0, s0, v = t1, bp, v + u[k] * dt
+            order = np.argsort(cols[0], kind="stable")
+            ta, tb, sa, sb, sd, u = (np.asarray(c, float)[order] for c in cols)
+        keep = (tb > ta) & (sb > sa)
+        ta, tb, sa, sb, sd, u = ta[keep], tb[keep], sa[keep], sb[keep], sd[keep], u[keep]
+        idx = np.minimum(np.searchsorted(ends, 0.5 * (sa + sb)), len(pieces) - 1)
+        out = (ta, tb, sa, sb, sd, u, idx)
+        object.__setattr__(self, "_split", out)
+        return out
+
+    def phase_pieces(self):
+        r"""The exact pieces in the path parameter, or None (a path without pieces).
+
+        ``(t_a, s_a, s_b, sdot_a, sddot, Q)``: on interval k,
+        :math:`q(s) = \sum_j Q[k, j] z^j` with :math:`z = (s - s_a)/(s_b - s_a)`, and
+        :math:`\dot s^2 = \dot s_a^2 + 2 \ddot s (s - s_a)` (what
+        :func:`planning.feasibility.profile_peaks` needs).
+        """
+        iv = self._intervals()
+        if iv is None:
+            return None
+        ta, tb, sa, sb, sd, u, idx = iv
+        pieces = self.path.pieces
+        starts = np.array([p.s_a for p in pieces])
+        Q = compose(_piece_coefficients(pieces, idx), np.stack([sa - starts[idx], sb - sa], 1))
+        return ta, sa, sb, sd, u, Q
+
+    def time_pieces(self):
+        r"""Exact pieces of :math:`q(t)` when the path has polynomial pieces, else None.
+
+        ``(t_a, t_b, C)`` as :meth:`PathTrajectory.time_pieces`: on each interval of
+        :meth:`_intervals` the quadratic :math:`s(t)` composed with the path's piece.
+        """
+        iv = self._intervals()
+        if iv is None:
+            return None
+        ta, tb, sa, sb, sd, u, idx = iv
+        pieces = self.path.pieces
+        starts = np.array([p.s_a for p in pieces])
+        w = np.stack([sa - starts[idx], sd, 0.5 * u], axis=1)
+        return ta, tb, compose(_piece_coefficients(pieces, idx), w)
 
     @property
     def breakpoints(self) -> tuple[float, ...]:

@@ -162,16 +162,17 @@ def test_one_solve_methods_on_piecewise_and_shifted_paths(name):
     assert abs(rt.T / rc.T - 1) < 3e-8
 
 
-@pytest.mark.xfail(strict=True, raises=InvalidInputError,
-                   reason="ProfileTrajectory.dof evaluates path(0.0), which a path whose "
-                          "s_range does not contain 0 rejects (planning/trajectory.py; the "
-                          "solvers avoid it: caps_profile falls back to the solver path)")
 def test_profile_trajectory_on_a_path_away_from_zero_knows_its_dof():
     from planning.trajectory import ProfileTrajectory
 
     s = np.linspace(2.0, 5.0, 11)
     tr = ProfileTrajectory(QUINTIC, s, np.full(s.size, 1.0))
     assert tr.dof == 2
+    assert tr(np.linspace(0, tr.duration, 5)).shape == (5, 2)
+    rep = verify(tr, JointBounds((1e4, 1e4)))               # exact peak route, s far from 0
+    assert rep.feasible and set(rep.ratios) == {"velocity"}
+    dense = np.max(np.abs(tr(np.linspace(0, tr.duration, 200001), 1)), axis=0)
+    assert np.allclose(np.array(rep.ratios["velocity"]) * 1e4, dense, rtol=1e-6)
 
 
 def test_embedded_cluster_workers_keep_the_adaptive_malloc_threshold():
