@@ -186,25 +186,51 @@ class PathTrajectory(_FixedDuration):
         object.__setattr__(self, "_time_pieces", out)
         return out
 
+    def _law(self, tau: np.ndarray, top: int) -> list[np.ndarray]:
+        r""":math:`s^{(k)}(\tau)`, k = 0..``top``, of the timing law: the coefficient
+        tables of its pieces' derivatives built once (the same Horner sums as
+        ``TimingLaw.__call__``, without re-deriving the polynomials at every call)."""
+        law = self.timing
+        if type(law) is not TimingLaw:
+            return [np.asarray(law(tau, k)) for k in range(top + 1)]
+        tab = self.__dict__.get("_law_coef")
+        if tab is None:
+            tab = [[p.deriv(k).coef if k else p.coef for k in range(4)] for p in law.pieces]
+            object.__setattr__(self, "_law_coef", tab)
+        tau = np.clip(tau, 0.0, 1.0)
+        idx = law._piece_index(tau) if len(tab) > 1 else None
+        out = []
+        for k in range(top + 1):
+            val = np.zeros_like(tau)
+            for j, cs in enumerate(tab):
+                v = np.zeros_like(tau)
+                for c in cs[k][::-1]:
+                    v = v * tau + c
+                val = v if idx is None else np.where(idx == j, v, val)
+            out.append(val)
+        return out
+
     def __call__(self, t, order: int = 0) -> np.ndarray:
+        if order not in (0, 1, 2, 3):
+            raise InvalidInputError(f"order: must be 0..3, got {order!r}")
         t = self._check_t(t)
         tau = t / self.T
         s0, s1 = self._range
         L = s1 - s0
-        s = np.clip(s0 + L * np.asarray(self.timing(tau)), s0, s1)
+        law = self._law(tau, order)
+        s = np.clip(s0 + L * law[0], s0, s1)
         if order == 0:
             return self.path(s, 0)
-        sd = (L * np.asarray(self.timing(tau, 1)) / self.T)[..., None]
+        sd = (L * law[1] / self.T)[..., None]
+        d1 = self.path(s, 1)
         if order == 1:
-            return self.path(s, 1) * sd
-        sdd = (L * np.asarray(self.timing(tau, 2)) / self.T**2)[..., None]
+            return d1 * sd
+        sdd = (L * law[2] / self.T**2)[..., None]
+        d2 = self.path(s, 2)
         if order == 2:
-            return self.path(s, 2) * sd**2 + self.path(s, 1) * sdd
-        if order == 3:
-            sddd = (L * np.asarray(self.timing(tau, 3)) / self.T**3)[..., None]
-            return (self.path(s, 3) * sd**3 + 3 * self.path(s, 2) * sd * sdd
-                    + self.path(s, 1) * sddd)
-        raise InvalidInputError(f"order: must be 0..3, got {order!r}")
+            return d2 * sd**2 + d1 * sdd
+        sddd = (L * law[3] / self.T**3)[..., None]
+        return self.path(s, 3) * sd**3 + 3 * d2 * sd * sdd + d1 * sddd
 
 
 @dataclass(frozen=True)

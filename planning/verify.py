@@ -18,6 +18,7 @@ It never trusts a method's own claims and trusts nothing but the positions:
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import lru_cache
 
 import numpy as np
 
@@ -135,6 +136,11 @@ class FeasibilityReport:
             ("" if not bad else "; boundary conditions failed: " + ", ".join(bad))
 
 
+@lru_cache(maxsize=8)
+def _leggauss(nodes: int):
+    return np.polynomial.legendre.leggauss(nodes)
+
+
 def consistency_errors(traj, bounds: JointBounds, samples: int = 2001,
                        nodes: int = GL_NODES) -> dict:
     r"""Mismatch between each derivative of ``traj`` and the positions.
@@ -157,27 +163,31 @@ def consistency_errors(traj, bounds: JointBounds, samples: int = 2001,
     T = traj.duration
     t = np.unique(np.concatenate([np.linspace(0.0, T, samples),
                                   [b for b in traj.breakpoints if 0 <= b <= T]]))
-    a, b = t[:-1], t[1:]
-    keep = b - a > 1e-14 * max(T, 1.0)
-    a, b = a[keep], b[keep]
-    g, w = np.polynomial.legendre.leggauss(nodes)
+    ia = np.flatnonzero(np.diff(t) > 1e-14 * max(T, 1.0))     # intervals [t[ia], t[ia + 1]]
+    a, b = t[ia], t[ia + 1]
+    g, w = _leggauss(nodes)
     tq = (0.5 * (a + b))[:, None] + (0.5 * (b - a))[:, None] * g[None]
     tq = np.clip(tq, 0.0, T)
     out = {}
-    prev = traj(np.concatenate([a, b]), 0)
+    prev = traj(t, 0)                          # each node once: the ends are shared
     top = max([1] + [k for k in (2, 3) if np.any(np.isfinite(bounds.by_order(k)))])
-    for order in range(1, min(top, traj.max_order) + 1):
+    last = min(top, traj.max_order)
+    for order in range(1, last + 1):
         d = traj(tq.ravel(), order).reshape(tq.shape + (traj.dof,))
         integral = np.einsum("k,ikj->ij", w, d) * (0.5 * (b - a))[:, None]
-        change = prev[a.size:] - prev[:a.size]
+        change = prev[ia + 1] - prev[ia]
         lim = bounds.by_order(order) if order <= 3 else np.full(traj.dof, np.inf)
         # unbounded order: the sampled peak, or the mean rate of change of the order
         # below where the derivative vanishes (bang-bang jerk is zero between jumps)
-        typical = np.maximum(np.max(np.abs(d), axis=(0, 1)), np.ptp(prev, axis=0) / T)
-        scale = np.where(np.isfinite(lim), lim, np.maximum(typical, 1e-300))
+        if np.all(np.isfinite(lim)):
+            scale = lim
+        else:
+            typical = np.maximum(np.max(np.abs(d), axis=(0, 1)), np.ptp(prev, axis=0) / T)
+            scale = np.where(np.isfinite(lim), lim, np.maximum(typical, 1e-300))
         err = np.abs(change - integral) / ((b - a)[:, None] * scale[None])
         out[ORDER_NAMES[order]] = float(np.max(err)) if err.size else 0.0
-        prev = traj(np.concatenate([a, b]), order)
+        if order < last:
+            prev = traj(t, order)
     return out
 
 
@@ -238,24 +248,23 @@ def verify(traj, bounds: JointBounds, bc: BoundaryConditions | None = None, *,
     boundary = {}
     if bc is not None:
         T = traj.duration
-        q0, qT = traj(0.0, 0), traj(T, 0)
+        dt = bc.direction_probe * T
+        q0, q_dt, q_Tdt, qT = traj(np.array([0.0, dt, T - dt, T]), 0)   # one call
         e0 = float(np.max(np.abs(q0 - np.asarray(bc.q_start))))
         eT = float(np.max(np.abs(qT - np.asarray(bc.q_end))))
         boundary["q_start"] = (e0, e0 <= bc.position_tol)
         boundary["q_end"] = (eT, eT <= bc.position_tol)
         if bc.rest:
-            v0 = float(np.max(np.abs(traj(0.0, 1))))
-            vT = float(np.max(np.abs(traj(T, 1))))
+            v0, vT = (float(v) for v in np.max(np.abs(traj(np.array([0.0, T]), 1)), axis=1))
             boundary["rest_start"] = (v0, v0 <= bc.velocity_tol)
             boundary["rest_end"] = (vT, vT <= bc.velocity_tol)
-        dt = bc.direction_probe * T
         tol_rad = np.radians(bc.direction_tol_deg)
         if bc.departure is not None:
-            d = np.asarray(bc.fk(traj(dt, 0))) - np.asarray(bc.fk(q0))
+            d = np.asarray(bc.fk(q_dt)) - np.asarray(bc.fk(q0))
             ang = angle_between(d, bc.departure) if np.linalg.norm(d) > 0 else np.pi
             boundary["departure_direction_deg"] = (float(np.degrees(ang)), ang <= tol_rad)
         if bc.arrival is not None:
-            d = np.asarray(bc.fk(qT)) - np.asarray(bc.fk(traj(T - dt, 0)))
+            d = np.asarray(bc.fk(qT)) - np.asarray(bc.fk(q_Tdt))
             ang = angle_between(d, bc.arrival) if np.linalg.norm(d) > 0 else np.pi
             boundary["arrival_direction_deg"] = (float(np.degrees(ang)), ang <= tol_rad)
     boundary_ok = all(ok for _, ok in boundary.values())
