@@ -43,6 +43,13 @@ def compose(c: np.ndarray, w: np.ndarray) -> np.ndarray:
     return out
 
 
+def _rows(a: np.ndarray, v: np.ndarray) -> np.ndarray:
+    r""":math:`a \cdot v` row by row (``a`` ``(..., dof)``, ``v`` ``(...)``): the same
+    products as ``a * v[..., None]``, computed with ``dof`` long inner loops instead of
+    many of length ``dof``."""
+    return (a.T * v.T).T
+
+
 def _piece_coefficients(pieces, idx: np.ndarray) -> np.ndarray:
     r"""The path pieces ``idx`` as one ``(n, m, dof)`` array (zero-padded)."""
     m = max(p.coef.shape[0] for p in pieces)
@@ -175,12 +182,18 @@ class PathTrajectory(_FixedDuration):
         idx = np.minimum(np.searchsorted(ends, s_mid), len(pieces) - 1)
         r = max(len(p.coef) for p in self.timing.pieces)
         w = np.zeros((ta.size, r))
-        for k in range(ta.size):
+        x0 = ta / self.T
+        for k in range(ta.size):               # Taylor at x0, in t - t_a: d^j/j! T^-j
             law = self.timing.pieces[int(law_idx[k])]
-            x0, fact, d = ta[k] / self.T, 1.0, law
-            for j in range(len(law.coef)):      # Taylor at x0, in t - t_a: d^j/j! T^-j
-                w[k, j] = L * float(d(x0)) / (fact * self.T ** j)
-                d, fact = d.deriv(), fact * (j + 1)
+            c = np.asarray(law.coef, float)
+            fact = 1.0
+            for j in range(c.size):
+                val = 0.0
+                for cc in c[::-1]:
+                    val = val * x0[k] + cc
+                w[k, j] = L * val / (fact * self.T ** j)
+                c = c[1:] * np.arange(1, c.size) if c.size > 1 else np.zeros(1)
+                fact *= j + 1
             w[k, 0] += s0 - pieces[int(idx[k])].s_a
         out = (ta, tb, compose(_piece_coefficients(pieces, idx), w))
         object.__setattr__(self, "_time_pieces", out)
@@ -221,16 +234,16 @@ class PathTrajectory(_FixedDuration):
         s = np.clip(s0 + L * law[0], s0, s1)
         if order == 0:
             return self.path(s, 0)
-        sd = (L * law[1] / self.T)[..., None]
+        sd = L * law[1] / self.T
         d1 = self.path(s, 1)
         if order == 1:
-            return d1 * sd
-        sdd = (L * law[2] / self.T**2)[..., None]
+            return _rows(d1, sd)
+        sdd = L * law[2] / self.T**2
         d2 = self.path(s, 2)
         if order == 2:
-            return d2 * sd**2 + d1 * sdd
-        sddd = (L * law[3] / self.T**3)[..., None]
-        return self.path(s, 3) * sd**3 + 3 * d2 * sd * sdd + d1 * sddd
+            return _rows(d2, sd**2) + _rows(d1, sdd)
+        sddd = L * law[3] / self.T**3
+        return _rows(self.path(s, 3), sd**3) + _rows(d2, 3 * sd * sdd) + _rows(d1, sddd)
 
 
 @dataclass(frozen=True)
@@ -412,8 +425,8 @@ class ProfileTrajectory(Trajectory):
         if order == 0:
             return self.path(s)
         if order == 1:
-            return self.path(s, 1) * sd[..., None]
+            return _rows(self.path(s, 1), sd)
         if order == 2:
-            return self.path(s, 2) * (sd**2)[..., None] + self.path(s, 1) * u[..., None]
+            return _rows(self.path(s, 2), sd**2) + _rows(self.path(s, 1), u)
         raise InvalidInputError(f"order: a constant-acceleration profile has derivatives up "
                                 f"to 2, asked for {order}")
