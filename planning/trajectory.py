@@ -408,7 +408,11 @@ class ProfileTrajectory(Trajectory):
 
     @property
     def breakpoints(self) -> tuple[float, ...]:
-        return tuple(float(x) for x in self._t)
+        hit = self.__dict__.get("_bps")
+        if hit is None:
+            hit = tuple(self._t.tolist())
+            object.__setattr__(self, "_bps", hit)
+        return hit
 
     def _state(self, t):
         k = np.clip(np.searchsorted(self._t, t, side="right") - 1, 0, self.s.size - 2)

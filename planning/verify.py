@@ -160,16 +160,23 @@ def consistency_errors(traj, bounds: JointBounds, samples: int = 2001,
         ``{"velocity": e1, "acceleration": e2, "jerk": e3}`` for the orders the
         trajectory has.
     """
+    return _consistency(traj, bounds, samples, nodes)[0]
+
+
+def _consistency(traj, bounds, samples, nodes):
+    r""":func:`consistency_errors`, and the times and positions it evaluated
+    (``t[0] = 0``, ``t[-1] = T``), which :func:`verify` reuses for the boundary conditions."""
     T = traj.duration
+    bps = np.asarray(traj.breakpoints, dtype=float)
     t = np.unique(np.concatenate([np.linspace(0.0, T, samples),
-                                  [b for b in traj.breakpoints if 0 <= b <= T]]))
+                                  bps[(bps >= 0) & (bps <= T)]]))
     ia = np.flatnonzero(np.diff(t) > 1e-14 * max(T, 1.0))     # intervals [t[ia], t[ia + 1]]
     a, b = t[ia], t[ia + 1]
     g, w = _leggauss(nodes)
     tq = (0.5 * (a + b))[:, None] + (0.5 * (b - a))[:, None] * g[None]
     tq = np.clip(tq, 0.0, T)
     out = {}
-    prev = traj(t, 0)                          # each node once: the ends are shared
+    prev = q = traj(t, 0)                      # each node once: the ends are shared
     top = max([1] + [k for k in (2, 3) if np.any(np.isfinite(bounds.by_order(k)))])
     last = min(top, traj.max_order)
     for order in range(1, last + 1):
@@ -188,7 +195,7 @@ def consistency_errors(traj, bounds: JointBounds, samples: int = 2001,
         out[ORDER_NAMES[order]] = float(np.max(err)) if err.size else 0.0
         if order < last:
             prev = traj(t, order)
-    return out
+    return out, t, q
 
 
 def verify(traj, bounds: JointBounds, bc: BoundaryConditions | None = None, *,
@@ -224,17 +231,18 @@ def verify(traj, bounds: JointBounds, bc: BoundaryConditions | None = None, *,
         raise InvalidInputError(f"bounds: {bounds.n} joints for a {traj.dof}-joint trajectory")
     rep = peak_report(traj, bounds, tol=tol)
     t = np.linspace(0, traj.duration, samples)
-    ratios, peaks, worst = {}, {}, {}
+    ratios, peaks, worst, sampled_at = {}, {}, {}, {}
     for order, pk in rep.peaks.items():
         name = ORDER_NAMES[order]
         lim = bounds.by_order(order)
-        sampled = np.max(np.abs(traj(t, order)), axis=0)
+        sampled_at[order] = traj(t, order)
+        sampled = np.max(np.abs(sampled_at[order]), axis=0)
         vals = np.maximum([p.value for p in pk], sampled)
         r = vals / lim
         ratios[name] = r.tolist()
         peaks[name] = [(float(v), p.t) for v, p in zip(vals, pk)]
         worst[name] = float(max(np.max(r) - 1.0, 0.0))
-    consistency = consistency_errors(traj, bounds)
+    consistency, _, qc = _consistency(traj, bounds, 2001, GL_NODES)
     if any(e > consistency_tol for e in consistency.values()):
         # an undeclared kink of the integrated derivative (e.g. where the path's third
         # derivative jumps) costs quadrature accuracy O(h): a finer sample tells it from
@@ -249,16 +257,19 @@ def verify(traj, bounds: JointBounds, bc: BoundaryConditions | None = None, *,
     if bc is not None:
         T = traj.duration
         dt = bc.direction_probe * T
-        q0, q_dt, q_Tdt, qT = traj(np.array([0.0, dt, T - dt, T]), 0)   # one call
+        q0, qT = qc[0], qc[-1]                  # the consistency check's t = 0 and t = T
         e0 = float(np.max(np.abs(q0 - np.asarray(bc.q_start))))
         eT = float(np.max(np.abs(qT - np.asarray(bc.q_end))))
         boundary["q_start"] = (e0, e0 <= bc.position_tol)
         boundary["q_end"] = (eT, eT <= bc.position_tol)
         if bc.rest:
-            v0, vT = (float(v) for v in np.max(np.abs(traj(np.array([0.0, T]), 1)), axis=1))
+            v = sampled_at[1][[0, -1]] if t.size > 1 else traj(np.array([0.0, T]), 1)
+            v0, vT = (float(x) for x in np.max(np.abs(v), axis=1))
             boundary["rest_start"] = (v0, v0 <= bc.velocity_tol)
             boundary["rest_end"] = (vT, vT <= bc.velocity_tol)
         tol_rad = np.radians(bc.direction_tol_deg)
+        if bc.departure is not None or bc.arrival is not None:
+            q_dt, q_Tdt = traj(np.array([dt, T - dt]), 0)
         if bc.departure is not None:
             d = np.asarray(bc.fk(q_dt)) - np.asarray(bc.fk(q0))
             ang = angle_between(d, bc.departure) if np.linalg.norm(d) > 0 else np.pi
