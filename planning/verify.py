@@ -179,19 +179,22 @@ def _consistency(traj, bounds, samples, nodes):
     prev = q = traj(t, 0)                      # each node once: the ends are shared
     top = max([1] + [k for k in (2, 3) if np.any(np.isfinite(bounds.by_order(k)))])
     last = min(top, traj.max_order)
+    half = 0.5 * (b - a)
     for order in range(1, last + 1):
-        d = traj(tq.ravel(), order).reshape(tq.shape + (traj.dof,))
-        integral = np.einsum("k,ikj->ij", w, d) * (0.5 * (b - a))[:, None]
-        change = prev[ia + 1] - prev[ia]
+        # joint-major layout (dof, intervals): long inner loops for the few joints
+        d = traj(tq.ravel(), order).T.reshape(traj.dof, a.size, nodes)
+        integral = (d @ w) * half
+        pT = prev.T
+        change = pT[:, ia + 1] - pT[:, ia]
         lim = bounds.by_order(order) if order <= 3 else np.full(traj.dof, np.inf)
         # unbounded order: the sampled peak, or the mean rate of change of the order
         # below where the derivative vanishes (bang-bang jerk is zero between jumps)
         if np.all(np.isfinite(lim)):
             scale = lim
         else:
-            typical = np.maximum(np.max(np.abs(d), axis=(0, 1)), np.ptp(prev, axis=0) / T)
+            typical = np.maximum(np.max(np.abs(d), axis=(1, 2)), np.ptp(pT, axis=1) / T)
             scale = np.where(np.isfinite(lim), lim, np.maximum(typical, 1e-300))
-        err = np.abs(change - integral) / ((b - a)[:, None] * scale[None])
+        err = np.abs(change - integral) / ((b - a) * scale[:, None])
         out[ORDER_NAMES[order]] = float(np.max(err)) if err.size else 0.0
         if order < last:
             prev = traj(t, order)

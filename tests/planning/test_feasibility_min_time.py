@@ -175,3 +175,142 @@ def test_scale_to_bounds_repairs_a_violating_trajectory():
     rep2 = verify(sc, b)
     assert rep2.feasible and max(max(v) for v in rep2.ratios.values()) > 1 - 1e-9
     assert abs(sc.duration - 2.0 * k) < 1e-12
+
+
+# ------------------------------------------------- vectorised exact peak search
+def _random_paths(rng):
+    from planning.paths import PolynomialPath
+    from planning.waypoints import hermite_path, waypoint_path
+
+    return [PolynomialPath(rng.uniform(-1, 1, (6, 2)), s_range=(2.0, 5.0)),      # quintic
+            waypoint_path(rng.uniform(-2, 2, (5, 3))),                           # C^2 spline
+            hermite_path(rng.uniform(-1, 1, (4, 2)), rng.uniform(-3, 3, (4, 2))),  # q'' jumps
+            PROB.path]
+
+
+def _random_profile(path, rng, n):
+    from planning.trajectory import ProfileTrajectory
+
+    s0, s1 = path.s_range
+    # a grid that does not contain the path's breakpoints: the pieces must be split
+    s = np.sort(np.concatenate([[s0, s1], rng.uniform(s0, s1, n - 2)]))
+    sd = rng.uniform(0.2, 2.0, n)
+    sd[0] = 0.0
+    return ProfileTrajectory(path, s, sd)
+
+
+def _one_sided_dense(tr, order, per_piece=2001):
+    r"""Dense maximum of |q^(order)| inside every piece of ``time_pieces`` (both ends
+    approached from inside, where accelerations jump)."""
+    ta, tb, _ = tr.time_pieces()
+    x = np.linspace(0.0, 1.0, per_piece)
+    x[0], x[-1] = 1e-13, 1 - 1e-13
+    t = (ta[:, None] + (tb - ta)[:, None] * x[None]).ravel()
+    return np.max(np.abs(tr(np.clip(t, 0, tr.duration), order)), axis=0)
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_profile_peaks_three_routes_agree(seed):
+    # the peak in s (closed-form roots), the peak in t (companion matrices of the composed
+    # time polynomials) and the sampled + Brent route of general trajectories, and dense
+    # sampling of the trajectory's own evaluation
+    from planning.feasibility import _sampled_peaks, piece_peaks, profile_peaks
+
+    rng = np.random.default_rng(seed)
+    for path in _random_paths(rng):
+        tr = _random_profile(path, rng, int(rng.integers(5, 40)))
+        tp = tr.time_pieces()
+        for order in (1, 2):
+            fast = profile_peaks(tr, order)
+            inT = piece_peaks(*tp, order)
+            old = _sampled_peaks(tr, order)
+            dense = _one_sided_dense(tr, order)
+            for j in range(tr.dof):
+                v = fast[j].value
+                assert v == pytest.approx(inT[j].value, rel=1e-11, abs=1e-12)
+                assert v >= old[j].value * (1 - 1e-12) - 1e-12     # never below the old route
+                assert v == pytest.approx(old[j].value, rel=1e-6, abs=1e-12)
+                assert v >= dense[j] * (1 - 1e-9) - 1e-12
+                assert v <= dense[j] * (1 + 1e-5) + 1e-12
+                # the reported time and signed value belong to the trajectory
+                ev = tr(np.array([fast[j].t]), order)[0, j]
+                assert abs(fast[j].signed) == v
+                if order == 1:                       # continuous: the value at that time
+                    assert ev == pytest.approx(fast[j].signed, rel=1e-9, abs=1e-12)
+
+
+@pytest.mark.parametrize("seed", range(4))
+@pytest.mark.parametrize("law", [cubic_law(), quintic_law(), trapezoidal_law(0.3)],
+                         ids=lambda law: law.name)
+def test_path_trajectory_batched_peaks_equal_the_per_piece_route(seed, law):
+    from planning.feasibility import _polynomial_peak, piece_peaks
+
+    rng = np.random.default_rng(100 + seed)
+    for path in _random_paths(rng):
+        tr = PathTrajectory(path, law, float(rng.uniform(0.5, 3.0)))
+        tp = tr.time_pieces()
+        for order in (1, 2, 3):
+            new = piece_peaks(*tp, order)
+            dense = _one_sided_dense(tr, order, per_piece=20001)
+            for j in range(tr.dof):
+                old = _polynomial_peak(tr.joint_polynomials(j), order, j)
+                # both evaluate composed polynomials (degree 25 for quintic on quintic) in
+                # power form: the jerk's rounding reaches ~1e-8 relative on either route
+                assert new[j].value == pytest.approx(old.value, rel=1e-7, abs=1e-12)
+                assert new[j].value >= dense[j] * (1 - 1e-7) - 1e-12
+                assert new[j].value <= dense[j] * (1 + 1e-6) + 1e-12
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_time_pieces_reproduce_the_evaluation(seed):
+    rng = np.random.default_rng(200 + seed)
+    for path in _random_paths(rng):
+        for tr in (_random_profile(path, rng, 17), PathTrajectory(path, trapezoidal_law(), 1.7)):
+            ta, tb, C = tr.time_pieces()
+            assert np.all(tb > ta) and ta[0] == 0.0 and tb[-1] == pytest.approx(tr.duration)
+            assert np.allclose(ta[1:], tb[:-1], rtol=0, atol=1e-12)       # contiguous
+            x = rng.uniform(0.01, 0.99, (ta.size, 5)) * (tb - ta)[:, None]
+            for order in range(tr.max_order + 1):
+                c = C
+                for _ in range(order):
+                    c = c[:, 1:] * np.arange(1, c.shape[1])[None, :, None]
+                val = sum(c[:, j, None, :] * x[..., None] ** j for j in range(c.shape[1]))
+                ev = tr(np.clip((ta[:, None] + x).ravel(), 0, tr.duration), order)
+                scale = np.max(np.abs(ev)) + 1.0
+                assert np.max(np.abs(val.reshape(ev.shape) - ev)) <= 1e-9 * scale
+
+
+def test_unit_roots_against_numpy_roots():
+    from planning.feasibility import unit_roots
+
+    rng = np.random.default_rng(5)
+    rows = [rng.normal(size=m) for m in (2, 3, 3, 4, 5, 6) for _ in range(30)]
+    rows += [np.array([0.25, -1.0, 1.0]),            # double root at 0.5
+             np.array([0.3, 0.0, 0.0]),               # constant: no root
+             np.array([0.0, 1.0, 0.0, 0.0]),          # leading zeros: the root 0
+             np.array([-0.5, 1.0, 0.0, 1e-300])]      # negligible leading coefficient
+    for c in rows:
+        got = unit_roots(c[None, :])[0]
+        got = np.sort(got[np.isfinite(got)])
+        ref = np.roots(np.trim_zeros(c[::-1], "f")) if np.any(c[1:]) else np.array([])
+        ref = np.sort([r.real for r in np.atleast_1d(ref)
+                       if abs(r.imag) <= 1e-6 and -1e-6 <= r.real <= 1 + 1e-6])
+        if c[-1] == 1e-300:
+            ref = np.array([0.5])
+        assert got.size >= ref.size
+        for r in ref:                                  # every true root is a candidate
+            assert np.min(np.abs(got - min(max(r, 0), 1))) < 1e-6
+
+
+def test_profile_on_a_callable_path_keeps_the_sampled_route():
+    from planning.feasibility import profile_peaks
+    from planning.paths import CallablePath
+    from planning.trajectory import ProfileTrajectory
+
+    path = CallablePath(lambda s, k: PROB.path(s, k), 2, (0.0, 1.0))
+    s = np.linspace(0, 1, 30)
+    tr = ProfileTrajectory(path, s, np.r_[0.0, np.full(29, 1.0)])
+    assert tr.time_pieces() is None and profile_peaks(tr, 1) is None
+    exact = ProfileTrajectory(PROB.path, s, np.r_[0.0, np.full(29, 1.0)])
+    a, b = peak_report(tr, V), peak_report(exact, V)
+    assert np.allclose(a.ratios[1], b.ratios[1], rtol=1e-9)
