@@ -167,7 +167,7 @@ class PathTrajectory(_FixedDuration):
         if hit is not None:
             return hit
         pieces = getattr(self.path, "pieces", None)
-        if pieces is None:
+        if pieces is None or not isinstance(self.timing, TimingLaw):
             return None
         s0, s1 = self._range
         L = s1 - s0

@@ -50,3 +50,36 @@ def test_bench_phase_plane_7dof_spline(benchmark):
     path = waypoint_path(rng.normal(size=(5, 7)))
     r = benchmark(phase_plane, path, _bounds7(rng))
     assert r.status == "optimal"
+
+
+def test_bench_verify_velocity_sweep_trajectories(benchmark):
+    # planning.verify of the four trajectories of one velocity-bounds sweep point (two
+    # uniform scalings, toppra's and casadi's profiles, n = 200), each built afresh so that
+    # no cached exact pieces are reused; extra_info: CPU per set (time.process_time).
+    # Measured on the loaded 2-core machine: 67-70 ms CPU before (aed08cf), ~17 ms after.
+    import time
+
+    from planning.references.uniform_scaling import min_uniform_time
+    from planning.solvers.casadi_fixed_path import fixed_path_min_time_velocity
+    from planning.solvers.toppra_adapter import toppra_min_time_velocity
+    from planning.trajectory import ProfileTrajectory
+    from planning.verify import verify
+
+    path, bc = PROB.path, PROB.boundary_conditions()
+    V = JointBounds((1.7, 3.2))
+    T = min_uniform_time(path, cubic_law(), V).T
+    prof = [r.trajectory for r in (toppra_min_time_velocity(path, V, n=200),
+                                   fixed_path_min_time_velocity(path, V, n=200))]
+    cpu = []
+
+    def four():
+        trs = [PathTrajectory(path, cubic_law(), T), PathTrajectory(path, cubic_law(), 1.1 * T)]
+        trs += [ProfileTrajectory(p.path, p.s, p.sdot) for p in prof]
+        c0 = time.process_time()
+        reps = [verify(tr, V, bc, samples=1001) for tr in trs]
+        cpu.append(time.process_time() - c0)
+        return reps
+
+    reps = benchmark.pedantic(four, rounds=20, iterations=1)
+    assert all(r.feasible and r.positions_ok for r in reps)
+    benchmark.extra_info["cpu_per_set_s"] = float(np.median(cpu))
