@@ -23,6 +23,12 @@ MALLOC_TRIM_THRESHOLD_) on the 2-core machine shared with 4-5 other agents (load
 workers (1.06x) is not a scaling figure.  The point alone: 0.091-0.095 s CPU (base
 10b9934: 0.38 s).  At 0.11 s CPU a point, 2 idle cores need ~140 s for 2,500 points:
 the < 60 s target is not met; 70 % of a point is planning.verify of its four trajectories.
+
+Measured on branch verify (vectorised exact peak search, cheaper consistency check; same
+machine, load 1.7-1.9): 2,500 points in 78.4 s on 2 workers (141.1 s CPU, 0.056 s a
+point) and 144.5 s on 1 (146.8 s CPU, 0.059 s a point): 1.84x from 1 to 2 workers.  The
+point alone: 0.046-0.048 s CPU (verify of its four trajectories 17-19 ms, was 67-70 ms).
+At 0.056 s CPU a point, 2 idle cores need ~70 s: the < 60 s target is still not met.
 """
 
 import os
