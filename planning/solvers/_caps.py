@@ -149,13 +149,8 @@ def velocity_caps(P: SolverPath, u: np.ndarray, v: np.ndarray,
 
 def caps_profile(path, P: SolverPath, u: np.ndarray, sdot: np.ndarray):
     r"""The velocity-only solvers' output: the profile ``sdot`` (du/dt at ``u``) as a
-    :class:`~planning.trajectory.ProfileTrajectory`, on the path itself (no stop points:
-    :math:`s = s_0 + Lu`; one evaluation layer less than ``P``) when its ``s_range``
-    contains 0, else on ``P`` (``ProfileTrajectory.dof`` evaluates the path at 0: a
-    strict xfail in tests/studies/test_sweeps_velocity.py)."""
+    :class:`~planning.trajectory.ProfileTrajectory` on the path itself (no stop points:
+    :math:`s = s_0 + Lu`; one evaluation layer less than ``P``)."""
     from ..trajectory import ProfileTrajectory
 
-    s0, s1 = path.s_range
-    if s0 <= 0.0 <= s1:
-        return ProfileTrajectory(path, P.s_of_u(u), P.length * sdot)
-    return ProfileTrajectory(P, u, sdot)
+    return ProfileTrajectory(path, P.s_of_u(u), P.length * sdot)
