@@ -210,10 +210,12 @@ class PolynomialPath(_Exact):
         order = _check_order(order)
         s = self.check_s(s)
         c = self.derivative_coefficients(order)
-        out = np.zeros(s.shape + (self.dof,))
-        for row in c[::-1]:                       # Horner
-            out = out * s[..., None] + row
-        return out
+        flat = s.reshape(-1)
+        out = np.zeros((self.dof, flat.size))     # joint-major: long inner loops
+        for row in c[::-1]:                       # Horner (same operations, same bits)
+            out *= flat
+            out += row[:, None]
+        return np.ascontiguousarray(out.T).reshape(s.shape + (self.dof,))
 
     def joint_polynomial(self, i: int, order: int = 0) -> np.polynomial.Polynomial:
         """``numpy.polynomial.Polynomial`` in :math:`s` of joint ``i``'s derivative."""
