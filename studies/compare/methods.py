@@ -42,9 +42,11 @@ P_FREE, P_VAJ = "free path V+A (lower bound)", "V+A+J (lower bound: fixed-path V
 P_JERK = "fixed-path V+A+J (converged estimate)"
 
 
-#: Grids of the converged estimate: the refined grid (steady order, about 2 from N = 100
-#: on the exam path), the last triple extrapolated, the previous one its error estimate.
-JERK_CONVERGENCE_NS = (50, 100, 200, 400)
+#: Grids of the converged estimate (uniform in time of the warm start, the default grid):
+#: Richardson on N = 50, 100, 200 (fitted order about 1.5).  The refined grids
+#: (``refine=1.0``) converge faster where IPOPT converges, but their N = 100 solve starts
+#: far from the warm start on the exam path and can take hundreds of iterations.
+JERK_CONVERGENCE_NS = (50, 100, 200)
 
 
 @dataclass
@@ -287,11 +289,11 @@ def ruckig(c: Context):
 
 def fixed_path_jerk(c: Context):
     r"""The jerk-limited optimum along the exam path at the default grid; its note
-    gives the converged estimate (Richardson on the refined grids
+    gives the converged estimate (Richardson on the grids
     :data:`JERK_CONVERGENCE_NS`, the row's reference) and the gap to it."""
     p = c.prob
     warm, r = jerk_default(c)
-    conv = jerk_convergence(p.path, c.VAJ, ns=c.jerk_ns, warm=warm, refine=1.0)
+    conv = jerk_convergence(p.path, c.VAJ, ns=c.jerk_ns, warm=warm)
     est = conv.T_extrapolated
     key = P_VAJ
     if est is not None:                      # the row's reference: the converged estimate
@@ -300,7 +302,7 @@ def fixed_path_jerk(c: Context):
     gap = "" if est is None or r.T is None else f", gap {100 * (r.T / est - 1):.3f} %"
     yield Entry("fixed-path-jerk", EXAM_PATH, f"IPOPT direct transcription, N={DEFAULT_N}",
                 r, key, c.VAJ, solve_time=r.solve_time_s,
-                note=f"converged estimate {est:.6g} s (Richardson on refined grids N = "
+                note=f"converged estimate {est:.6g} s (Richardson on grids N = "
                      f"{conv.ns}, fitted order {conv.order:.2f}, error estimate "
                      f"{conv.error_estimate:.1g}){gap}; V+A lower bound {c.pp.T:.6g} s"
                      if est is not None else

@@ -74,13 +74,14 @@ def test_jerk_rows_bracketed(data):
 
 
 def test_jerk_converged_estimate(data):
-    r"""The fixed-path-jerk row's reference: Richardson on the refined grids N = 50, 100,
-    200 (the fixture's), within 1e-4 of the estimate from N = 100, 200, 400 (1.74052 s,
-    order 2.0, measured once: tests/planning/test_jerk.py T_JERK_EXAM)."""
+    r"""The fixed-path-jerk row's reference: Richardson on N = 50, 100, 200 (uniform in
+    time), within 5e-4 of the estimate 1.74052 s from refined grids N = 100, 200, 400
+    (order 2.0, measured once: tests/planning/test_jerk.py T_JERK_EXAM); the uniform
+    triple's order is about 1.5, so it is known to about 3e-4 only."""
     rows = {r["method"]: r for r in data.json["rows"]}
     jerk = rows["fixed-path-jerk"]
     assert "N = (50, 100, 200)" in jerk["note"] and "fitted order" in jerk["note"]
     order = float(jerk["note"].split("fitted order ")[1].split(",")[0])
-    assert 1.2 < order < 2.2                                  # 1.5 here, 2.0 from N = 100
+    assert 1.2 < order < 2.2
     assert jerk["reference"] < jerk["T"]
-    assert abs(jerk["reference"] / 1.74052 - 1) < 1e-4
+    assert abs(jerk["reference"] / 1.74052 - 1) < 5e-4
