@@ -108,11 +108,11 @@ def _zero_order(e: np.ndarray, ell: float) -> int:
     return e.shape[0]
 
 
-def _candidates(piece, joints=None):
+def _candidates(piece, joints=None, orders=(1, 2)):
     h = piece.s_b - piece.s_a
     out = []
     for i in range(piece.coef.shape[1]) if joints is None else joints:
-        for order in (1, 2):
+        for order in orders:
             p = piece.joint(i, order)
             c = np.trim_zeros(p.coef, "b")
             if c.size < 2:

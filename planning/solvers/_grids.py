@@ -10,6 +10,7 @@ from ..bounds import JointBounds
 from ..grids import gridpoints
 from ._common import (
     SolverPath,
+    _candidates,
     grid_with_breakpoints,
 )
 
@@ -51,16 +52,7 @@ def stop_points(path) -> list[float]:
 
 
 def _candidates_d1(piece):
-    h = piece.s_b - piece.s_a
-    out = []
-    for i in range(piece.coef.shape[1]):
-        c = np.trim_zeros(piece.joint(i, 1).coef, "b")
-        if c.size < 2:
-            continue
-        for r in np.atleast_1d(np.polynomial.Polynomial(c).roots()):
-            if abs(r.imag) <= 1e-6 * h and -1e-9 * h <= r.real <= h * (1 + 1e-9):
-                out.append(float(np.clip(r.real, 0.0, h)))
-    return out
+    return _candidates(piece, orders=(1,))
 
 
 def reversal_points_u(P: SolverPath) -> list[float]:
