@@ -61,11 +61,13 @@ class Curve:
     """A rational curve b = N/D on one piece, with what it is (kind, joint, sign, pair)."""
 
     __slots__ = ("N", "D", "kind", "joint", "sigma", "pair", "useg", "cst", "key", "x0",
-                 "nloc", "dp")
+                 "nloc", "dp", "_dmax", "_dpx", "_dx", "_nlx")
 
     def __init__(self, N, D, kind, joint=-1, sigma=0.0, pair=None, useg=None, cst=0.0,
-                 key=None, x0=None, nloc=None, dp=None):
+                 key=None, x0=None, nloc=None, dp=None, dmax=None, dpx=None):
         self.N, self.D, self.kind, self.joint, self.sigma = N, D, kind, joint, sigma
+        # derived coefficients, computed once when first needed (see dmax(), slope parts)
+        self._dmax, self._dpx, self._dx, self._nlx = dmax, dpx, None, None
         self.pair, self.useg, self.cst, self.key = pair, useg, cst, key
         #: N as Taylor coefficients about its anchor x0, the point the curve was started
         #: from: free arcs have N = w_j + 2 sigma A_j (q_j(x) - q_j(x0)), which is small
@@ -101,6 +103,36 @@ class Curve:
         """N at x."""
         return pval(self.nloc, x - self.x0)
 
+    def dmax(self) -> float:
+        """max |D| (the scale of the tests D(x) ~ 0)."""
+        v = self._dmax
+        if v is None:
+            v = self._dmax = np.abs(self.D).max()
+        return v
+
+    def d_der_at(self, x: float) -> float:
+        """dD/dx at x (as 2 dp dp' where D = dp^2)."""
+        if self.dp is not None:
+            if len(self.dp) <= 1:
+                return 0.0
+            if self._dpx is None:
+                self._dpx = self.dp[1:] * _EXP[1:len(self.dp)]
+            return 2.0 * pval(self.dp, x) * pval(self._dpx, x)
+        if len(self.D) <= 1:
+            return 0.0
+        if self._dx is None:
+            self._dx = self.D[1:] * _EXP[1:len(self.D)]
+        return pval(self._dx, x)
+
+    def nx_at(self, x: float) -> float:
+        """dN/dx at x (from the anchored N)."""
+        nl = self.nloc
+        if len(nl) <= 1:
+            return 0.0
+        if self._nlx is None:
+            self._nlx = nl[1:] * _EXP[1:len(nl)]
+        return pval(self._nlx, x - self.x0)
+
 
 def curve_series(c: Curve, x0: float):
     """Laurent series of c's b = N/D at x0 (:func:`laurent`) from the anchored N."""
@@ -109,10 +141,7 @@ def curve_series(c: Curve, x0: float):
 
 def curve_n_at(c: Curve, x0: float) -> tuple[float, float]:
     """N and dN/dx at x0 (from the anchored N)."""
-    v = x0 - c.x0
-    nl = c.nloc
-    nx = pval(nl[1:] * _EXP[1:len(nl)], v) if len(nl) > 1 else 0.0
-    return pval(nl, v), nx
+    return pval(c.nloc, x0 - c.x0), c.nx_at(x0)
 
 
 class Segment:
@@ -169,7 +198,7 @@ class CandidateSet:
 def curve_value(c: Curve, x: float) -> float:
     """b = N/D at x, with the exact limit where D vanishes."""
     dv = c.d_at(x)
-    if abs(dv) > D_ZERO * np.abs(c.D).max():
+    if abs(dv) > D_ZERO * c.dmax():
         return c.n_at(x) / dv
     L = curve_series(c, x)
     return math.inf if L is None else laurent_value(L)
@@ -187,6 +216,11 @@ def free_curve(pc: Piece, A, x0: float, w, d: int, sp: float, j: int) -> Curve:
     N0 = pc.cache.get(("N0", j, sig))
     if N0 is None:
         N0 = pc.cache[("N0", j, sig)] = 2.0 * sig * A[j] * pc.Q[j]
+    fd = pc.cache.get(("fd", j))
+    if fd is None:
+        P = pc.P[j]
+        fd = pc.cache[("fd", j)] = (np.abs(pc.D[j]).max(),
+                                    P[1:] * _EXP[1:len(P)] if len(P) > 1 else None)
     q0 = pval(pc.Q[j], x0)
     cst = w[j] - 2.0 * sig * A[j] * q0
     N = N0.copy()
@@ -194,7 +228,7 @@ def free_curve(pc: Piece, A, x0: float, w, d: int, sp: float, j: int) -> Curve:
     nloc = shift(N0, x0)
     nloc[0] = w[j]                            # = cst + 2 sig A_j q_j(x0), without rounding
     return Curve(N, pc.D[j], "accel" if d > 0 else "decel", j, sig, cst=cst,
-                 x0=x0, nloc=nloc, dp=pc.P[j])
+                 x0=x0, nloc=nloc, dp=pc.P[j], dmax=fd[0], dpx=fd[1])
 
 
 def free_curves(pc: Piece, A, x0: float, w, d: int, sg) -> list:

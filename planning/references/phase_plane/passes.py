@@ -86,7 +86,7 @@ def _free_matches(cands, x0, b0, inf_state):
     for c in cands:
         if fast:
             dv = c.d_at(x0)
-            if abs(dv) > D_ZERO * np.abs(c.D).max():
+            if abs(dv) > D_ZERO * c.dmax():
                 if abs(curve_n_at(c, x0)[0] / dv - b0) <= MATCH_REL * abs(b0):
                     out.append(c)
                 continue
@@ -136,14 +136,10 @@ def _snap_to_zero_velocity(pc, x):
 def _slope(c, x0):
     """db/dx of curve c at x0, or None where D(x0) is (nearly) zero."""
     dv = c.d_at(x0)
-    if abs(dv) <= D_ZERO * np.abs(c.D).max():
+    if abs(dv) <= D_ZERO * c.dmax():
         return None
     n0, nx = curve_n_at(c, x0)
-    if c.dp is not None:
-        dx = 2.0 * pval(c.dp, x0) * (pval(c.dp[1:] * _EXP[1:len(c.dp)], x0)
-                                     if len(c.dp) > 1 else 0.0)
-    else:
-        dx = pval(c.D[1:] * _EXP[1:len(c.D)], x0) if len(c.D) > 1 else 0.0
+    dx = c.d_der_at(x0)
     return (nx * dv - n0 * dx) / (dv * dv)
 
 
@@ -232,7 +228,7 @@ class Solver:
         near = fin & (np.abs(vals - b0) <= MATCH_REL * max(abs(b0), 1e-300))
         for r in np.nonzero(near)[0]:
             c = ceil.curve(r) if is_set else ceil[r]
-            if np.abs(c.D).max() > 0:
+            if c.dmax() > 0:
                 ties.append(c)
         return None, ties
 
@@ -404,7 +400,7 @@ def _find_u(useg, k, x):
         return None
     c = best.curve
     return Curve(c.N, c.D, c.kind, c.joint, c.sigma, c.pair, best, c.cst, x0=c.x0,
-                 nloc=c.nloc, dp=c.dp)
+                 nloc=c.nloc, dp=c.dp, dmax=c._dmax, dpx=c._dpx)
 
 
 def solve_segments(pieces, btype, A, V):

@@ -20,6 +20,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numpy.linalg import _umath_linalg
 
 #: Largest polynomial length handled by the binomial table (degree 63: products of
 #: four cubic factors have degree 12, so this is never reached in practice).
@@ -120,11 +121,15 @@ def pvals(a: np.ndarray, x) -> np.ndarray:
 
 def first_significant(c: np.ndarray, tol: float = TAYLOR_ZERO) -> int:
     """Index of the first coefficient above ``tol`` times the largest (len(c) if none)."""
-    ac = np.abs(c)
-    m = ac.max()
+    ac = [abs(v) for v in (c.tolist() if isinstance(c, np.ndarray) else c)]
+    m = max(ac)
     if m == 0.0:
-        return len(c)
-    return int(np.argmax(ac > tol * m))
+        return len(ac)
+    t = tol * m
+    for i, v in enumerate(ac):              # plain floats: ~10x faster than numpy here
+        if v > t:
+            return i
+    return 0
 
 
 #: A Taylor coefficient between ``TAYLOR_ZERO`` and the given tolerance (relative to the
@@ -141,9 +146,9 @@ ROOT_NEAR = 1e-7
 def lead_zeros(c: np.ndarray, tol: float = SIGN_ZERO) -> int:
     """Number of leading Taylor coefficients of ``c`` that are zeros of the polynomial at
     the expansion point to rounding (see ``ROOT_NEAR``); len(c) if all are."""
-    ac = np.abs(c)
-    sc = ac.max()
-    n = len(c)
+    ac = [abs(v) for v in c.tolist()]
+    sc = max(ac)
+    n = len(ac)
     if sc == 0.0:
         return n
     m = 0
@@ -173,7 +178,7 @@ def laurent_shifted(n: np.ndarray, d: np.ndarray, K: int = N_LAURENT):
         return None
     i_n = first_significant(n)
     if i_n >= len(n):
-        return (10 ** 6, np.zeros(K))
+        return (10 ** 6, [0.0] * K)
     nn = n[i_n:].tolist()
     dd = d[i_d:].tolist()
     c = [0.0] * K
@@ -183,7 +188,7 @@ def laurent_shifted(n: np.ndarray, d: np.ndarray, K: int = N_LAURENT):
         for m in range(1, min(k, len(dd) - 1) + 1):
             acc -= c[k - m] * dd[m]
         c[k] = acc / d0
-    return (i_n - i_d, np.array(c))
+    return (i_n - i_d, c)
 
 
 def laurent_value(L) -> float:
@@ -201,7 +206,7 @@ def compare(La, Lb, d: int) -> int:
     pa, ca = La
     pb, cb = Lb
     p0 = min(pa, pb)
-    sc = max(np.abs(ca).max(), np.abs(cb).max())
+    sc = max(max(map(abs, ca)), max(map(abs, cb)))
     for p in range(p0, p0 + N_LAURENT):
         a = ca[p - pa] if 0 <= p - pa < N_LAURENT else 0.0
         b = cb[p - pb] if 0 <= p - pb < N_LAURENT else 0.0
@@ -241,9 +246,9 @@ def side_signs(C: np.ndarray, bound: np.ndarray, x0: float, d: int) -> np.ndarra
 
 def _lead_index(C: np.ndarray, tol: float) -> np.ndarray:
     A_ = np.abs(C)
-    sig = A_ > tol * A_.max(axis=1, keepdims=True)
-    idx = np.argmax(sig, axis=1)
-    idx[~sig.any(axis=1)] = C.shape[1]
+    mx = A_.max(axis=1)
+    idx = np.argmax(A_ > tol * mx[:, None], axis=1)
+    idx[mx == 0.0] = C.shape[1]             # no significant coefficient (tol < 1)
     return idx
 
 
@@ -284,6 +289,22 @@ POLISH_MARGIN = 5e-3
 _SUBDIAG: dict = {}
 
 
+def _eigvals(comp: np.ndarray) -> np.ndarray:
+    """Complex eigenvalues of a stack of real matrices: LAPACK's geev through numpy's
+    gufunc, without ``np.linalg.eigvals``' per-call checks (~80 us each here); any input
+    or result that is not finite goes through ``np.linalg.eigvals`` itself, which raises
+    its usual errors (non-finite input, no convergence)."""
+    try:
+        with np.errstate(invalid="raise"):
+            w = _umath_linalg.eigvals(comp, signature="d->D")
+    except FloatingPointError:
+        w = None
+    if w is None or not np.isfinite(w).all():
+        with np.errstate(all="ignore"):
+            return np.linalg.eigvals(comp)
+    return w
+
+
 def _subdiagonal(D: int) -> np.ndarray:
     """D x D matrix with ones on the subdiagonal (cached)."""
     M = _SUBDIAG.get(D)
@@ -318,8 +339,7 @@ def _real_roots(C: np.ndarray, off: float, hi_t: float, index: bool = False):
     elif deg.min() == D:                      # one degree: the plain companion matrices
         comp = np.broadcast_to(_subdiagonal(D), (m, D, D)).copy()
         comp[:, 0, :] = -Ct[:, -2::-1] / Ct[:, -1:]
-        with np.errstate(all="ignore"):
-            r = np.linalg.eigvals(comp)
+        r = _eigvals(comp)
     else:
         k = np.arange(D)
         lead = Ct[np.arange(m), deg]
@@ -330,8 +350,7 @@ def _real_roots(C: np.ndarray, off: float, hi_t: float, index: bool = False):
             / lead[:, None]
         idx = np.arange(D - 1)
         comp[:, idx + 1, idx] = (idx[None, :] < (deg - 1)[:, None])
-        with np.errstate(all="ignore"):
-            r = np.linalg.eigvals(comp)
+        r = _eigvals(comp)
     ok = np.isfinite(r) & (np.abs(r.imag) <= IMAG_TOL * (1 + np.abs(r.real))) & (r != 0)
     ok &= (r.real + off > T_MIN - 1e-6) & (r.real + off <= hi_t + 1e-6)
     if not ok.any():
@@ -394,7 +413,7 @@ def _no_root_screen(C: np.ndarray, span: float) -> np.ndarray:
     n = C.shape[1]
     B = (C * span ** _EXP[:n]) @ _bernstein_matrix(n)
     tol = 1e-14 * np.abs(B).max(axis=1)
-    return np.all(B > tol[:, None], axis=1) | np.all(B < -tol[:, None], axis=1)
+    return (B.min(axis=1) > tol) | (B.max(axis=1) < -tol)
 
 
 def _deflate_far(C: np.ndarray, xe: float) -> np.ndarray:
