@@ -270,6 +270,28 @@ def _newton(Cr: np.ndarray, t: np.ndarray, steps: int = 2) -> np.ndarray:
     """Polish roots ``t`` of rows ``Cr`` by Newton steps (limited to small corrections)."""
     tp = Cr.shape[1]
     dC = Cr[:, 1:] * _EXP[1:tp]
+    if Cr.shape[0] <= 8:
+        # the same operations with the per-root scalars as plain floats: powers by the
+        # running product (as np.vander), the sums by the same einsum
+        tl = t.tolist()
+        for _ in range(steps):
+            rows = []
+            for tk in tl:
+                p = 1.0
+                r = [1.0]
+                for _k in range(tp - 1):
+                    p = p * tk
+                    r.append(p)
+                rows.append(r)
+            pw = np.array(rows)
+            f = np.einsum("ij,ij->i", Cr, pw).tolist()
+            g = np.einsum("ij,ij->i", dC, pw[:, :tp - 1]).tolist()
+            new = []
+            for tk, fk, gk in zip(tl, f, g):
+                step = fk / gk if gk != 0 else 0.0
+                new.append(tk - (step if abs(step) <= 1e-3 * (1 + abs(tk)) else 0.0))
+            tl = new
+        return np.array(tl)
     for _ in range(steps):
         pw = np.vander(t, tp, increasing=True)
         f = np.einsum("ij,ij->i", Cr, pw)
@@ -341,24 +363,32 @@ def _real_roots(C: np.ndarray, off: float, hi_t: float, index: bool = False):
         comp[:, 0, :] = -Ct[:, -2::-1] / Ct[:, -1:]
         r = _eigvals(comp)
     else:
-        k = np.arange(D)
-        lead = Ct[np.arange(m), deg]
-        src = np.clip(deg[:, None] - 1 - k[None, :], 0, n - 1)
-        valid = k[None, :] < deg[:, None]
+        # first companion row of a row of degree g: -C[g-1], ..., -C[0], then zeros, over
+        # its leading coefficient: a window of the reversed, zero-padded row
+        ar = np.arange(m)
+        lead = Ct[ar, deg]
+        Z = np.zeros((m, n + D))
+        Z[:, :n] = -Ct[:, ::-1]
         comp = np.zeros((m, D, D))
-        comp[:, 0, :] = np.where(valid, -np.take_along_axis(Ct, src, axis=1), 0.0) \
-            / lead[:, None]
-        idx = np.arange(D - 1)
+        comp[:, 0, :] = Z[ar[:, None], (n - deg)[:, None] + _EXP[None, :D]] / lead[:, None]
+        idx = _EXP[:D - 1]
         comp[:, idx + 1, idx] = (idx[None, :] < (deg - 1)[:, None])
         r = _eigvals(comp)
-    ok = np.isfinite(r) & (np.abs(r.imag) <= IMAG_TOL * (1 + np.abs(r.real))) & (r != 0)
-    ok &= (r.real + off > T_MIN - 1e-6) & (r.real + off <= hi_t + 1e-6)
-    if not ok.any():
-        return None
+    re, im = r.real, r.imag
+    if off != 0.0:
+        re_o = re + off
+    else:
+        re_o = re
+    # (finite: the range tests exclude non-finite real parts, the imaginary-part test
+    # non-finite imaginary parts)
+    ok = (np.abs(im) <= IMAG_TOL * (1 + np.abs(re))) & ((re != 0) | (im != 0)) \
+        & (re_o > T_MIN - 1e-6) & (re_o <= hi_t + 1e-6)
     rows, cols = np.nonzero(ok)
+    if not rows.size:
+        return None
     if index:
-        return Ct[rows], r.real[rows, cols], kept[rows]
-    return Ct[rows], r.real[rows, cols]
+        return Ct[rows], re[rows, cols], kept[rows]
+    return Ct[rows], re[rows, cols]
 
 
 def _polish_min(cands: list, off: float, hi_t: float) -> float:
@@ -439,6 +469,14 @@ def _deflate_far(C: np.ndarray, xe: float) -> np.ndarray:
     return out[j < n - 1]                     # rows that keep a non-constant factor
 
 
+def _drop_leading(C: np.ndarray, i0: np.ndarray) -> np.ndarray:
+    """Row r of ``C`` shifted left by ``i0[r]`` columns (zeros come in on the right)."""
+    m, n = C.shape
+    Z = np.zeros((m, 2 * n))
+    Z[:, :n] = C
+    return Z[np.arange(m)[:, None], _EXP[None, :n] + i0[:, None]]
+
+
 def earliest_root(C: np.ndarray, x0: float, d: int, span: float,
                   deflate_far: bool = True, local: bool = False) -> float:
     r"""Smallest :math:`t \in (0, span]`, :math:`t = d (x - x_0)`, at which some row of the
@@ -471,8 +509,7 @@ def earliest_root(C: np.ndarray, x0: float, d: int, span: float,
     keep = i0 < n - 1
     C, i0 = C[keep], i0[keep]
     if i0.any():                              # divide out the zeros at the current point
-        cols = _EXP[None, :n] + i0[:, None]
-        C = np.where(cols < n, np.take_along_axis(C, np.minimum(cols, n - 1), axis=1), 0.0)
+        C = _drop_leading(C, i0)
     hi_t = span * (1 + 1e-12) + 1e-14
     C = C[~_no_root_screen(C, hi_t)]
     if C.shape[0] == 0:
@@ -496,8 +533,7 @@ def earliest_roots_each(C: np.ndarray, x0: float, lo: np.ndarray, hi: np.ndarray
     keep = np.nonzero(i0 < n - 1)[0]
     C, i0 = C[keep], i0[keep]
     if i0.any():
-        cols = _EXP[None, :n] + i0[:, None]
-        C = np.where(cols < n, np.take_along_axis(C, np.minimum(cols, n - 1), axis=1), 0.0)
+        C = _drop_leading(C, i0)
     hi_t = hi[keep] * (1 + 1e-12) + 1e-14
     lo_t = lo[keep] - 1e-12
     B = (C * hi_t[:, None] ** _EXP[:n]) @ _bernstein_matrix(n)
