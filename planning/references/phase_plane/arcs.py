@@ -248,23 +248,34 @@ def free_slopes(pc: Piece, A, x0: float, b0: float, d: int, sg):
     Pm, dPm, Dmax, nP = pc.free_base()
     na = len(pc.act)
     pw = x0 ** _EXP[:nP]
-    p = Pm @ pw
-    dpx = dPm @ pw[:dPm.shape[1]]
-    sp = sg[:na]
-    nz = np.nonzero(sp != 0.0)[0]
-    p, dpx, sp = p[nz], dpx[nz], sp[nz]
-    dv = p * p
-    deg = dv <= D_ZERO * Dmax[nz]
-    degen = nz[deg]
-    if deg.any():
-        ok = ~deg
-        nz, p, dpx, sp, dv = nz[ok], p[ok], dpx[ok], sp[ok], dv[ok]
-    sig = sp if d > 0 else -sp
-    Aj = np.asarray(A)[np.asarray(pc.act)[nz]]
-    w = dv * b0
-    nx = 2.0 * sig * Aj * p * pc.L            # dN/dx = 2 sigma A_j dq_j/dx
-    dx = 2.0 * p * dpx
-    return (nx * dv - w * dx) / (dv * dv), nz, degen
+    P_ = (Pm @ pw).tolist()
+    dP_ = (dPm @ pw[:dPm.shape[1]]).tolist()
+    Dl = pc.cache.get("Dmax_list")
+    if Dl is None:
+        Dl = pc.cache["Dmax_list"] = Dmax.tolist()
+    Al = pc.cache.get("A_act")
+    if Al is None:
+        Al = pc.cache["A_act"] = [float(A[j]) for j in pc.act]
+    sgl = sg[:na].tolist()
+    L = pc.L
+    slopes, nz, degen = [], [], []
+    # the same elementwise operations as the vectorised form, in plain floats (na <= 7)
+    for n in range(na):
+        sp = sgl[n]
+        if sp == 0.0:
+            continue
+        p = P_[n]
+        dv = p * p
+        if dv <= D_ZERO * Dl[n]:
+            degen.append(n)
+            continue
+        sig = sp if d > 0 else -sp
+        w = dv * b0
+        nx = 2.0 * sig * Al[n] * p * L            # dN/dx = 2 sigma A_j dq_j/dx
+        dx = 2.0 * p * dP_[n]
+        slopes.append((nx * dv - w * dx) / (dv * dv))
+        nz.append(n)
+    return slopes, nz, degen
 
 
 def _mvc_base(pc: Piece, A, V):

@@ -110,8 +110,8 @@ def _snap_to_zero_velocity(pc, x):
     Pm, _, _, nP = pc.free_base()
     pmax = pc.cache.get("pmax")
     if pmax is None:
-        pmax = pc.cache["pmax"] = np.abs(Pm).max(axis=1)
-    if not np.any(np.abs(Pm @ (x ** _EXP[:nP])) <= SNAP_REL * pmax):
+        pmax = pc.cache["pmax"] = [SNAP_REL * v for v in np.abs(Pm).max(axis=1).tolist()]
+    if not any(abs(v) <= t for v, t in zip((Pm @ (x ** _EXP[:nP])).tolist(), pmax)):
         return x                              # no joint near a zero of q_j' (one product)
     for j in pc.act:
         P = pc.P[j]
@@ -209,7 +209,7 @@ class Solver:
         pc = self.pcs[k]
         ties = []
         is_set = isinstance(ceil, CandidateSet)
-        if not np.isfinite(b0):
+        if not math.isfinite(b0):
             curves = ceil.curves if is_set else ceil
             jd = int(np.argmax(w))
             for c in curves:
@@ -220,16 +220,17 @@ class Solver:
                 if abs(wc[jd] - w[jd]) <= MATCH_REL * w[jd]:
                     ties.append(c)
             return None, ties
-        vals = ceil.values(x0) if is_set else np.array([curve_value(c, x0) for c in ceil])
-        fin = np.isfinite(vals)
-        below = fin & (vals < b0 * (1 - CLIP_REL) - 1e-300)
-        if below.any():
-            return float(vals[below].min()), []
-        near = fin & (np.abs(vals - b0) <= MATCH_REL * max(abs(b0), 1e-300))
-        for r in np.nonzero(near)[0]:
-            c = ceil.curve(r) if is_set else ceil[r]
-            if c.dmax() > 0:
-                ties.append(c)
+        vals = ceil.values(x0).tolist() if is_set else [curve_value(c, x0) for c in ceil]
+        lim = b0 * (1 - CLIP_REL) - 1e-300
+        below = [v for v in vals if v < lim and math.isfinite(v)]
+        if below:
+            return float(min(below)), []
+        tol = MATCH_REL * max(abs(b0), 1e-300)
+        for r, v in enumerate(vals):
+            if math.isfinite(v) and abs(v - b0) <= tol:
+                c = ceil.curve(r) if is_set else ceil[r]
+                if c.dmax() > 0:
+                    ties.append(c)
         return None, ties
 
     def decide(self, k, x0, b0, w, d, ceil, sg):
@@ -242,13 +243,13 @@ class Solver:
                 w = state_w(pc, x0, b0)
                 continue
             break
-        if np.isfinite(b0) and b0 != 0:
+        if math.isfinite(b0) and b0 != 0:
             c = self._decide_by_slopes(pc, x0, b0, w, d, sg, ties)
             if c is not None:
                 return c, b0, w
         free = _free_matches(free_curves(pc, self.A, x0, w, d, sg), x0, b0,
-                             not np.isfinite(b0))
-        fast = _screen_by_slope(free + ties, x0, d) if np.isfinite(b0) else None
+                             not math.isfinite(b0))
+        fast = _screen_by_slope(free + ties, x0, d) if math.isfinite(b0) else None
         choice = (None, fast) if fast is not None else \
             _lowest(ties, x0, d, _lowest(free, x0, d), ties=True)
         if choice is None:
@@ -272,22 +273,23 @@ class Solver:
             st = [_slope(c, x0) for c in ties]
             if any(v is None for v in st):
                 return None
-            sl = np.concatenate([sl, st])
-        if sl.size == 0:
+            sl = sl + st
+        if not sl:
             return None
-        key = sl * d
-        if sl.size == 1:
+        key = [v * d for v in sl]
+        if len(key) == 1:
             r = 0
         else:
-            order = np.argsort(key)
-            a, b = key[order[0]], key[order[1]]
+            # the two smallest keys (equal ones never decide: b - a = 0 below)
+            r = min(range(len(key)), key=key.__getitem__)
+            a = key[r]
+            b = min(key[:r] + key[r + 1:])
             if not b - a > SLOPE_GAP * (abs(a) + abs(b)) + 1e-300:
                 return None
-            r = int(order[0])
-        if r < nz.size:
-            n = int(nz[r])
+        if r < len(nz):
+            n = nz[r]
             return free_curve(pc, self.A, x0, w, d, sg[n], pc.act[n])
-        return ties[r - nz.size]
+        return ties[r - len(nz)]
 
     def rest_state(self, k, x0, d):
         """b at a rest point: the lowest zero-velocity arc (b may be > 0 at a cusp)."""
@@ -366,7 +368,7 @@ class Solver:
                 b0, w = math.inf, curve_w(pc, c, xn)
             else:
                 b0 = curve_value(c, xn)
-                if not np.isfinite(b0):         # only at rest / pass-through points
+                if not math.isfinite(b0):       # only at rest / pass-through points
                     b0, w = math.inf, curve_w(pc, c, xn)
                 else:
                     b0 = max(b0, 0.0)
@@ -377,7 +379,7 @@ class Solver:
                     break
                 k += d
                 x = self.pcs[k].x_lo if d > 0 else self.pcs[k].x_hi
-                if np.isfinite(b0):
+                if math.isfinite(b0):
                     w = state_w(self.pcs[k], x, b0)
         else:
             raise InfeasibleBoundsError("phase plane: too many events")

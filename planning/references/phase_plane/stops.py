@@ -92,7 +92,7 @@ class Piece:
         # batches for the vectorised sign tests: moving joints' q', then pair cross terms
         polys = [self.P[j] for j in self.act] + [den for (_, _, den) in self.pairs]
         self.sign_batch = stack(polys)
-        self.sign_bound = np.abs(self.sign_batch) @ _POW2[:self.sign_batch.shape[1]]
+        self.sign_bound = (np.abs(self.sign_batch) @ _POW2[:self.sign_batch.shape[1]]).tolist()
 
     def free_base(self):
         """Moving joints' q' and d(q')/dx as stacked rows, max |D_j|, row length (cached)."""
