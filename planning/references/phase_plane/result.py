@@ -199,7 +199,7 @@ class Arc:
         if self.kind == "velocity":
             j = self.joint
             return np.abs(pvals(pc.Q[j], x) - pval(pc.Q[j], self.xa)) / self.V[j]
-        gx, gw = np.polynomial.legendre.leggauss(GL_NODES)
+        gx, gw = _gauss_legendre()
         h = (x.reshape(-1, 1) - self.xa) / 2
         xs = self.xa + h * (gx + 1)
         bb = self.n_vals(xs) / self.d_vals(xs)
@@ -249,6 +249,19 @@ class Arc:
         with np.errstate(all="ignore"):
             slope = pc.L / np.sqrt(np.maximum(self.b(pc.s_o + x * pc.L), 0.0))
         return self.t_local(x) - tl, slope
+
+
+_GL: list = []
+
+
+def _gauss_legendre():
+    """Gauss-Legendre nodes and weights (GL_NODES), computed once (~3 ms each time)."""
+    if not _GL:
+        gx, gw = np.polynomial.legendre.leggauss(GL_NODES)
+        gx.flags.writeable = False
+        gw.flags.writeable = False
+        _GL.append((gx, gw))
+    return _GL[0]
 
 
 def _deflated(n, d, x0):
