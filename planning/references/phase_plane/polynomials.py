@@ -338,7 +338,8 @@ def _subdiagonal(D: int) -> np.ndarray:
     return M
 
 
-def _real_roots(C: np.ndarray, off: float, hi_t: float, index: bool = False):
+def _real_roots(C: np.ndarray, off: float, hi_t: float, index: bool = False,
+                width: int = 0):
     """Candidate real roots in about (T_MIN, hi_t] of the rows of ``C`` (variable t - off),
     as ``(rows, roots)`` (one row of coefficients per root), or None.
 
@@ -355,7 +356,7 @@ def _real_roots(C: np.ndarray, off: float, hi_t: float, index: bool = False):
     kept = np.nonzero(keep)[0]
     if kept.size < C.shape[0]:
         C, top = C[keep], top[keep]
-    n = int(top.max())
+    n = max(int(top.max()), width)           # width: that of a larger batch (same padding)
     Ct = C[:, :n]
     m, D = Ct.shape[0], n - 1
     deg = top - 1
@@ -417,10 +418,47 @@ def _polish_min(cands: list, off: float, hi_t: float) -> float:
     return best
 
 
+#: Batches of more rows than this are searched in stages (see :func:`_first_root_batch`).
+STAGE_ROWS = 8
+#: Fractions of the search interval of the stages (the last is the whole interval).
+STAGES = (1.0 / 16.0, 0.25, 1.0)
+
+
 def _first_root_batch(C: np.ndarray, off: float, hi_t: float) -> float:
-    """Smallest real root in (T_MIN, hi_t] of rows of ``C`` (variable t - off)."""
-    got = _real_roots(C, off, hi_t)
-    return math.inf if got is None else _polish_min([got], off, hi_t)
+    """Smallest real root in (T_MIN, hi_t] of rows of ``C`` (variable t - off).
+
+    Large batches are searched in stages of growing intervals [0, h]: the eigenvalues
+    are taken only of the rows that may vanish on [0, h] (Bernstein screen,
+    :func:`_no_root_screen`); a root found at t <= h is the earliest, since the other
+    rows have none there.  The roots of each row are those of the single batched call
+    (each row's companion matrix and its padding are the same), so the result is that
+    of one call on all rows, at a fraction of the eigenvalue work (the roots usually
+    lie far apart on the interval and the next event is near)."""
+    m = C.shape[0]
+    if m <= STAGE_ROWS or off != 0.0:
+        got = _real_roots(C, off, hi_t)
+        return math.inf if got is None else _polish_min([got], off, hi_t)
+    A_ = np.abs(C)
+    sig = A_ > 1e-14 * A_.max(axis=1, keepdims=True)
+    n = int((C.shape[1] - np.argmax(sig[:, ::-1], axis=1)).max())
+    C = C[:, :n]                              # the width one call would use (padding D)
+    done = np.zeros(m, bool)
+    cands = []
+    for frac in STAGES:
+        h = hi_t * frac
+        live = ~done
+        if frac < 1.0:
+            live &= ~_no_root_screen(C, h)
+        if live.any():
+            got = _real_roots(C[live], 0.0, hi_t, width=n)
+            if got is not None:
+                cands.append(got)
+            done |= live
+        if cands:
+            best = _polish_min(list(cands), 0.0, hi_t)
+            if best <= h or frac == 1.0:
+                return best
+    return math.inf
 
 
 def _bernstein_matrix(n: int) -> np.ndarray:
@@ -445,8 +483,9 @@ def _no_root_screen(C: np.ndarray, span: float) -> np.ndarray:
     property of the Bernstein form)."""
     n = C.shape[1]
     B = (C * span ** _EXP[:n]) @ _bernstein_matrix(n)
-    tol = 1e-14 * np.abs(B).max(axis=1)
-    return (B.min(axis=1) > tol) | (B.max(axis=1) < -tol)
+    mn, mx = B.min(axis=1), B.max(axis=1)
+    tol = 1e-14 * np.maximum(mx, -mn)        # = 1e-14 max|B|
+    return (mn > tol) | (mx < -tol)
 
 
 def _deflate_far(C: np.ndarray, xe: float) -> np.ndarray:
@@ -456,6 +495,10 @@ def _deflate_far(C: np.ndarray, xe: float) -> np.ndarray:
     or one unit shift away (x = 1): dividing out the root at the current point first
     would perturb a multiple root at the far end into spurious nearby roots."""
     F = C if xe == 0.0 else shift_rows(C, xe)
+    A_ = np.abs(F)
+    mx = A_.max(axis=1)
+    if (A_[:, 0] > SIGN_ZERO * mx).all():   # no row vanishes at xe (j = 0 everywhere)
+        return C
     j = _lead_index(F, SIGN_ZERO)
     if not j.any():
         return C
