@@ -81,12 +81,13 @@ class Piece:
         self.A, self.V = A, V
         self.vfin = [j for j in self.act if np.isfinite(V[j])]
         self.pairs = []
+        rmax = {j: np.abs(self.R[j]).max() for j in self.act}
+        pmax = {j: np.abs(self.P[j]).max() for j in self.act}
         for a_ in range(len(self.act)):
             for b_ in range(a_ + 1, len(self.act)):
                 i, j = self.act[a_], self.act[b_]
                 den = self.cross(i, j)
-                sc1 = (np.abs(self.R[i]).max() * np.abs(self.P[j]).max()
-                       + np.abs(self.R[j]).max() * np.abs(self.P[i]).max())
+                sc1 = rmax[i] * pmax[j] + rmax[j] * pmax[i]
                 if np.abs(den).max() > PAIR_ZERO * sc1:
                     self.pairs.append((i, j, den))
         # batches for the vectorised sign tests: moving joints' q', then pair cross terms
