@@ -146,7 +146,7 @@ ROOT_NEAR = 1e-7
 def lead_zeros(c: np.ndarray, tol: float = SIGN_ZERO) -> int:
     """Number of leading Taylor coefficients of ``c`` that are zeros of the polynomial at
     the expansion point to rounding (see ``ROOT_NEAR``); len(c) if all are."""
-    ac = [abs(v) for v in c.tolist()]
+    ac = [abs(v) for v in (c.tolist() if isinstance(c, np.ndarray) else c)]
     sc = max(ac)
     n = len(ac)
     if sc == 0.0:
@@ -488,13 +488,16 @@ def _no_root_screen(C: np.ndarray, span: float) -> np.ndarray:
     return (mn > tol) | (mx < -tol)
 
 
-def _deflate_far(C: np.ndarray, xe: float) -> np.ndarray:
+def _deflate_far(C: np.ndarray, xe: float, small: bool = False) -> np.ndarray:
     """Divide out the zeros of every row at the far end xe of the search (in x).
 
     Done in the original coordinates, where the zeros at a piece end are exact (x = 0)
     or one unit shift away (x = 1): dividing out the root at the current point first
     would perturb a multiple root at the far end into spurious nearby roots."""
     F = C if xe == 0.0 else shift_rows(C, xe)
+    if small:                                 # the test below in plain floats
+        if all(abs(r[0]) > SIGN_ZERO * max(map(abs, r)) for r in F.tolist()):
+            return C
     A_ = np.abs(F)
     mx = A_.max(axis=1)
     if (A_[:, 0] > SIGN_ZERO * mx).all():   # no row vanishes at xe (j = 0 everywhere)
@@ -537,16 +540,19 @@ def earliest_root(C: np.ndarray, x0: float, d: int, span: float,
     """
     if span <= 0.0 or C.shape[0] == 0 or C.shape[1] < 2:
         return math.inf
+    small = C.shape[0] * C.shape[1] <= SMALL_BATCH
     if deflate_far:
         xe = x0 + d * span
         xr = round(xe)                        # a piece end: -1, 0 or 1, exactly
         xe = float(xr) if abs(xe - xr) <= 1e-15 else xe
-        C = _deflate_far(C, xe - x0 if local else xe)
+        C = _deflate_far(C, xe - x0 if local else xe, small)
         if C.shape[0] == 0:
             return math.inf
     n = C.shape[1]
     if not local:
         C = shift_rows(C, x0)
+    if small:
+        return _earliest_small(C.tolist(), n, d, span)
     if d < 0:
         C = C * (-1.0) ** _EXP[:n]
     i0 = _lead_index(C, SIGN_ZERO)
@@ -562,6 +568,114 @@ def earliest_root(C: np.ndarray, x0: float, d: int, span: float,
         return math.inf
     best = _first_root_batch(C, 0.0, hi_t)
     return min(best, span) if best < math.inf else math.inf
+
+
+#: Batches of at most this many coefficients (rows x columns) take the plain-float path
+#: of :func:`earliest_root` (:func:`_earliest_small`): the same operations, without the
+#: fixed cost of ~40 numpy calls on tiny arrays.
+SMALL_BATCH = 160
+
+
+def _earliest_small(rows: list, n: int, d: int, span: float) -> float:
+    """:func:`earliest_root` after the shift, for a small batch given as lists: the same
+    arithmetic in plain floats (matrix products, the eigenvalues and Newton's sums stay
+    numpy calls on the same arrays), so the same result."""
+    if d < 0:                                 # reflection: times (-1)^k
+        rows = [[v if k % 2 == 0 else -v for k, v in enumerate(r)] for r in rows]
+    out = []
+    for r in rows:                            # divide out the zeros at the current point
+        ac = [abs(v) for v in r]
+        mx = max(ac)
+        if mx == 0.0:
+            continue                          # i0 = n: no factor left
+        t = SIGN_ZERO * mx
+        i0 = 0
+        while not ac[i0] > t:
+            i0 += 1
+        if i0:
+            i0 = lead_zeros(r, SIGN_ZERO)
+        if i0 >= n - 1:
+            continue
+        out.append(r[i0:] + [0.0] * i0 if i0 else r)
+    if not out:
+        return math.inf
+    hi_t = span * (1 + 1e-12) + 1e-14
+    B = ((np.array(out) * hi_t ** _EXP[:n]) @ _bernstein_matrix(n)).tolist()
+    live = []
+    for r, b in zip(out, B):                  # the Bernstein screen (_no_root_screen)
+        mn, mx = min(b), max(b)
+        tol = 1e-14 * max(mx, -mn)
+        if not (mn > tol or mx < -tol):
+            live.append(r)
+    if not live:
+        return math.inf
+    if len(live) > STAGE_ROWS:
+        best = _first_root_batch(np.array(live), 0.0, hi_t)
+    else:
+        best = _first_root_small(live, n, hi_t)
+    return min(best, span) if best < math.inf else math.inf
+
+
+def _first_root_small(rows: list, n: int, hi_t: float) -> float:
+    """:func:`_real_roots` and :func:`_polish_min` (offset 0) on a few rows, as lists."""
+    kept, tops = [], []
+    for r in rows:
+        thr = 1e-14 * max(map(abs, r))
+        top = n
+        for j in range(n - 1, -1, -1):
+            if abs(r[j]) > thr:
+                top = j + 1
+                break
+        if top >= 2:
+            kept.append(r)
+            tops.append(top)
+    if not kept:
+        return math.inf
+    n_ = max(tops)
+    D = n_ - 1
+    Ct = [r[:n_] for r in kept]
+    cands = []
+    if D == 1:
+        for c in Ct:
+            re = -c[0] / c[1]
+            if (re != 0) and re > T_MIN - 1e-6 and re <= hi_t + 1e-6:
+                cands.append((c, re))
+    else:
+        comps = []
+        same = min(tops) == n_
+        for c, top in zip(Ct, tops):
+            g = top - 1
+            lead = c[g]
+            first = [-c[g - 1 - k] / lead for k in range(g)]
+            if not same:
+                first += [0.0 / lead] * (D - g)
+            M = [first]
+            for i in range(D - 1):
+                row = [0.0] * D
+                if same or i < g - 1:
+                    row[i] = 1.0
+                M.append(row)
+            comps.append(M)
+        ev = _eigvals(np.array(comps)).tolist()
+        for c, zs in zip(Ct, ev):
+            for z in zs:
+                re, im = z.real, z.imag
+                if abs(im) <= IMAG_TOL * (1 + abs(re)) and (re != 0 or im != 0) \
+                        and re > T_MIN - 1e-6 and re <= hi_t + 1e-6:
+                    cands.append((c, re))
+    best = math.inf
+    while cands:                              # _polish_min
+        r0 = min(t for _, t in cands)
+        lim = r0 + POLISH_MARGIN * (1 + abs(r0))
+        near = [ct for ct in cands if ct[1] <= lim]
+        cands = [ct for ct in cands if not ct[1] <= lim]
+        tt = _newton(np.array([c for c, _ in near]), np.array([t for _, t in near]))
+        valid = [v for v in tt.tolist() if v > T_MIN and v <= hi_t]
+        if valid:
+            best = min(best, min(valid))
+        if best < math.inf:
+            break
+    return best
 
 
 def earliest_roots_each(C: np.ndarray, x0: float, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
