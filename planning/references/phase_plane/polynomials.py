@@ -449,13 +449,17 @@ def _first_root_batch(C: np.ndarray, off: float, hi_t: float) -> float:
         live = ~done
         if frac < 1.0:
             live &= ~_no_root_screen(C, h)
-        if live.any():
-            got = _real_roots(C[live], 0.0, hi_t, width=n)
-            if got is not None:
-                cands.append(got)
-            done |= live
+        idx = np.nonzero(live)[0]
+        if idx.size:
+            if idx.size <= STAGE_ROWS:
+                cands += _cands_small(C[idx].tolist(), hi_t, width=n)
+            else:
+                got = _real_roots(C[idx], 0.0, hi_t, width=n)
+                if got is not None:
+                    cands += list(zip(got[0].tolist(), got[1].tolist()))
+            done[idx] = True
         if cands:
-            best = _polish_min(list(cands), 0.0, hi_t)
+            best = _polish_lists(list(cands), hi_t)
             if best <= h or frac == 1.0:
                 return best
     return math.inf
@@ -618,11 +622,17 @@ def _earliest_small(rows: list, n: int, d: int, span: float) -> float:
 
 def _first_root_small(rows: list, n: int, hi_t: float) -> float:
     """:func:`_real_roots` and :func:`_polish_min` (offset 0) on a few rows, as lists."""
+    return _polish_lists(_cands_small(rows, hi_t), hi_t)
+
+
+def _cands_small(rows: list, hi_t: float, width: int = 0) -> list:
+    """:func:`_real_roots` (offset 0) on a few rows given as lists: ``[(row, root), ...]``
+    (``width``: the row width of the batch the rows belong to, as there)."""
     kept, tops = [], []
     for r in rows:
         thr = 1e-14 * max(map(abs, r))
-        top = n
-        for j in range(n - 1, -1, -1):
+        top = len(r)
+        for j in range(len(r) - 1, -1, -1):
             if abs(r[j]) > thr:
                 top = j + 1
                 break
@@ -630,8 +640,8 @@ def _first_root_small(rows: list, n: int, hi_t: float) -> float:
             kept.append(r)
             tops.append(top)
     if not kept:
-        return math.inf
-    n_ = max(tops)
+        return []
+    n_ = max(max(tops), width)
     D = n_ - 1
     Ct = [r[:n_] for r in kept]
     cands = []
@@ -640,31 +650,36 @@ def _first_root_small(rows: list, n: int, hi_t: float) -> float:
             re = -c[0] / c[1]
             if (re != 0) and re > T_MIN - 1e-6 and re <= hi_t + 1e-6:
                 cands.append((c, re))
-    else:
-        comps = []
-        same = min(tops) == n_
-        for c, top in zip(Ct, tops):
-            g = top - 1
-            lead = c[g]
-            first = [-c[g - 1 - k] / lead for k in range(g)]
-            if not same:
-                first += [0.0 / lead] * (D - g)
-            M = [first]
-            for i in range(D - 1):
-                row = [0.0] * D
-                if same or i < g - 1:
-                    row[i] = 1.0
-                M.append(row)
-            comps.append(M)
-        ev = _eigvals(np.array(comps)).tolist()
-        for c, zs in zip(Ct, ev):
-            for z in zs:
-                re, im = z.real, z.imag
-                if abs(im) <= IMAG_TOL * (1 + abs(re)) and (re != 0 or im != 0) \
-                        and re > T_MIN - 1e-6 and re <= hi_t + 1e-6:
-                    cands.append((c, re))
+        return cands
+    comps = []
+    same = min(tops) == n_
+    for c, top in zip(Ct, tops):
+        g = top - 1
+        lead = c[g]
+        first = [-c[g - 1 - k] / lead for k in range(g)]
+        if not same:
+            first += [0.0 / lead] * (D - g)
+        M = [first]
+        for i in range(D - 1):
+            row = [0.0] * D
+            if same or i < g - 1:
+                row[i] = 1.0
+            M.append(row)
+        comps.append(M)
+    ev = _eigvals(np.array(comps)).tolist()
+    for c, zs in zip(Ct, ev):
+        for z in zs:
+            re, im = z.real, z.imag
+            if abs(im) <= IMAG_TOL * (1 + abs(re)) and (re != 0 or im != 0) \
+                    and re > T_MIN - 1e-6 and re <= hi_t + 1e-6:
+                cands.append((c, re))
+    return cands
+
+
+def _polish_lists(cands: list, hi_t: float) -> float:
+    """:func:`_polish_min` (offset 0) on candidates ``[(row, root), ...]``."""
     best = math.inf
-    while cands:                              # _polish_min
+    while cands:
         r0 = min(t for _, t in cands)
         lim = r0 + POLISH_MARGIN * (1 + abs(r0))
         near = [ct for ct in cands if ct[1] <= lim]
