@@ -159,7 +159,7 @@ class CandidateSet:
     :class:`Curve` objects are made only when asked for (:meth:`curve`)."""
 
     __slots__ = ("Nm", "Dm", "Dscale", "events", "kinds", "joints", "pairs", "dps", "_curves",
-                 "n")
+                 "n", "_dlim")
 
     def __init__(self, Nm, Dm, kinds, joints, pairs, dps):
         self.Nm, self.Dm = Nm, Dm
@@ -167,6 +167,7 @@ class CandidateSet:
         self.n = len(kinds)
         self.Dscale = np.abs(Dm).max(axis=1) if self.n else np.zeros(0)
         self._curves = [None] * self.n
+        self._dlim = None
         self.events = {}
 
     def curve(self, r: int) -> Curve:
@@ -181,18 +182,19 @@ class CandidateSet:
     def curves(self) -> list:
         return [self.curve(r) for r in range(self.n)]
 
-    def values(self, x: float) -> np.ndarray:
-        """b of every candidate at x (inf where undefined)."""
+    def values(self, x: float) -> list:
+        """b of every candidate at x (inf where undefined), as a list."""
         if not self.n:
-            return np.zeros(0)
+            return []
         n, m = self.Nm.shape[1], self.Dm.shape[1]
-        dv = self.Dm @ (x ** _EXP[:m])
-        nv = self.Nm @ (x ** _EXP[:n])
-        with np.errstate(all="ignore"):
-            out = nv / dv
-        for r in np.nonzero(np.abs(dv) <= D_ZERO * self.Dscale)[0]:
-            out[r] = curve_value(self.curve(r), x)
-        return out
+        pw = x ** _EXP[:max(n, m)]
+        dv = (self.Dm @ pw[:m]).tolist()
+        nv = (self.Nm @ pw[:n]).tolist()
+        sc = self._dlim
+        if sc is None:
+            sc = self._dlim = (D_ZERO * self.Dscale).tolist()
+        return [curve_value(self.curve(r), x) if abs(d) <= sc[r] else nv[r] / d
+                for r, d in enumerate(dv)]
 
 
 def curve_value(c: Curve, x: float) -> float:

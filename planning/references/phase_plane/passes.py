@@ -220,7 +220,7 @@ class Solver:
                 if abs(wc[jd] - w[jd]) <= MATCH_REL * w[jd]:
                     ties.append(c)
             return None, ties
-        vals = ceil.values(x0).tolist() if is_set else [curve_value(c, x0) for c in ceil]
+        vals = ceil.values(x0) if is_set else [curve_value(c, x0) for c in ceil]
         lim = b0 * (1 - CLIP_REL) - 1e-300
         below = [v for v in vals if v < lim and math.isfinite(v)]
         if below:

@@ -55,6 +55,7 @@ T_MIN = 1e-13
 
 
 _SHIFT_CACHE: dict = {}
+_SHIFT_POW: dict = {}
 
 
 def _shift_matrix(x0: float, n: int) -> np.ndarray:
@@ -64,7 +65,9 @@ def _shift_matrix(x0: float, n: int) -> np.ndarray:
     if M is None:
         if len(_SHIFT_CACHE) > 512:
             _SHIFT_CACHE.clear()
-        pw = np.maximum(_EXP[None, :n] - _EXP[:n, None], 0)
+        pw = _SHIFT_POW.get(n)
+        if pw is None:
+            pw = _SHIFT_POW[n] = np.maximum(_EXP[None, :n] - _EXP[:n, None], 0)
         M = _SHIFT_CACHE[key] = _BIN[:n, :n] * (x0 ** pw)
     return M
 
