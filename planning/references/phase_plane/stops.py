@@ -197,10 +197,19 @@ def _is_stop(pc: Piece, z: float, kk: int) -> bool:
     return True
 
 
+def _trimmed_len(a: np.ndarray) -> int:
+    """len(np.trim_zeros(a, "b")) (that call costs ~0.3 ms in numpy 2)."""
+    v = a.tolist()
+    n = len(v)
+    while n and v[n - 1] == 0:
+        n -= 1
+    return n
+
+
 def interior_stops(pc: Piece) -> list[float]:
     """Local coordinates of the interior stop points of a piece."""
-    j0 = max(pc.act, key=lambda j: len(np.trim_zeros(pc.P[j], "b")))
-    pj = np.trim_zeros(pc.P[j0], "b")
+    j0 = max(pc.act, key=lambda j: _trimmed_len(pc.P[j]))
+    pj = pc.P[j0][:_trimmed_len(pc.P[j0])]
     if len(pj) <= 1:
         return []
     rts = sorted(r.real for r in np.roots(pj[::-1])
