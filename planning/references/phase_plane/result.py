@@ -73,9 +73,32 @@ class Arc:
             if 0 < i0 < len(n):              # a rest or zero-inertia end: N vanishes there
                 n[:i0] = 0.0
                 self.n_ends.append((x0, n))
-        self.v0 = float(self.joint_speed(np.array([self.xa]), +1)[0]) \
-            if self.kind in ("accel", "decel") else 0.0
-        self.duration = float(self.t_local(np.array([self.xb]))[0])
+        # v0 and the duration: t_local / joint_speed at one point, in plain floats
+        if self.kind in ("accel", "decel"):
+            self.v0 = self._speed1(self.xa, +1)
+            self.duration = abs(self._speed1(self.xb, -1) - self.v0) / self.A[self.joint]
+        elif self.kind == "velocity":
+            self.v0 = 0.0
+            Qj = pc.Q[self.joint]
+            self.duration = abs(pval(Qj, self.xb) - pval(Qj, self.xa)) / self.V[self.joint]
+        else:
+            self.v0 = 0.0
+            self.duration = float(self.t_local(np.array([self.xb]))[0])
+
+    def _speed1(self, x: float, side: int) -> float:
+        """:meth:`joint_speed` at one point (the same operations on floats)."""
+        pc, j = self.pc, self.joint
+        N = pval(self.nl, x - self.x_anc)
+        half = 0.5 * (self.xb - self.xa)
+        for x0, n in self.n_ends:
+            if abs(x - x0) <= half:
+                N = pval(n, x - x0)
+        N = max(N, 0.0)
+        p = pval(pc.P[j], x)
+        if abs(p) <= EVAL_D_ZERO * np.abs(pc.P[j]).max():
+            p = pval(pc.P[j], min(max(x + side * 1e-7, self.xa), self.xb))
+        sg = 1.0 if p > 0 else (-1.0 if p < 0 else (0.0 if p == 0 else p))
+        return sg * math.sqrt(N)
 
     def __repr__(self):
         j = "" if self.joint is None else f" joint={self.joint}"
@@ -186,7 +209,7 @@ class Arc:
         sg = np.sign(p)
         bad = np.abs(p) <= EVAL_D_ZERO * np.abs(pc.P[j]).max()
         if np.any(bad):
-            xm = np.clip(x + side * 1e-7, self.xa, self.xb)
+            xm = np.minimum(np.maximum(x + side * 1e-7, self.xa), self.xb)   # np.clip
             sg = np.where(bad, np.sign(pvals(pc.P[j], xm)), sg)
         return sg * np.sqrt(N)
 
