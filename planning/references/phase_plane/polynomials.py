@@ -318,15 +318,17 @@ _SUBDIAG: dict = {}
 
 
 def _eigvals(comp: np.ndarray) -> np.ndarray:
-    """Complex eigenvalues of a stack of real matrices: LAPACK's geev through numpy's
-    gufunc, without ``np.linalg.eigvals``' per-call checks (~80 us each here); any input
-    or result that is not finite goes through ``np.linalg.eigvals`` itself, which raises
+    """Complex eigenvalues of a stack of companion matrices: LAPACK's geev through numpy's
+    gufunc, without ``np.linalg.eigvals``' per-call checks (~80 us each here); an input
+    or a result that is not finite goes through ``np.linalg.eigvals`` itself, which raises
     its usual errors (non-finite input, no convergence)."""
-    try:
-        with np.errstate(invalid="raise"):
-            w = _umath_linalg.eigvals(comp, signature="d->D")
-    except FloatingPointError:
-        w = None
+    w = None
+    if np.isfinite(comp[:, 0, :]).all():    # (the other rows are 0 / 1)
+        try:
+            with np.errstate(invalid="raise"):
+                w = _umath_linalg.eigvals(comp, signature="d->D")
+        except FloatingPointError:
+            w = None
     if w is None or not np.isfinite(w).all():
         with np.errstate(all="ignore"):
             return np.linalg.eigvals(comp)
