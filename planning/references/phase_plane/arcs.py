@@ -275,7 +275,11 @@ def free_slopes(pc: Piece, A, x0: float, b0: float, d: int, sg):
         w = dv * b0
         nx = 2.0 * sig * Al[n] * p * L            # dN/dx = 2 sigma A_j dq_j/dx
         dx = 2.0 * p * dP_[n]
-        slopes.append((nx * dv - w * dx) / (dv * dv))
+        num, den = nx * dv - w * dx, dv * dv
+        if den == 0.0:                            # dv*dv underflows: numpy's x/0
+            slopes.append(math.copysign(math.inf, num) if num != 0 else math.nan)
+        else:
+            slopes.append(num / den)
         nz.append(n)
     return slopes, nz, degen
 
