@@ -412,3 +412,51 @@ def test_stress_random_problems_slow(block):
 @pytest.mark.parametrize("seed", STRESS_REGRESSIONS)
 def test_stress_regressions(seed):
     _stress_check(seed, with_oracle=True)
+
+
+# ------------------------------------------------------------------ event search paths
+def _root_batch(rng):
+    """A random event batch: rows from chosen real roots (some double, some at the current
+    point, some at the far end), lower-degree rows, and rows with no root on the search."""
+    m = int(rng.integers(1, 60))
+    n = int(rng.integers(2, 10))
+    rows = []
+    for _ in range(m):
+        deg = int(rng.integers(1, n))
+        kind = rng.random()
+        if kind < 0.2:                      # no real root: positive definite-ish
+            c = np.abs(rng.normal(size=deg + 1)) + 0.1
+        else:
+            r = list(rng.uniform(-0.5, 1.5, deg))
+            if deg >= 2 and rng.random() < 0.3:
+                r[1] = r[0]                 # a double root (tangency)
+            if rng.random() < 0.2:
+                r[-1] = 0.0                 # a root at the current point
+            c = np.polynomial.polynomial.polyfromroots(r) * rng.choice([-1.0, 1.0])
+            c *= 10.0 ** rng.uniform(-3, 3)
+        rows.append(np.pad(c, (0, n - len(c))))
+    return np.array(rows)
+
+
+def test_event_search_paths_identical(monkeypatch):
+    """The plain-float path for small batches and the staged search for large ones give
+    exactly (bit for bit) the earliest root of the one-call numpy route."""
+    from planning.references.phase_plane import polynomials as PL
+
+    rng = np.random.default_rng(2024)
+    cases = []
+    for _ in range(400):
+        C = _root_batch(rng)
+        d = 1 if rng.random() < 0.6 else -1
+        local = bool(rng.random() < 0.5)
+        x0 = 0.0 if local else float(rng.uniform(0.0, 1.0))
+        span = float(rng.uniform(0.05, 1.0))
+        cases.append((C, x0, d, span, local))
+    got = [PL.earliest_root(C, x0, d, sp, True, local) for C, x0, d, sp, local in cases]
+    monkeypatch.setattr(PL, "SMALL_BATCH", 0)
+    monkeypatch.setattr(PL, "STAGE_ROWS", 10 ** 9)
+    ref = [PL.earliest_root(C, x0, d, sp, True, local) for C, x0, d, sp, local in cases]
+    assert sum(np.isfinite(ref)) > 200 and sum(not np.isfinite(v) for v in ref) > 10
+    assert sum(C.shape[0] * C.shape[1] <= 160 for C, *_ in cases) > 50
+    assert sum(C.shape[0] > 8 for C, *_ in cases) > 200
+    assert got == ref
