@@ -11,10 +11,9 @@ trajectory's breakpoints: the candidates are the piece ends and the roots of
   :math:`q_i^{(k+1)}` are the eigenvalues of its companion matrix (one batched
   ``numpy.linalg.eigvals`` per degree), on the piece rescaled to [0, 1].
 * ``joint_polynomials(joint)`` (other exact trajectories): the same, one piece at a time.
-* Otherwise the roots are bracketed on a dense sample and refined by Brent's
-  method to machine precision; where the next derivative is not available
-  (``k = max_order``), the sampled maximum is refined by a bounded scalar
-  maximisation instead.
+* Otherwise the local maxima of :math:`|q_i^{(k)}|` are bracketed on a dense sample and
+  refined, all brackets of all joints at once, by scipy's elementwise
+  ``find_minimum`` (one trajectory evaluation per iteration).
 """
 
 from __future__ import annotations
@@ -22,7 +21,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import brentq, minimize_scalar
 
 from kinematics.errors import InvalidInputError
 
@@ -252,11 +250,13 @@ def _sampled_peaks(traj, order: int, samples_per_piece: int = 1001, joints=None,
     r"""Peaks for general trajectories, vectorised over all pieces and joints.
 
     Every piece is sampled (``min(samples_per_piece, total / pieces)`` points, at
-    least 9, strictly inside the piece so that one-sided limits are used); the
-    brackets whose sampled :math:`|f|` is within ``near`` (relative) of the sampled
-    maximum (at most ``refine`` of them, the highest first) are refined: by Brent's
-    method on the next derivative when the trajectory has it, else by a bounded
-    scalar maximisation.
+    least 9, strictly inside the piece so that one-sided limits are used).  The sampled
+    local maxima of :math:`|f|` within ``near`` (relative) of the sampled maximum (at
+    most ``refine`` per joint, the highest first) are refined together, all joints at
+    once, by ``scipy.optimize.elementwise.find_minimum`` on :math:`-|f|` (one trajectory
+    evaluation per iteration for every bracket); a local maximum at a piece's first or
+    last sample is bracketed by that sample, the midpoint to its neighbour and the
+    neighbour, or kept as it is when the midpoint is lower (the peak is the piece end).
     """
     joints = list(range(traj.dof)) if joints is None else list(joints)
     bps = np.asarray(traj.breakpoints, dtype=float)
@@ -267,32 +267,55 @@ def _sampled_peaks(traj, order: int, samples_per_piece: int = 1001, joints=None,
     eps = 1e-12 * np.maximum(1.0, b)
     u = np.linspace(0.0, 1.0, m)
     t = ((a + eps)[:, None] + (b - a - 2 * eps)[:, None] * u[None, :])      # (pieces, m)
-    F = traj(t.ravel(), order).reshape(t.shape + (traj.dof,))
-    have_next = order + 1 <= traj.max_order
-    G = traj(t.ravel(), order + 1).reshape(t.shape + (traj.dof,)) if have_next else None
+    F = np.abs(traj(t.ravel(), order).reshape(t.shape + (traj.dof,)))
+    cand_t, cand_j = [], []                        # candidate times and their joints
+    lo, mid, hi, bj = [], [], [], []               # brackets for the batched refinement
+    ends = []                                      # (t_end, t_mid, t_neighbour, joint)
+    pad = np.full((t.shape[0], 1), -np.inf)
+    for joint in joints:
+        af = F[..., joint]
+        top = af.max()
+        cand_t.append(t.ravel()[np.argmax(af)])
+        cand_j.append(joint)
+        left = np.concatenate([pad, af[:, :-1]], axis=1)
+        right = np.concatenate([af[:, 1:], pad], axis=1)
+        loc = (af >= left) & (af >= right) & (af >= (1 - near) * top) & (af > 0)
+        for i, k in _best(loc, af, refine):
+            if 0 < k < m - 1:
+                lo.append(t[i, k - 1]), mid.append(t[i, k]), hi.append(t[i, k + 1])
+                bj.append(joint)
+            elif m > 1:
+                kn = 1 if k == 0 else m - 2
+                ends.append((t[i, k], 0.5 * (t[i, k] + t[i, kn]), t[i, kn], joint))
+    if ends:
+        e = np.array(ends)
+        ej = e[:, 3].astype(int)
+        fm = np.abs(traj(e[:, 1], order)[np.arange(len(e)), ej])
+        fe = np.abs(traj(e[:, 0], order)[np.arange(len(e)), ej])
+        for (te, tm, tn, j), vm, ve in zip(ends, fm, fe):
+            if vm > ve:                            # the peak is inside: bracket it
+                lo.append(min(te, tn)), mid.append(tm), hi.append(max(te, tn)), bj.append(j)
+    if lo:
+        from scipy.optimize.elementwise import find_minimum
+
+        jj = np.array(bj, dtype=int)
+
+        def neg_abs(x, j):
+            x = np.asarray(x, float)
+            v = traj(x.ravel(), order)[np.arange(x.size), np.ravel(j)]
+            return -np.abs(v).reshape(x.shape)
+
+        res = find_minimum(neg_abs, (np.array(lo), np.array(mid), np.array(hi)),
+                           args=(jj,), tolerances={"xrtol": 1e-12, "xatol": 1e-15})
+        cand_t.extend(np.where(np.isfinite(res.x), res.x, np.array(mid)).tolist())
+        cand_j.extend(bj)
+    ct, cj = np.array(cand_t), np.array(cand_j, dtype=int)
+    vals = traj(ct, order)[np.arange(ct.size), cj]
     out = []
     for joint in joints:
-        af = np.abs(F[..., joint])
-        top = af.max()
-        cand_t = [t.ravel()[np.argmax(af)]]
-        if have_next:
-            g = G[..., joint]
-            fun = lambda x, j=joint: float(traj(np.array([x]), order + 1)[0, j])  # noqa: E731
-            hi = np.maximum(af[:, :-1], af[:, 1:])
-            sc = (np.sign(g[:, :-1]) * np.sign(g[:, 1:]) < 0) & (hi >= (1 - near) * top)
-            for i, k in _best(sc, hi, refine):
-                cand_t.append(brentq(fun, t[i, k], t[i, k + 1], xtol=1e-15, rtol=1e-15))
-        else:
-            fv = lambda x, j=joint: -abs(float(traj(np.array([x]), order)[0, j]))  # noqa: E731
-            for i, k in _best(af >= (1 - near) * top, af, refine):
-                lo, hi_ = t[i, max(k - 1, 0)], t[i, min(k + 1, m - 1)]
-                if hi_ > lo:
-                    res = minimize_scalar(fv, bounds=(lo, hi_), method="bounded",
-                                          options={"xatol": 1e-14})
-                    cand_t.append(float(res.x))
-        vals = traj(np.array(cand_t), order)[..., joint]
-        k = int(np.argmax(np.abs(vals)))
-        out.append(Peak(joint, order, float(abs(vals[k])), float(cand_t[k]), float(vals[k])))
+        sel = np.flatnonzero(cj == joint)
+        k = sel[int(np.argmax(np.abs(vals[sel])))]
+        out.append(Peak(joint, order, float(abs(vals[k])), float(ct[k]), float(vals[k])))
     return out
 
 
