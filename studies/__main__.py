@@ -25,6 +25,8 @@ MAX_REPEATS = 1000
 MAX_WORKERS = 256
 #: seconds to wait for a scheduler to answer before refusing ``--scheduler``
 CONNECT_TIMEOUT = 5.0
+#: the range of ``sweep --lost-after`` [s]
+LOST_AFTER_RANGE = (1.0, 3600.0)
 
 
 class _Parser(argparse.ArgumentParser):
@@ -47,6 +49,17 @@ def _int_in(lo: int, hi: int):
 
 
 _positive_int = _int_in(1, 10**9)
+
+
+def _seconds(text: str) -> float:
+    lo, hi = LOST_AFTER_RANGE
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number of seconds, got {text!r}") from None
+    if not lo <= v <= hi:
+        raise argparse.ArgumentTypeError(f"expected seconds in [{lo:g}, {hi:g}], got {text!r}")
+    return v
 
 
 def _bound(text: str) -> float:
@@ -117,6 +130,9 @@ def _parser() -> argparse.ArgumentParser:
                    help="address of a Dask scheduler, tcp://HOST:PORT")
     w.add_argument("--points", type=_positive_int, default=None,
                    help="grid values per axis, or number of random samples")
+    w.add_argument("--lost-after", type=_seconds, default=None, metavar="SECONDS",
+                   help="give up after this long without a reachable scheduler or without "
+                        "any worker (default: 30)")
     store(w)
     w.add_argument("--no-progress", action="store_true")
     w.add_argument("--no-figures", action="store_true")
@@ -218,7 +234,8 @@ def _command(args) -> int:
         summary = run_named(args.name, args.out, points=args.points, workers=args.workers,
                             scheduler=args.scheduler, progress=not args.no_progress,
                             figures=not args.no_figures, fresh=args.fresh,
-                            retry_errors=args.retry_errors).summary
+                            retry_errors=args.retry_errors,
+                            lost_after=args.lost_after).summary
         return print_sweep_summary(summary)
     elif args.command == "report":
         from studies.report import ReportCutShort, build_report

@@ -6,7 +6,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from studies.markdown import figure_links
-from studies.sweeps.engine import SweepSummary, load_csv, run_sweep
+from studies.sweeps.engine import LOST_AFTER, SweepSummary, load_csv, run_sweep
 from studies.sweeps.registry import STUDIES, Study
 
 
@@ -58,16 +58,18 @@ def max_points(name: str) -> int:
 def run_named(name: str, out: Path, *, points: int | None = None, workers: int | None = None,
               scheduler: str | None = None, progress: bool = True,
               figures: bool = True, fresh: bool = False,
-              retry_errors: bool = False) -> SweepOutput:
+              retry_errors: bool = False, lost_after: float | None = None) -> SweepOutput:
     r"""Run the sweep (resuming its store; :class:`~studies.sweeps.store.StoreError` if the
     store holds another sweep or is in use), then its figures and ``NAME.md`` if every
-    point is done."""
+    point is done.  ``lost_after``: seconds without a reachable scheduler or without any
+    worker before the sweep gives up (default :data:`~studies.sweeps.engine.LOST_AFTER`)."""
     study = STUDIES[name]
     space = space_of(name, points)
     summary = run_sweep(name, space, out, fn=study.fn, columns=study.columns,
                         settings=study.settings, workers=workers, scheduler=scheduler,
                         progress=progress, identity={"version": toolkit_version()}, fresh=fresh,
-                        retry_errors=retry_errors)
+                        retry_errors=retry_errors,
+                        lost_after=LOST_AFTER if lost_after is None else lost_after)
     if figures and summary.complete and not summary.interrupted:
         figs, md = write_summary(study, out)
         return SweepOutput(summary, md, figs)

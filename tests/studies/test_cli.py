@@ -47,6 +47,8 @@ def _bad_cases(tmp):
         "repeats-0": ["compare", "--repeats", "0"],
         "repeats-negative": ["compare", "--repeats", "-5"],
         "workers-0": ["report", "--workers", "0"],
+        "lost-after-0": ["sweep", "velocity-bounds", "--lost-after", "0"],
+        "lost-after-nan": ["sweep", "velocity-bounds", "--lost-after", "nan"],
         "nonsense": ["nonsense"],
     }
 
@@ -56,7 +58,7 @@ CASES = [
     "workers-and-scheduler", "not-an-address", "closed-port", "out-is-a-file",
     "out-under-a-file", "out-not-writable", "out-empty", "accel-one-value", "accel-huge",
     "jerk-inf", "accel-nan", "accel-negative", "repeats-0", "repeats-negative", "workers-0",
-    "nonsense"]
+    "lost-after-0", "lost-after-nan", "nonsense"]
 
 
 @pytest.mark.parametrize("case", CASES)

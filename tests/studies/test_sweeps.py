@@ -419,11 +419,12 @@ def external_cluster():
 @pytest.mark.slow
 @pytest.mark.parametrize("victim", ["scheduler", "worker"])
 def test_external_cluster_going_away_ends_the_sweep(tmp_path, external_cluster, victim):
-    from studies.sweeps.engine import LOST_AFTER
+    LOST_AFTER = 8.0                    # --lost-after (the default 30 s is the same code)
 
     addr, procs = external_cluster
     csvp = tmp_path / "velocity-bounds.csv"
-    proc = subprocess.Popen(sweep_cmd(tmp_path, 20, "--scheduler", addr), cwd=ROOT, env=ENV,
+    proc = subprocess.Popen(sweep_cmd(tmp_path, 20, "--scheduler", addr, "--lost-after",
+                                      str(LOST_AFTER)), cwd=ROOT, env=ENV,
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                             start_new_session=True)
     try:
