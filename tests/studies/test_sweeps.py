@@ -164,7 +164,8 @@ def test_summary_from_rows_without_rerunning_points(tmp_path, monkeypatch):
                                        (signal.SIGKILL, False)],
                          ids=["ctrl-c", "ctrl-c-twice", "kill"])
 def test_interrupted_sweep_resumes_every_point_exactly_once(tmp_path, sig, twice):
-    cmd = [sys.executable, "-m", "studies", "sweep", "velocity-bounds", "--points", "7",
+    # 100 points: the signal must arrive while points are left (about 45 ms each)
+    cmd = [sys.executable, "-m", "studies", "sweep", "velocity-bounds", "--points", "10",
            "--workers", "1", "--out", str(tmp_path), "--no-progress", "--no-figures"]
     csvp = tmp_path / "velocity-bounds.csv"
     proc = subprocess.Popen(cmd, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
@@ -183,14 +184,15 @@ def test_interrupted_sweep_resumes_every_point_exactly_once(tmp_path, sig, twice
             proc.send_signal(sig)              # a second Ctrl-C during the shutdown
     _, err = proc.communicate(timeout=60)
     if sig == signal.SIGINT:
-        assert proc.returncode == 130 and "Traceback" not in err.decode(), err.decode()
+        assert proc.returncode == 130 and "Traceback" not in err.decode(), \
+            (proc.returncode, len(done_points(csvp)), err.decode())
     first = done_points(csvp)
-    assert 5 <= len(first) < 49
+    assert 5 <= len(first) < 100
     done = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=300,
                           env=ENV)
     assert done.returncode == 0, done.stderr
     counts, _ = _counts(csvp)
-    assert set(counts) == {str(i) for i in range(49)}
+    assert set(counts) == {str(i) for i in range(100)}
     assert set(counts.values()) == {5}        # every point once, all its methods
 
 
