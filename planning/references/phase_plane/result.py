@@ -206,32 +206,66 @@ class Arc:
         return (np.sum(gw * pc.L / np.sqrt(bb), axis=1) * h[:, 0]).reshape(x.shape)
 
 
-    def x_of_t(self, tl, steps: int = 60):
+    def x_of_t(self, tl, steps: int = 60, table=None):
         r"""Local coordinate reached at time tl after the start of the arc (vectorised).
 
         Safeguarded Newton on :math:`t(x) - t_l` (slope :math:`L/\dot s`), bisection when a
         step leaves the bracket; on a velocity arc on the saturating joint's position
         (:math:`|\Delta q_j| = V_j t`).  On acceleration arcs :math:`t(x) = |v_j(x) - v_0|/A_j`
         with the joint speed from the deflated N (:meth:`n_of`): accurate at rest ends and
-        linear at zero-inertia ends."""
+        linear at zero-inertia ends.  ``table`` (from :meth:`time_table`) starts every point
+        in its bracket of the table, at the linear interpolation: the same root, in fewer
+        steps."""
         tl = np.clip(np.asarray(tl, float), 0.0, self.duration)
-        lo = np.full(tl.shape, self.xa)
-        hi = np.full(tl.shape, self.xb)
-        x = self.xa + (self.xb - self.xa) * tl / max(self.duration, 1e-300)
+        if table is None:
+            lo = np.full(tl.shape, self.xa)
+            hi = np.full(tl.shape, self.xb)
+            x = self.xa + (self.xb - self.xa) * tl / max(self.duration, 1e-300)
+        else:
+            xs, ts = table
+            k = np.clip(np.searchsorted(ts, tl, side="right") - 1, 0, len(ts) - 2)
+            lo, hi = xs[k].copy(), xs[k + 1].copy()
+            w = np.where(ts[k + 1] > ts[k], (tl - ts[k]) / (ts[k + 1] - ts[k]), 0.5)
+            x = lo + (hi - lo) * np.clip(w, 0.0, 1.0)
+        xtol = X_TOL * max(1.0, abs(self.xb))
+        prev = np.full(tl.shape, np.inf)            # the last Newton step's size
+        act = np.arange(tl.size)                    # points not converged yet
+        x, lo, hi, tl_a = x.ravel().copy(), lo.ravel(), hi.ravel(), tl.ravel()
+        xa, lo_a, hi_a, tla = x, lo, hi, tl_a
         for _ in range(steps):
-            gx, slope = self._residual(x, tl)
-            lo = np.where(gx < 0, x, lo)
-            hi = np.where(gx >= 0, x, hi)
+            gx, slope = self._residual(xa, tla)
+            lo_a = np.where(gx < 0, xa, lo_a)
+            hi_a = np.where(gx >= 0, xa, hi_a)
             with np.errstate(all="ignore"):
-                xn = x - gx / slope
-            mid = 0.5 * (lo + hi)
-            xn = np.where(np.isfinite(xn) & (xn > lo) & (xn < hi), xn, mid)
-            done = (np.abs(xn - x) <= X_TOL * max(1.0, abs(self.xb))) | \
-                (np.abs(gx) <= T_TOL * (self.duration + tl))
-            x = np.where(np.abs(gx) <= T_TOL * (self.duration + tl), x, xn)
-            if np.all(done | (hi - lo <= X_TOL * max(1.0, abs(self.xb)))):
+                xn = xa - gx / slope
+            newton = np.isfinite(xn) & (xn >= lo_a) & (xn <= hi_a)
+            xn = np.where(newton, xn, 0.5 * (lo_a + hi_a))
+            small = np.abs(gx) <= T_TOL * (self.duration + tla)
+            step = np.abs(xn - xa)
+            # converged: a step or a residual at the tolerance, or Newton steps that no
+            # longer shrink once they are tiny (the residual's rounding level, which can
+            # exceed T_TOL when it is the difference of two large positions or speeds)
+            done = small | (step <= xtol) | (hi_a - lo_a <= xtol) | \
+                (newton & (prev[act] <= 1e-11 * max(1.0, abs(self.xb)))
+                 & (step >= 0.25 * prev[act]))
+            xa = np.where(small, xa, xn)
+            prev[act] = np.where(newton, step, np.inf)
+            x[act] = xa
+            keep = ~done
+            if not keep.any():
                 break
+            act, xa, lo_a, hi_a, tla = act[keep], xa[keep], lo_a[keep], hi_a[keep], tla[keep]
+        x = x.reshape(tl.shape)
         return np.where(tl >= self.duration, self.xb, np.where(tl <= 0, self.xa, x))
+
+    def time_table(self, n: int = 17):
+        r"""``(x, t)`` at ``n`` equally spaced local coordinates of the arc (t from
+        :meth:`t_local`, made non-decreasing): brackets for :meth:`x_of_t`."""
+        xs = np.linspace(self.xa, self.xb, n)
+        ts = np.empty(n)
+        ts[0], ts[-1] = 0.0, self.duration      # the ends exactly (t_local is 0/0 at a stop)
+        ts[1:-1] = np.clip(self.t_local(xs[1:-1]), 0.0, self.duration)
+        return xs, np.maximum.accumulate(ts)
 
     def _residual(self, x, tl):
         """t(x) - tl and its x-derivative (on velocity arcs from the saturating joint's

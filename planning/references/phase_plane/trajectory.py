@@ -44,6 +44,7 @@ class PhasePlaneTrajectory(Trajectory):
             tb += list(result.t_of_s(np.array(result.breakpoints, float)))
         tb = np.unique(np.clip(np.array(tb, float), 0.0, result.T))
         self._bps = tuple(float(t) for t in tb)
+        self._tables = {}               # arc index -> Arc.time_table(), built when first used
 
     @property
     def breakpoints(self) -> tuple[float, ...]:
@@ -69,7 +70,9 @@ class PhasePlaneTrajectory(Trajectory):
         for i in np.unique(idx):
             m = idx == i
             a = arcs[i]
-            s[m] = a.pc.s_o + a.x_of_t(tl[m]) * a.pc.L
+            if i not in self._tables:
+                self._tables[i] = a.time_table()
+            s[m] = a.pc.s_o + a.x_of_t(tl[m], table=self._tables.get(i)) * a.pc.L
         return s, idx, tl
 
     def __call__(self, t, order: int = 0):
