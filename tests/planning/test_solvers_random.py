@@ -144,7 +144,9 @@ def test_piecewise_path_breakpoints_in_grid():
     rng = np.random.default_rng(1)
     p = waypoint_path(np.cumsum(rng.uniform(-1, 1, (5, 6)), axis=0))
     b = JointBounds((1.0,) * 6, (2.0,) * 6)
-    for r in (toppra_min_time(p, b), fixed_path_min_time(p, b)):
+    # toppra's default grid; casadi's adaptive grid at 300 intervals (its default 2500 on
+    # 6 joints costs ~20 s: the same grid construction)
+    for r in (toppra_min_time(p, b), fixed_path_min_time(p, b, n=300, grid="adaptive")):
         assert r.ok and verify(r.trajectory, b).feasible
         u_of_s = r.details["s_of_u"](r.details["gridpoints"])
         for bp in p.breakpoints:
