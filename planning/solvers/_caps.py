@@ -3,13 +3,19 @@ r"""Velocity caps of the velocity-only solvers: node bounds on b that hold betwe
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
 
+from ..errors import InvalidInputError
+from ..grids import gridpoints
 from ._common import (
     SolverPath,
+    check_inputs,
+    grid_with_breakpoints,
     solver_path,
+    time_scale,
 )
 
 # ----------------------------------------------------------------- velocity caps
@@ -154,3 +160,41 @@ def caps_profile(path, P: SolverPath, u: np.ndarray, sdot: np.ndarray):
     from ..trajectory import ProfileTrajectory
 
     return ProfileTrajectory(path, P.s_of_u(u), P.length * sdot)
+
+
+@dataclass(frozen=True)
+class VelocitySetup:
+    r"""What both velocity-only solvers start from (:func:`velocity_setup`): the path as a
+    Path, its :class:`SolverPath` ``P``, the gridpoints ``u`` (breakpoints included), the
+    caps of :func:`velocity_caps` (None where they are not available) and the time scale
+    ``lam`` (None without caps)."""
+
+    path: object
+    P: SolverPath
+    u: np.ndarray
+    caps: np.ndarray | None
+    lam: float | None
+
+
+def velocity_setup(path, bounds, n: int, grid: str, method: str,
+                   other: str) -> VelocitySetup:
+    r"""The common set-up of :func:`~planning.solvers.toppra_adapter.toppra_min_time_velocity`
+    and :func:`~planning.solvers.casadi_fixed_path.fixed_path_min_time_velocity`: inputs
+    checked (``method`` names the solver in the messages, ``other`` the function that
+    takes acceleration bounds), the grid of ``n`` intervals of kind ``grid`` with the
+    path's breakpoints, the caps and the time scale.
+
+    Raises
+    ------
+    InvalidInputError
+        ``bounds`` with an acceleration or jerk bound, or of another joint count.
+    """
+    path = check_inputs(path, bounds, method)
+    if bounds.has_acceleration or np.any(np.isfinite(bounds.by_order(3))):
+        raise InvalidInputError(f"bounds: velocity bounds only ({other} takes "
+                                f"acceleration bounds)")
+    P = cached_solver_path(path)
+    u = grid_with_breakpoints(gridpoints(int(n), grid), P.breakpoints)
+    caps = velocity_caps(P, u, bounds.v)
+    lam = None if caps is None else time_scale(P, bounds, u)
+    return VelocitySetup(path, P, u, caps, lam)

@@ -46,9 +46,8 @@ from ..grids import gridpoints
 from ..results import MinTimeResult, Status
 from ..trajectory import ProfileTrajectory
 from ._caps import (
-    cached_solver_path,
     caps_profile,
-    velocity_caps,
+    velocity_setup,
 )
 from ._casadi_common import IPOPT_DEFAULTS, _casadi, _stats
 from ._common import (
@@ -438,21 +437,16 @@ def fixed_path_min_time_velocity(path, bounds: JointBounds, *, n: int = 400,
     InvalidInputError
         ``bounds`` with an acceleration or jerk bound, or of another joint count.
     """
-    path = check_inputs(path, bounds, "casadi fixed path, velocity only")
-    if bounds.has_acceleration or np.any(np.isfinite(bounds.by_order(3))):
-        raise InvalidInputError("bounds: velocity bounds only (fixed_path_min_time takes "
-                                "acceleration bounds)")
+    t0 = time.perf_counter()                # the set-up counts, as before
+    S = velocity_setup(path, bounds, n, grid, "casadi fixed path, velocity only",
+                       "fixed_path_min_time")
     name = "casadi-fixed-path-velocity"
-    t0 = time.perf_counter()
-    P = cached_solver_path(path)
-    u = grid_with_breakpoints(gridpoints(n, grid), P.breakpoints)
-    caps = velocity_caps(P, u, bounds.v)
+    path, P, u, caps, lam = S.path, S.P, S.u, S.caps, S.lam
     if caps is None:
         r = fixed_path_min_time(path, bounds, n=n, grid=grid, ipopt=ipopt)
         r.details["between"] = "repair"
         return r
     ni = u.size - 1
-    lam = time_scale(P, bounds, u)
     ub = np.minimum(caps[1:-1] * lam ** 2, B_CAP)                # in the units of w
     solver = _velocity_solver(ni, dict(ipopt or {}))
     t1 = time.perf_counter()

@@ -52,9 +52,8 @@ from ..paths import as_path
 from ..results import MinTimeResult, Status
 from ..trajectory import ProfileTrajectory
 from ._caps import (
-    cached_solver_path,
     caps_profile,
-    velocity_caps,
+    velocity_setup,
 )
 from ._common import (
     CALLABLE_NOTE,
@@ -451,21 +450,15 @@ def toppra_min_time_velocity(path, bounds: JointBounds, *, n: int = 400,
     """
     import toppra.algorithm as algo
 
-    path = check_inputs(path, bounds, "toppra, velocity only")
-    if bounds.has_acceleration or np.any(np.isfinite(bounds.by_order(3))):
-        raise InvalidInputError("bounds: velocity bounds only (toppra_min_time takes "
-                                "acceleration bounds)")
+    t0 = time.perf_counter()                # the set-up counts, as before
+    S = velocity_setup(path, bounds, n, grid, "toppra, velocity only", "toppra_min_time")
     C = _classes()
     name = "toppra-velocity"
-    t0 = time.perf_counter()
-    P = cached_solver_path(path)
-    g = grid_with_breakpoints(gridpoints(int(n), grid), P.breakpoints)
-    caps = velocity_caps(P, g, bounds.v)
+    path, P, g, caps, lam = S.path, S.P, S.u, S.caps, S.lam
     if caps is None:
         r = toppra_min_time(path, bounds, n=n, grid=grid)
         r.details["between"] = "repair"
         return r
-    lam = time_scale(P, bounds, g)
     base = {"between": "caps", "n": g.size - 1, "grid": grid, "gridpoints": g,
             "time_scale": lam, "caps": caps, "stop_points": (), "s_of_u": P.s_of_u}
 
