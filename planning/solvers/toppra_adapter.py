@@ -422,6 +422,58 @@ def toppra_min_time(path, bounds: JointBounds, *, n: int | None = None,
     return out
 
 
+def _lean_toppra():
+    r"""``toppra.algorithm.TOPPRA`` with its two per-stage steps without their Python
+    overhead (built on first use).
+
+    ``_one_step`` (backward pass) and ``_forward_step`` make the same calls of the
+    solver wrapper's ``solve_stagewise_optim``, in the same order and with the same
+    arguments (the objective vectors are built once per instance instead of once per
+    stage), and return the same values: the parametrisation is bit-identical (tested
+    against ``TOPPRA``); toppra's own passes (``compute_controllable_sets``,
+    ``compute_parameterization``) run unchanged.  Measured on the exam path, 200
+    intervals (loaded machine): 15.0 -> 8.2 ms CPU per ``compute_parameterization``.
+    """
+    hit = _CLASSES.get("lean")
+    if hit is not None:
+        return hit
+    _toppra()
+    import toppra.algorithm as algo
+
+    nan2 = (np.nan, np.nan)
+
+    class LeanTOPPRA(algo.TOPPRA):
+        def __init__(self, *args, **kwargs):
+            super().__init__(*args, **kwargs)
+            sw = self.solver_wrapper
+            nv = sw.get_no_vars()
+            up = np.zeros(nv)
+            up[0], up[1] = 1e-9, -1
+            self._g_up, self._g_down = up, -up
+            d = np.asarray(sw.get_deltas())
+            fw = np.zeros((d.size, nv))
+            fw[:, 1] = -1
+            fw[:, 0] = -2 * d
+            self._g_fw = fw
+            self._solve = sw.solve_stagewise_optim
+
+        def _one_step(self, i, K_next):
+            lo, hi = K_next[0], K_next[1]
+            if lo != lo or hi != hi or i < 0 or i > self._N:
+                return np.array(nan2)
+            x_upper = self._solve(i, None, self._g_up, np.nan, np.nan, lo, hi)[1]
+            x_lower = self._solve(i, None, self._g_down, np.nan, np.nan, lo, hi)[1]
+            return np.array((x_lower, x_upper))
+
+        def _forward_step(self, i, x, K_next):
+            if x is None or i < 0 or i > self._N or x != x:
+                return np.array(nan2)
+            return self._solve(i, None, self._g_fw[i], x, x, K_next[0], K_next[1])
+
+    _CLASSES["lean"] = LeanTOPPRA
+    return LeanTOPPRA
+
+
 def toppra_min_time_velocity(path, bounds: JointBounds, *, n: int = 400,
                              grid: str = "chebyshev") -> MinTimeResult:
     r"""Velocity bounds only: TOPP-RA once, with bounds on :math:`x = \dot w^2` at the
@@ -448,8 +500,6 @@ def toppra_min_time_velocity(path, bounds: JointBounds, *, n: int = 400,
     InvalidInputError
         ``bounds`` with an acceleration or jerk bound, or of another joint count.
     """
-    import toppra.algorithm as algo
-
     t0 = time.perf_counter()                # the set-up counts, as before
     S = velocity_setup(path, bounds, n, grid, "toppra, velocity only", "toppra_min_time")
     C = _classes()
@@ -467,8 +517,8 @@ def toppra_min_time_velocity(path, bounds: JointBounds, *, n: int = 400,
                              message=msg, details=base)
 
     try:
-        inst = algo.TOPPRA([C["cap"](np.minimum(caps * lam ** 2, X_CAP), P.dof)],
-                           C["path"](P, lam), gridpoints=lam * g)
+        inst = _lean_toppra()([C["cap"](np.minimum(caps * lam ** 2, X_CAP), P.dof)],
+                              C["path"](P, lam), gridpoints=lam * g)
         _, sd, _ = inst.compute_parameterization(0.0, 0.0)
     except Exception as exc:  # noqa: BLE001 - toppra raises assorted errors
         return fail(Status.FAILED, f"toppra raised {type(exc).__name__}: {exc}")

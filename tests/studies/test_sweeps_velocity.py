@@ -13,6 +13,7 @@ from planning.references.velocity import min_time_velocity
 from planning.results import Status
 from planning.solvers._caps import (
     velocity_caps,
+    velocity_setup,
 )
 from planning.solvers._common import (
     grid_with_breakpoints,
@@ -108,6 +109,32 @@ def test_paths_without_caps_fall_back_to_the_repair():
             r = fn(path, b, n=60)
             assert r.ok and r.details["between"] == "repair"
             assert verify(r.trajectory, b).feasible
+
+
+@pytest.mark.parametrize("name", sorted(PATHS))
+def test_lean_toppra_steps_give_toppra_s_own_numbers(name):
+    r"""The velocity-only solver's leaner per-stage steps: the controllable sets, the
+    velocities and accelerations of ``toppra.algorithm.TOPPRA`` bit for bit."""
+    import toppra.algorithm as algo
+
+    from planning.solvers import toppra_adapter as ta
+
+    path, v = PATHS[name]
+    C, lean = ta._classes(), ta._lean_toppra()
+    for scale in (0.3, 1.0, 7.0):
+        b = JointBounds(tuple(scale * x for x in v))
+        S = velocity_setup(path, b, 150, "chebyshev", "test", "test")
+        runs = []
+        for cls in (algo.TOPPRA, lean):
+            inst = cls([C["cap"](np.minimum(S.caps * S.lam ** 2, ta.X_CAP), S.P.dof)],
+                       C["path"](S.P, S.lam), gridpoints=S.lam * S.u)
+            runs.append(inst.compute_parameterization(0.0, 0.0, return_data=True))
+        (sdd0, sd0, _, K0), (sdd1, sd1, _, K1) = runs
+        assert np.all(np.isfinite(sd0)) and np.max(sd0) > 0
+        assert np.array_equal(K0, K1) and np.array_equal(sd0, sd1)
+        assert np.array_equal(sdd0, sdd1)
+        r = toppra_min_time_velocity(path, b, n=150)
+        assert np.array_equal(r.details["sdot"], np.minimum(sd0 / S.lam, np.sqrt(S.caps)))
 
 
 def test_bad_bounds_and_solver_failure():
