@@ -233,3 +233,33 @@ def test_embedded_cluster_workers_keep_the_adaptive_malloc_threshold():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          env=env, cwd=root, timeout=120)
     assert out.stdout.strip().splitlines()[-1] == "[None, '1']", out.stderr[-2000:]
+
+
+def test_embedded_cluster_runs_its_periodic_chores_less_often():
+    # the 20 ms event-loop tick, the monitors and work stealing cost ~6 % of 2 cores on
+    # an idle 2-worker cluster; the engine's embedded cluster slows or drops them (the
+    # workers get the settings too: they are spawned with the config)
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[2]
+    code = ("def cfg():\n"
+            "    import dask\n"
+            "    return [dask.config.get(k) for k in ('distributed.admin.tick.interval', "
+            "'distributed.worker.memory.monitor-interval')]\n"
+            "if __name__ == '__main__':\n"
+            "    import dask\n"
+            "    from studies.sweeps.engine import _client, _close\n"
+            "    c, cl = _client(1, None)\n"
+            "    print(c.submit(cfg, pure=False).result(),\n"
+            "          c.run_on_scheduler(lambda dask_scheduler: 'stealing' in\n"
+            "                             dask_scheduler.extensions),\n"
+            "          dask.config.get('distributed.admin.tick.interval'))\n"
+            "    _close(c, cl)\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         env={**__import__("os").environ, "PYTHONPATH": str(root)},
+                         cwd=root, timeout=120)
+    last = out.stdout.strip().splitlines()[-1] if out.stdout.strip() else out.stderr[-2000:]
+    # the workers' settings, no stealing on the scheduler; this process keeps dask's own
+    assert last == "['1s', '1s'] False 20ms", last
