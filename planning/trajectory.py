@@ -385,11 +385,8 @@ class ProfileTrajectory(Trajectory):
         iv = self._intervals()
         if iv is None:
             return None
-        ta, tb, sa, sb, sd, u, idx = iv
-        pieces = self.path.pieces
-        starts = np.array([p.s_a for p in pieces])
-        Q = compose(_piece_coefficients(pieces, idx), np.stack([sa - starts[idx], sb - sa], 1))
-        return ta, sa, sb, sd, u, Q
+        ta, tb, sa, sb, sd, u, _ = iv
+        return ta, sa, sb, sd, u, self._composed(iv, sb - sa)
 
     def time_pieces(self):
         r"""Exact pieces of :math:`q(t)` when the path has polynomial pieces, else None.
@@ -400,11 +397,19 @@ class ProfileTrajectory(Trajectory):
         iv = self._intervals()
         if iv is None:
             return None
-        ta, tb, sa, sb, sd, u, idx = iv
+        ta, tb, sa, sb, sd, u, _ = iv
+        return ta, tb, self._composed(iv, sd, 0.5 * u)
+
+    def _composed(self, iv, *coef) -> np.ndarray:
+        r"""The path's pieces on the intervals ``iv`` of :meth:`_intervals` composed with
+        the polynomial :math:`x_0 + c_1 y + c_2 y^2 + \dots` of the piece's own variable
+        (:math:`x_0` = :math:`s_a` minus the piece's start, ``coef`` = :math:`c_1, c_2, \dots`
+        per interval): ``(intervals, degree + 1, dof)`` ascending in :math:`y`."""
+        sa, idx = iv[2], iv[6]
         pieces = self.path.pieces
         starts = np.array([p.s_a for p in pieces])
-        w = np.stack([sa - starts[idx], sd, 0.5 * u], axis=1)
-        return ta, tb, compose(_piece_coefficients(pieces, idx), w)
+        return compose(_piece_coefficients(pieces, idx),
+                       np.stack([sa - starts[idx], *coef], axis=1))
 
     @property
     def breakpoints(self) -> tuple[float, ...]:
