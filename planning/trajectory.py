@@ -72,11 +72,12 @@ class Trajectory:
         return (0.0, self.duration)
 
     def _check_t(self, t) -> np.ndarray:
-        t = as_array("t", t)
-        slack = T_SLACK * max(1.0, self.duration)
-        if np.any(t < -slack) or np.any(t > self.duration + slack):
-            raise InvalidInputError(f"t: must lie in [0, {self.duration:.6g}] s, got {t}")
-        return np.clip(t, 0.0, self.duration)
+        t = as_array("t", t)                    # finite, or InvalidInputError
+        T = self.duration
+        slack = T_SLACK * max(1.0, T)
+        if t.size and (t.min() < -slack or t.max() > T + slack):
+            raise InvalidInputError(f"t: must lie in [0, {T:.6g}] s, got {t}")
+        return np.minimum(np.maximum(t, 0.0), T)  # np.clip, less overhead
 
     def __call__(self, t, order: int = 0) -> np.ndarray:  # pragma: no cover
         raise NotImplementedError
@@ -210,7 +211,7 @@ class PathTrajectory(_FixedDuration):
         if tab is None:
             tab = [[p.deriv(k).coef if k else p.coef for k in range(4)] for p in law.pieces]
             object.__setattr__(self, "_law_coef", tab)
-        tau = np.clip(tau, 0.0, 1.0)
+        tau = np.minimum(np.maximum(tau, 0.0), 1.0)
         idx = law._piece_index(tau) if len(tab) > 1 else None
         out = []
         for k in range(top + 1):
@@ -231,7 +232,7 @@ class PathTrajectory(_FixedDuration):
         s0, s1 = self._range
         L = s1 - s0
         law = self._law(tau, order)
-        s = np.clip(s0 + L * law[0], s0, s1)
+        s = np.minimum(np.maximum(s0 + L * law[0], s0), s1)
         if order == 0:
             return self.path(s, 0)
         sd = L * law[1] / self.T
@@ -420,12 +421,14 @@ class ProfileTrajectory(Trajectory):
         return hit
 
     def _state(self, t):
-        k = np.clip(np.searchsorted(self._t, t, side="right") - 1, 0, self.s.size - 2)
+        k = np.minimum(np.maximum(np.searchsorted(self._t, t, side="right") - 1, 0),
+                       self.s.size - 2)
         tau = t - self._t[k]
         u = self._u[k]
-        sd = self.sdot[k] + u * tau
+        sdk = self.sdot[k]
+        sd = sdk + u * tau
         lo, hi = getattr(self.path, "s_range", (self.s[0], self.s[-1]))
-        s = np.clip(self.s[k] + self.sdot[k] * tau + 0.5 * u * tau**2, lo, hi)
+        s = np.minimum(np.maximum(self.s[k] + sdk * tau + 0.5 * u * tau**2, lo), hi)
         return s, sd, u
 
     def __call__(self, t, order: int = 0) -> np.ndarray:

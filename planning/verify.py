@@ -163,9 +163,24 @@ def consistency_errors(traj, bounds: JointBounds, samples: int = 2001,
     return _consistency(traj, bounds, samples, nodes)[0]
 
 
-def _consistency(traj, bounds, samples, nodes):
-    r""":func:`consistency_errors`, and the times and positions it evaluated
-    (``t[0] = 0``, ``t[-1] = T``), which :func:`verify` reuses for the boundary conditions."""
+def _consistency(traj, bounds, samples, nodes, extra=None):
+    r""":func:`consistency_errors`, the times and positions it evaluated (``t[0] = 0``,
+    ``t[-1] = T``), which :func:`verify` reuses for the boundary conditions, and
+    ``traj(extra[k], k)`` for each order ``k`` in ``extra``: evaluated in the same call
+    as the check's own times of that order where it has one (fewer calls; the values
+    are computed point by point, the same numbers either way)."""
+    extra = dict(extra or {})
+    got = {}
+
+    def call(times, order):
+        x = extra.pop(order, None)
+        if x is None:
+            return traj(times, order)
+        x = np.asarray(x, dtype=float)
+        both = traj(np.concatenate([times, x]), order)
+        got[order] = both[times.size:]
+        return both[:times.size]
+
     T = traj.duration
     bps = np.asarray(traj.breakpoints, dtype=float)
     t = np.unique(np.concatenate([np.linspace(0.0, T, samples),
@@ -174,15 +189,15 @@ def _consistency(traj, bounds, samples, nodes):
     a, b = t[ia], t[ia + 1]
     g, w = _leggauss(nodes)
     tq = (0.5 * (a + b))[:, None] + (0.5 * (b - a))[:, None] * g[None]
-    tq = np.clip(tq, 0.0, T)
+    tq = np.minimum(np.maximum(tq, 0.0), T)
     out = {}
-    prev = q = traj(t, 0)                      # each node once: the ends are shared
+    prev = q = call(t, 0)                      # each node once: the ends are shared
     top = max([1] + [k for k in (2, 3) if np.any(np.isfinite(bounds.by_order(k)))])
     last = min(top, traj.max_order)
     half = 0.5 * (b - a)
     for order in range(1, last + 1):
         # joint-major layout (dof, intervals): long inner loops for the few joints
-        d = traj(tq.ravel(), order).T.reshape(traj.dof, a.size, nodes)
+        d = call(tq.ravel(), order).T.reshape(traj.dof, a.size, nodes)
         integral = (d @ w) * half
         pT = prev.T
         change = pT[:, ia + 1] - pT[:, ia]
@@ -198,7 +213,9 @@ def _consistency(traj, bounds, samples, nodes):
         out[ORDER_NAMES[order]] = float(np.max(err)) if err.size else 0.0
         if order < last:
             prev = traj(t, order)
-    return out, t, q
+    for order, x in extra.items():             # orders the check does not evaluate
+        got[order] = traj(np.asarray(x, dtype=float), order)
+    return out, t, q, got
 
 
 def verify(traj, bounds: JointBounds, bc: BoundaryConditions | None = None, *,
@@ -233,19 +250,26 @@ def verify(traj, bounds: JointBounds, bc: BoundaryConditions | None = None, *,
     if bounds.n != traj.dof:
         raise InvalidInputError(f"bounds: {bounds.n} joints for a {traj.dof}-joint trajectory")
     rep = peak_report(traj, bounds, tol=tol)
-    t = np.linspace(0, traj.duration, samples)
-    ratios, peaks, worst, sampled_at = {}, {}, {}, {}
+    T = traj.duration
+    t = np.linspace(0, T, samples)
+    # the dense samples of each bounded order and the direction probes' positions are
+    # evaluated with the consistency check's own calls
+    extra = {order: t for order in rep.peaks}
+    probes = bc is not None and (bc.departure is not None or bc.arrival is not None)
+    if probes:
+        dt = bc.direction_probe * T
+        extra[0] = np.array([dt, T - dt])
+    consistency, _, qc, sampled_at = _consistency(traj, bounds, 2001, GL_NODES, extra)
+    ratios, peaks, worst = {}, {}, {}
     for order, pk in rep.peaks.items():
         name = ORDER_NAMES[order]
         lim = bounds.by_order(order)
-        sampled_at[order] = traj(t, order)
         sampled = np.max(np.abs(sampled_at[order]), axis=0)
         vals = np.maximum([p.value for p in pk], sampled)
         r = vals / lim
         ratios[name] = r.tolist()
         peaks[name] = [(float(v), p.t) for v, p in zip(vals, pk)]
         worst[name] = float(max(np.max(r) - 1.0, 0.0))
-    consistency, _, qc = _consistency(traj, bounds, 2001, GL_NODES)
     if any(e > consistency_tol for e in consistency.values()):
         # an undeclared kink of the integrated derivative (e.g. where the path's third
         # derivative jumps) costs quadrature accuracy O(h): a finer sample tells it from
@@ -258,8 +282,6 @@ def verify(traj, bounds: JointBounds, bc: BoundaryConditions | None = None, *,
     feasible = not reasons
     boundary = {}
     if bc is not None:
-        T = traj.duration
-        dt = bc.direction_probe * T
         q0, qT = qc[0], qc[-1]                  # the consistency check's t = 0 and t = T
         e0 = float(np.max(np.abs(q0 - np.asarray(bc.q_start))))
         eT = float(np.max(np.abs(qT - np.asarray(bc.q_end))))
@@ -271,8 +293,8 @@ def verify(traj, bounds: JointBounds, bc: BoundaryConditions | None = None, *,
             boundary["rest_start"] = (v0, v0 <= bc.velocity_tol)
             boundary["rest_end"] = (vT, vT <= bc.velocity_tol)
         tol_rad = np.radians(bc.direction_tol_deg)
-        if bc.departure is not None or bc.arrival is not None:
-            q_dt, q_Tdt = traj(np.array([dt, T - dt]), 0)
+        if probes:
+            q_dt, q_Tdt = sampled_at[0]
         if bc.departure is not None:
             d = np.asarray(bc.fk(q_dt)) - np.asarray(bc.fk(q0))
             ang = angle_between(d, bc.departure) if np.linalg.norm(d) > 0 else np.pi
