@@ -64,6 +64,53 @@ def cached_solver_path(path) -> SolverPath:
     return P
 
 
+_INTERVALS: dict = {}
+
+
+def _interval_polynomials(P: SolverPath, u: np.ndarray, parts: int):
+    r"""What :func:`velocity_caps` needs of the path and the grid alone, not of the
+    bounds: ``pc`` ``(intervals, dof, degree + 1)``, the ascending coefficients of
+    :math:`p_i(\theta) = dq_i/du` on each interval, ``pmax``, the Bernstein bounds of
+    :math:`|p_i|` (``(intervals, dof)``), and the products :math:`p_a p_b` as
+    ``[(a + b, p_a p_b)]`` (a, b = 0 .. degree, in that order).  Kept for the last few
+    (path, grid, parts): a sweep over the bounds asks for the same ones at every point
+    (paths are immutable)."""
+    key = (id(P), u.tobytes(), parts)
+    hit = _INTERVALS.get(key)
+    if hit is not None and hit[0] is P:
+        return hit[1:]
+    pieces = P.path.pieces
+    s0, L = P.path.s_range[0], P.length                # no stops: s = s0 + L u
+    h = np.diff(u)
+    n = h.size
+    ends = np.array([p.s_b for p in pieces])
+    k = np.clip(np.searchsorted(ends, s0 + L * 0.5 * (u[:-1] + u[1:])), 0, len(ends) - 1)
+    dp = max(max(p.coef.shape[0] for p in pieces) - 2, 0)      # degree of q'
+    pc = np.zeros((n, P.dof, dp + 1))                            # p_i(theta), ascending
+    for j, piece in enumerate(pieces):
+        sel = np.flatnonzero(k == j)
+        if sel.size == 0:
+            continue
+        xa = s0 + L * u[:-1][sel] - piece.s_a
+        hs = L * h[sel]
+        fact = 1.0
+        for m in range(dp + 1):                 # Taylor: q^(1+m)(x_a) (h_s)^m / m!
+            fact *= max(m, 1)
+            dm = piece.derivative(1 + m)
+            val = np.zeros((sel.size, P.dof))
+            for row in dm[::-1]:
+                val = val * xa[:, None] + row
+            pc[sel, :, m] = val * (L * hs ** m / fact)[:, None]
+    pmax = np.max(np.abs(pc @ _bernstein_maps(dp, parts).T), axis=2)
+    prods = [(a + b, pc[..., a] * pc[..., b]) for a in range(dp + 1) for b in range(dp + 1)]
+    for x in (pc, pmax, *(pp for _, pp in prods)):
+        x.setflags(write=False)                # cached: shared by every caller
+    if len(_INTERVALS) >= 8:
+        _INTERVALS.clear()
+    _INTERVALS[key] = (P, pc, pmax, prods)
+    return pc, pmax, prods
+
+
 def velocity_caps(P: SolverPath, u: np.ndarray, v: np.ndarray,
                   parts: int = CAP_PARTS) -> np.ndarray | None:
     r"""Upper bounds on :math:`b = \dot u^2` at the nodes ``u`` under which the
@@ -103,27 +150,8 @@ def velocity_caps(P: SolverPath, u: np.ndarray, v: np.ndarray,
         return None
     v = np.asarray(v, float)
     fin = np.isfinite(v)
-    s0, L = P.path.s_range[0], P.length                # no stops: s = s0 + L u
-    h = np.diff(u)
-    n = h.size
-    ends = np.array([p.s_b for p in pieces])
-    k = np.clip(np.searchsorted(ends, s0 + L * 0.5 * (u[:-1] + u[1:])), 0, len(ends) - 1)
-    dp = max(max(p.coef.shape[0] for p in pieces) - 2, 0)      # degree of q'
-    pc = np.zeros((n, P.dof, dp + 1))                            # p_i(theta), ascending
-    for j, piece in enumerate(pieces):
-        sel = np.flatnonzero(k == j)
-        if sel.size == 0:
-            continue
-        xa = s0 + L * u[:-1][sel] - piece.s_a
-        hs = L * h[sel]
-        fact = 1.0
-        for m in range(dp + 1):                 # Taylor: q^(1+m)(x_a) (h_s)^m / m!
-            fact *= max(m, 1)
-            dm = piece.derivative(1 + m)
-            val = np.zeros((sel.size, P.dof))
-            for row in dm[::-1]:
-                val = val * xa[:, None] + row
-            pc[sel, :, m] = val * (L * hs ** m / fact)[:, None]
+    pc, pmax, prods = _interval_polynomials(P, u, parts)
+    n, dp = pc.shape[0], pc.shape[2] - 1
     v2 = np.where(fin, v, 1.0) ** 2
 
     def lim(p):                                 # min_i V_i^2 / p_i^2 over finite V_i
@@ -135,15 +163,13 @@ def velocity_caps(P: SolverPath, u: np.ndarray, v: np.ndarray,
     ok = np.isfinite(L0) & np.isfinite(L1)
     A, D = np.where(ok, L0, 0.0), np.where(ok, L1 - L0, 0.0)
     G = np.zeros((n, P.dof, 2 * dp + 2))                         # p_i^2 (A + D theta)
-    for a in range(dp + 1):
-        for b in range(dp + 1):
-            G[..., a + b] += pc[..., a] * pc[..., b] * A[:, None]
-            G[..., a + b + 1] += pc[..., a] * pc[..., b] * D[:, None]
+    for j, pp in prods:                          # pp = p_a p_b, j = a + b
+        G[..., j] += pp * A[:, None]
+        G[..., j + 1] += pp * D[:, None]
     gmax = np.max(G @ _bernstein_maps(2 * dp + 1, parts).T, axis=2)
     with np.errstate(divide="ignore"):
         rho = np.min(np.where(fin & (gmax > 0), v2 / np.where(gmax > 0, gmax, 1.0), np.inf),
                      axis=1)
-        pmax = np.max(np.abs(pc @ _bernstein_maps(dp, parts).T), axis=2)
         box = np.min(np.where(fin & (pmax > 0), v2 / np.where(pmax > 0, pmax, 1.0) ** 2,
                               np.inf), axis=1)
     rho = np.minimum(rho, 1.0)

@@ -460,10 +460,10 @@ def _lean_toppra():
         def _one_step(self, i, K_next):
             lo, hi = K_next[0], K_next[1]
             if lo != lo or hi != hi or i < 0 or i > self._N:
-                return np.array(nan2)
+                return nan2
             x_upper = self._solve(i, None, self._g_up, np.nan, np.nan, lo, hi)[1]
             x_lower = self._solve(i, None, self._g_down, np.nan, np.nan, lo, hi)[1]
-            return np.array((x_lower, x_upper))
+            return x_lower, x_upper             # toppra assigns it to a row of K
 
         def _forward_step(self, i, x, K_next):
             if x is None or i < 0 or i > self._N or x != x:

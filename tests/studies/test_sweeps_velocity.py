@@ -111,6 +111,32 @@ def test_paths_without_caps_fall_back_to_the_repair():
             assert verify(r.trajectory, b).feasible
 
 
+def test_caps_cache_of_the_grid_polynomials_gives_the_fresh_caps():
+    # velocity_caps keeps the bound-free part (the interval polynomials) for the last
+    # few (path, grid): alternating paths, grids and bounds give the caps of a cold cache
+    from planning.solvers import _caps
+
+    cases = [(name, n, grid, scale) for name in sorted(PATHS) for n in (40, 90)
+             for grid in ("uniform", "chebyshev") for scale in (0.5, 2.0)]
+    warm, hits = [], 0
+    for name, n, grid, scale in cases:
+        path, v = PATHS[name]
+        P = _caps.cached_solver_path(path)            # one P per path: the cache hits
+        before = len(_caps._INTERVALS)
+        u = grid_with_breakpoints(gridpoints(n, grid), P.breakpoints)
+        warm.append(velocity_caps(P, u, scale * np.asarray(v)))
+        hits += len(_caps._INTERVALS) == before
+    assert hits >= len(cases) // 2               # every second case repeats a grid
+    for (name, n, grid, scale), c in zip(cases, warm):
+        _caps._INTERVALS.clear()
+        path, v = PATHS[name]
+        P = solver_path(path)
+        u = grid_with_breakpoints(gridpoints(n, grid), P.breakpoints)
+        assert np.array_equal(velocity_caps(P, u, scale * np.asarray(v)), c)
+    pc, pmax, prods = _caps._interval_polynomials(P, u, _caps.CAP_PARTS)
+    assert not (pc.flags.writeable or pmax.flags.writeable or prods[0][1].flags.writeable)
+
+
 @pytest.mark.parametrize("name", sorted(PATHS))
 def test_lean_toppra_steps_give_toppra_s_own_numbers(name):
     r"""The velocity-only solver's leaner per-stage steps: the controllable sets, the
