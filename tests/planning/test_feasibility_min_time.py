@@ -123,6 +123,28 @@ def test_verifier_flags_violations_and_boundary_conditions():
     assert not verify(PathTrajectory(PROB.path, cubic_law(), 3.0), V, other).boundary_ok
 
 
+def test_verify_batched_evaluations_equal_separate_calls():
+    # verify evaluates its dense samples and direction probes in the consistency check's
+    # own traj() calls; that relies on every trajectory kind computing point by point
+    from scipy.interpolate import CubicSpline
+
+    from planning.solvers.toppra_adapter import toppra_min_time, toppra_min_time_velocity
+    from planning.trajectory import ppoly_trajectory
+
+    rng = np.random.default_rng(5)
+    trajs = [PathTrajectory(PROB.path, law, 3.0) for law in (cubic_law(), trapezoidal_law())]
+    trajs += [toppra_min_time_velocity(PROB.path, V, n=80).trajectory,
+              toppra_min_time(PROB.path, JointBounds((2.0, 3.0), (9.0, 7.0)), n=80).trajectory,
+              ppoly_trajectory(CubicSpline(np.linspace(0, 2, 6), rng.uniform(-1, 1, (6, 2))))]
+    for tr in trajs:
+        a = np.sort(rng.uniform(0, tr.duration, 317))
+        b = rng.uniform(0, tr.duration, 5)
+        for order in range(tr.max_order + 1):
+            both = tr(np.concatenate([a, b]), order)
+            assert np.array_equal(both[:a.size], tr(a, order))
+            assert np.array_equal(both[a.size:], tr(b, order))
+
+
 def _random_problem(pt):
     import math
     A = (pt["rA"] * math.cos(pt["thA"]), pt["rA"] * math.sin(pt["thA"]))
