@@ -29,6 +29,19 @@ machine, load 1.7-1.9): 2,500 points in 78.4 s on 2 workers (141.1 s CPU, 0.056 
 point) and 144.5 s on 1 (146.8 s CPU, 0.059 s a point): 1.84x from 1 to 2 workers.  The
 point alone: 0.046-0.048 s CPU (verify of its four trajectories 17-19 ms, was 67-70 ms).
 At 0.056 s CPU a point, 2 idle cores need ~70 s: the < 60 s target is still not met.
+
+Measured on branch s4-sweep (toppra's per-stage steps without their Python overhead,
+cached bound-free part of the velocity caps, verify's samples in the consistency check's
+calls, the embedded cluster's periodic chores slowed) against its base 0c9a8e3, run back
+to back on the same machine under heavy load (load average 4.1-6.6 on 2 cores: the other
+agents held 2-4 cores' worth of work, so the wall times and the 1 -> 2 worker ratio say
+little): 2,500 points on 2 workers 194.7 s wall, 122.1 s CPU, 0.049 s a point (base:
+206.8 s, 155.3 s, 0.062 s) and on 1 worker 232.5 s, 118.0 s, 0.047 s (base: 253.8 s,
+174.7 s, 0.070 s); the scheduler's process 6.0-6.2 s CPU (base 13.4-13.6 s).  All 12,500
+rows equal the base's but for ``solve_time_s``.  The point alone (``time.process_time``,
+same load, 3 x 100 points, best): 0.038-0.040 s CPU (base 0.047-0.052 s).  At ~0.040 s
+CPU a point plus ~3 s of start-up per worker, 2 idle cores need ~53 s for 2,500 points;
+that is an estimate from CPU time, the < 60 s figure was not observed on this machine.
 """
 
 import os
