@@ -234,58 +234,55 @@ def test_profile_trajectory_on_a_path_away_from_zero_knows_its_dof():
     assert np.allclose(np.array(rep.ratios["velocity"]) * 1e4, dense, rtol=1e-6)
 
 
-def test_embedded_cluster_workers_keep_the_adaptive_malloc_threshold():
-    # dask sets MALLOC_TRIM_THRESHOLD_=65536 in its workers, which costs ~28 % CPU on these
-    # numpy-heavy points; the engine's embedded cluster unsets it (a fresh interpreter:
-    # a LocalCluster made with dask's defaults leaves it in os.environ for later spawns)
+def _on_a_fresh_embedded_cluster(worker_fn: str) -> str:
+    r"""Run ``worker_fn`` (source of ``def probe(): ...``) on a worker of the engine's
+    embedded cluster in a fresh interpreter (without MALLOC_TRIM_THRESHOLD_ in its
+    environment); the last line it prints: ``probe()``'s result, whether the scheduler
+    has work stealing, this interpreter's tick interval (or the error's end)."""
     import os
     import subprocess
     import sys
     from pathlib import Path
 
     root = Path(__file__).resolve().parents[2]
-    code = ("import os\n"
-            "def env():\n"
-            "    import os\n"
-            "    return [os.environ.get(k) for k in ('MALLOC_TRIM_THRESHOLD_', "
-            "'OMP_NUM_THREADS')]\n"
+    code = (worker_fn +
             "if __name__ == '__main__':\n"
+            "    import dask\n"
             "    from studies.sweeps.engine import _client, _close\n"
             "    c, cl = _client(1, None)\n"
-            "    print(c.submit(env, pure=False).result())\n"
+            "    print(c.submit(probe, pure=False).result(),\n"
+            "          c.run_on_scheduler(lambda dask_scheduler: 'stealing' in\n"
+            "                             dask_scheduler.extensions),\n"
+            "          dask.config.get('distributed.admin.tick.interval'))\n"
             "    _close(c, cl)\n")
     env = {k: v for k, v in os.environ.items() if k != "MALLOC_TRIM_THRESHOLD_"}
     env["PYTHONPATH"] = str(root)
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          env=env, cwd=root, timeout=120)
-    assert out.stdout.strip().splitlines()[-1] == "[None, '1']", out.stderr[-2000:]
+    lines = out.stdout.strip().splitlines()
+    return lines[-1] if lines else out.stderr[-2000:]
+
+
+def test_embedded_cluster_workers_keep_the_adaptive_malloc_threshold():
+    # dask sets MALLOC_TRIM_THRESHOLD_=65536 in its workers, which costs ~28 % CPU on these
+    # numpy-heavy points; the engine's embedded cluster unsets it (a fresh interpreter:
+    # a LocalCluster made with dask's defaults leaves it in os.environ for later spawns)
+    last = _on_a_fresh_embedded_cluster(
+        "def probe():\n"
+        "    import os\n"
+        "    return [os.environ.get(k) for k in ('MALLOC_TRIM_THRESHOLD_', "
+        "'OMP_NUM_THREADS')]\n")
+    assert last.startswith("[None, '1'] "), last
 
 
 def test_embedded_cluster_runs_its_periodic_chores_less_often():
     # the 20 ms event-loop tick, the monitors and work stealing cost ~6 % of 2 cores on
     # an idle 2-worker cluster; the engine's embedded cluster slows or drops them (the
     # workers get the settings too: they are spawned with the config)
-    import subprocess
-    import sys
-    from pathlib import Path
-
-    root = Path(__file__).resolve().parents[2]
-    code = ("def cfg():\n"
-            "    import dask\n"
-            "    return [dask.config.get(k) for k in ('distributed.admin.tick.interval', "
-            "'distributed.worker.memory.monitor-interval')]\n"
-            "if __name__ == '__main__':\n"
-            "    import dask\n"
-            "    from studies.sweeps.engine import _client, _close\n"
-            "    c, cl = _client(1, None)\n"
-            "    print(c.submit(cfg, pure=False).result(),\n"
-            "          c.run_on_scheduler(lambda dask_scheduler: 'stealing' in\n"
-            "                             dask_scheduler.extensions),\n"
-            "          dask.config.get('distributed.admin.tick.interval'))\n"
-            "    _close(c, cl)\n")
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                         env={**__import__("os").environ, "PYTHONPATH": str(root)},
-                         cwd=root, timeout=120)
-    last = out.stdout.strip().splitlines()[-1] if out.stdout.strip() else out.stderr[-2000:]
+    last = _on_a_fresh_embedded_cluster(
+        "def probe():\n"
+        "    import dask\n"
+        "    return [dask.config.get(k) for k in ('distributed.admin.tick.interval', "
+        "'distributed.worker.memory.monitor-interval')]\n")
     # the workers' settings, no stealing on the scheduler; this process keeps dask's own
     assert last == "['1s', '1s'] False 20ms", last
