@@ -13,6 +13,7 @@ from planning.references.velocity import min_time_velocity
 from planning.results import Status
 from planning.solvers._caps import (
     velocity_caps,
+    velocity_setup,
 )
 from planning.solvers._common import (
     grid_with_breakpoints,
@@ -110,6 +111,58 @@ def test_paths_without_caps_fall_back_to_the_repair():
             assert verify(r.trajectory, b).feasible
 
 
+def test_caps_cache_of_the_grid_polynomials_gives_the_fresh_caps():
+    # velocity_caps keeps the bound-free part (the interval polynomials) for the last
+    # few (path, grid): alternating paths, grids and bounds give the caps of a cold cache
+    from planning.solvers import _caps
+
+    cases = [(name, n, grid, scale) for name in sorted(PATHS) for n in (40, 90)
+             for grid in ("uniform", "chebyshev") for scale in (0.5, 2.0)]
+    warm, hits = [], 0
+    for name, n, grid, scale in cases:
+        path, v = PATHS[name]
+        P = _caps.cached_solver_path(path)            # one P per path: the cache hits
+        before = len(_caps._INTERVALS)
+        u = grid_with_breakpoints(gridpoints(n, grid), P.breakpoints)
+        warm.append(velocity_caps(P, u, scale * np.asarray(v)))
+        hits += len(_caps._INTERVALS) == before
+    assert hits >= len(cases) // 2               # every second case repeats a grid
+    for (name, n, grid, scale), c in zip(cases, warm):
+        _caps._INTERVALS.clear()
+        path, v = PATHS[name]
+        P = solver_path(path)
+        u = grid_with_breakpoints(gridpoints(n, grid), P.breakpoints)
+        assert np.array_equal(velocity_caps(P, u, scale * np.asarray(v)), c)
+    pc, pmax, prods = _caps._interval_polynomials(P, u, _caps.CAP_PARTS)
+    assert not (pc.flags.writeable or pmax.flags.writeable or prods[0][1].flags.writeable)
+
+
+@pytest.mark.parametrize("name", sorted(PATHS))
+def test_lean_toppra_steps_give_toppra_s_own_numbers(name):
+    r"""The velocity-only solver's leaner per-stage steps: the controllable sets, the
+    velocities and accelerations of ``toppra.algorithm.TOPPRA`` bit for bit."""
+    import toppra.algorithm as algo
+
+    from planning.solvers import toppra_adapter as ta
+
+    path, v = PATHS[name]
+    C, lean = ta._classes(), ta._lean_toppra()
+    for scale in (0.3, 1.0, 7.0):
+        b = JointBounds(tuple(scale * x for x in v))
+        S = velocity_setup(path, b, 150, "chebyshev", "test", "test")
+        runs = []
+        for cls in (algo.TOPPRA, lean):
+            inst = cls([C["cap"](np.minimum(S.caps * S.lam ** 2, ta.X_CAP), S.P.dof)],
+                       C["path"](S.P, S.lam), gridpoints=S.lam * S.u)
+            runs.append(inst.compute_parameterization(0.0, 0.0, return_data=True))
+        (sdd0, sd0, _, K0), (sdd1, sd1, _, K1) = runs
+        assert np.all(np.isfinite(sd0)) and np.max(sd0) > 0
+        assert np.array_equal(K0, K1) and np.array_equal(sd0, sd1)
+        assert np.array_equal(sdd0, sdd1)
+        r = toppra_min_time_velocity(path, b, n=150)
+        assert np.array_equal(r.details["sdot"], np.minimum(sd0 / S.lam, np.sqrt(S.caps)))
+
+
 def test_bad_bounds_and_solver_failure():
     for fn in (toppra_min_time_velocity, fixed_path_min_time_velocity):
         with pytest.raises(InvalidInputError, match="bounds"):
@@ -181,28 +234,55 @@ def test_profile_trajectory_on_a_path_away_from_zero_knows_its_dof():
     assert np.allclose(np.array(rep.ratios["velocity"]) * 1e4, dense, rtol=1e-6)
 
 
-def test_embedded_cluster_workers_keep_the_adaptive_malloc_threshold():
-    # dask sets MALLOC_TRIM_THRESHOLD_=65536 in its workers, which costs ~28 % CPU on these
-    # numpy-heavy points; the engine's embedded cluster unsets it (a fresh interpreter:
-    # a LocalCluster made with dask's defaults leaves it in os.environ for later spawns)
+def _on_a_fresh_embedded_cluster(worker_fn: str) -> str:
+    r"""Run ``worker_fn`` (source of ``def probe(): ...``) on a worker of the engine's
+    embedded cluster in a fresh interpreter (without MALLOC_TRIM_THRESHOLD_ in its
+    environment); the last line it prints: ``probe()``'s result, whether the scheduler
+    has work stealing, this interpreter's tick interval (or the error's end)."""
     import os
     import subprocess
     import sys
     from pathlib import Path
 
     root = Path(__file__).resolve().parents[2]
-    code = ("import os\n"
-            "def env():\n"
-            "    import os\n"
-            "    return [os.environ.get(k) for k in ('MALLOC_TRIM_THRESHOLD_', "
-            "'OMP_NUM_THREADS')]\n"
+    code = (worker_fn +
             "if __name__ == '__main__':\n"
+            "    import dask\n"
             "    from studies.sweeps.engine import _client, _close\n"
             "    c, cl = _client(1, None)\n"
-            "    print(c.submit(env, pure=False).result())\n"
+            "    print(c.submit(probe, pure=False).result(),\n"
+            "          c.run_on_scheduler(lambda dask_scheduler: 'stealing' in\n"
+            "                             dask_scheduler.extensions),\n"
+            "          dask.config.get('distributed.admin.tick.interval'))\n"
             "    _close(c, cl)\n")
     env = {k: v for k, v in os.environ.items() if k != "MALLOC_TRIM_THRESHOLD_"}
     env["PYTHONPATH"] = str(root)
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          env=env, cwd=root, timeout=120)
-    assert out.stdout.strip().splitlines()[-1] == "[None, '1']", out.stderr[-2000:]
+    lines = out.stdout.strip().splitlines()
+    return lines[-1] if lines else out.stderr[-2000:]
+
+
+def test_embedded_cluster_workers_keep_the_adaptive_malloc_threshold():
+    # dask sets MALLOC_TRIM_THRESHOLD_=65536 in its workers, which costs ~28 % CPU on these
+    # numpy-heavy points; the engine's embedded cluster unsets it (a fresh interpreter:
+    # a LocalCluster made with dask's defaults leaves it in os.environ for later spawns)
+    last = _on_a_fresh_embedded_cluster(
+        "def probe():\n"
+        "    import os\n"
+        "    return [os.environ.get(k) for k in ('MALLOC_TRIM_THRESHOLD_', "
+        "'OMP_NUM_THREADS')]\n")
+    assert last.startswith("[None, '1'] "), last
+
+
+def test_embedded_cluster_runs_its_periodic_chores_less_often():
+    # the 20 ms event-loop tick, the monitors and work stealing cost ~6 % of 2 cores on
+    # an idle 2-worker cluster; the engine's embedded cluster slows or drops them (the
+    # workers get the settings too: they are spawned with the config)
+    last = _on_a_fresh_embedded_cluster(
+        "def probe():\n"
+        "    import dask\n"
+        "    return [dask.config.get(k) for k in ('distributed.admin.tick.interval', "
+        "'distributed.worker.memory.monitor-interval')]\n")
+    # the workers' settings, no stealing on the scheduler; this process keeps dask's own
+    assert last == "['1s', '1s'] False 20ms", last
