@@ -231,3 +231,20 @@ def test_ur5_answer_independent_of_warm_start():
     quintic = fixed_path_jerk(path, B, n=50, warm=WarmStart(va.details["T_va"], None))
     assert va.ok and quintic.ok
     assert abs(va.T / quintic.T - 1) < 1e-6
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="IPOPT's path from the V+A warm start (issue 12): the "
+                   "warm start's path acceleration is nonzero at the ends and jumps at the "
+                   "switches, so its first and last intervals violate the jerk rows (3.8x the "
+                   "bound on the uniform N = 100 grid, 8.4x on the refined one, whose end "
+                   "intervals are 4x shorter); with one time scale per phase the first steps "
+                   "slow the whole motion down (objective 1 -> 2.3) and the refined solve takes "
+                   "111 iterations against 65 for the uniform grid of the same size; changing only "
+                   "the warm start's slowdown factor (1.05 to 1.3) gives 46 to 188 iterations "
+                   "on the uniform grid and 84 to 415 on the refined one")
+def test_refined_grid_iterations_like_uniform(exam_warm):
+    uni = fixed_path_jerk(EXAM, B_EXAM, warm=exam_warm)
+    ref = fixed_path_jerk(EXAM, B_EXAM, warm=exam_warm, refine=1.0)
+    assert uni.ok and ref.ok and uni.details["n"] == ref.details["n"] == DEFAULT_N
+    assert ref.iterations <= uni.iterations
