@@ -42,11 +42,14 @@ P_FREE, P_VAJ = "free path V+A (lower bound)", "V+A+J (lower bound: fixed-path V
 P_JERK = "fixed-path V+A+J (converged estimate)"
 
 
-#: Grids of the converged estimate (uniform in time of the warm start, the default grid):
-#: Richardson on N = 50, 100, 200 (fitted order about 1.5).  The refined grids
-#: (``refine=1.0``) converge faster where IPOPT converges, but their N = 100 solve starts
-#: far from the warm start on the exam path and can take hundreds of iterations.
-JERK_CONVERGENCE_NS = (50, 100, 200)
+#: Grids of the converged estimate: Richardson on the grids refined around the V+A
+#: switches (``refine`` = :data:`JERK_CONVERGENCE_REFINE`), N = 100, 200, 400: fitted
+#: order 2.0 on the exam path, 1.7405229 s, 2e-7 from the uniform grids' N = 200, 400, 800
+#: estimate (their N = 800 solve: 739 IPOPT iterations).  The uniform triple N = 50, 100,
+#: 200 (order 1.5, the previous choice) is not yet asymptotic there: 3e-4 (relative) low.
+JERK_CONVERGENCE_NS = (100, 200, 400)
+#: Mesh refinement of the convergence grids (``refine`` of ``fixed_path_jerk``).
+JERK_CONVERGENCE_REFINE = 1.0
 
 
 @dataclass
@@ -293,7 +296,8 @@ def fixed_path_jerk(c: Context):
     :data:`JERK_CONVERGENCE_NS`, the row's reference) and the gap to it."""
     p = c.prob
     warm, r = jerk_default(c)
-    conv = jerk_convergence(p.path, c.VAJ, ns=c.jerk_ns, warm=warm)
+    conv = jerk_convergence(p.path, c.VAJ, ns=c.jerk_ns, warm=warm,
+                            refine=JERK_CONVERGENCE_REFINE)
     est = conv.T_extrapolated
     key = P_VAJ
     if est is not None:                      # the row's reference: the converged estimate
@@ -302,7 +306,7 @@ def fixed_path_jerk(c: Context):
     gap = "" if est is None or r.T is None else f", gap {100 * (r.T / est - 1):.3f} %"
     yield Entry("fixed-path-jerk", EXAM_PATH, f"IPOPT direct transcription, N={DEFAULT_N}",
                 r, key, c.VAJ, solve_time=r.solve_time_s,
-                note=f"converged estimate {est:.6g} s (Richardson on grids N = "
+                note=f"converged estimate {est:.6g} s (Richardson on refined grids N = "
                      f"{conv.ns}, fitted order {conv.order:.2f}, error estimate "
                      f"{conv.error_estimate:.1g}){gap}; V+A lower bound {c.pp.T:.6g} s"
                      if est is not None else

@@ -74,14 +74,15 @@ def test_jerk_rows_bracketed(data):
 
 
 def test_jerk_converged_estimate(data):
-    r"""The fixed-path-jerk row's reference: Richardson on N = 50, 100, 200 (uniform in
-    time), within 5e-4 of the estimate 1.74052 s from refined grids N = 100, 200, 400
-    (order 2.0, measured once: tests/planning/test_jerk.py T_JERK_EXAM); the uniform
-    triple's order is about 1.5, so it is known to about 3e-4 only."""
+    r"""The fixed-path-jerk row's reference: Richardson on the refined grids N = 100, 200,
+    400 (order 2.0), within 1e-4 of 1.74052 s (tests/planning/test_jerk.py T_JERK_EXAM).
+    Second route, measured once: the uniform grids N = 200, 400, 800 extrapolate to
+    1.7405225 (order 1.85), 2e-7 from the refined 1.7405229; the uniform triple 50, 100,
+    200 (order 1.5, the previous reference) to 1.739986, 3e-4 low: not yet asymptotic."""
     rows = {r["method"]: r for r in data.json["rows"]}
     jerk = rows["fixed-path-jerk"]
-    assert "N = (50, 100, 200)" in jerk["note"] and "fitted order" in jerk["note"]
+    assert "refined grids N = (100, 200, 400)" in jerk["note"] and "fitted order" in jerk["note"]
     order = float(jerk["note"].split("fitted order ")[1].split(",")[0])
-    assert 1.2 < order < 2.2
+    assert 1.7 < order < 2.3
     assert jerk["reference"] < jerk["T"]
-    assert abs(jerk["reference"] / 1.74052 - 1) < 5e-4
+    assert abs(jerk["reference"] / 1.74052 - 1) < 1e-4
