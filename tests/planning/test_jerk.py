@@ -237,9 +237,10 @@ def test_ur5_answer_independent_of_warm_start():
 @pytest.mark.slow
 @pytest.mark.xfail(strict=True, reason="IPOPT's path from the V+A warm start (issue 12): the "
                    "warm start's path acceleration is nonzero at the ends and jumps at the "
-                   "switches, so its first and last intervals violate the jerk rows (3.8x the "
-                   "bound on the uniform N = 100 grid, 8.4x on the refined one, whose end "
-                   "intervals are 4x shorter); with one time scale per phase the first steps "
+                   "switches, so the initial point violates its last intervals most (IPOPT's "
+                   "initial violation 3.8 on the uniform N = 100 grid, a speed defect; 8.4 on "
+                   "the refined one, the jerk rows of its last interval, 4x shorter: 6.7 times "
+                   "the bound beyond it); with one time scale per phase the first steps "
                    "slow the whole motion down (objective 1 -> 2.3) and the refined solve takes "
                    "111 iterations against 65 for the uniform grid of the same size; changing only "
                    "the warm start's slowdown factor (1.05 to 1.3) gives 46 to 188 iterations "
