@@ -44,7 +44,7 @@ P_JERK = "fixed-path V+A+J (converged estimate)"
 
 #: Grids of the converged estimate: Richardson on the grids refined around the V+A
 #: switches (``refine`` = :data:`JERK_CONVERGENCE_REFINE`), N = 100, 200, 400: fitted
-#: order 2.0 on the exam path, 1.7405229 s, 2e-7 from the uniform grids' N = 200, 400, 800
+#: order 2.0 on the exam path, 1.7405231 s, 3e-7 from the uniform grids' N = 200, 400, 800
 #: estimate (their N = 800 solve: 739 IPOPT iterations).  The uniform triple N = 50, 100,
 #: 200 (order 1.5, the previous choice) is not yet asymptotic there: 3e-4 (relative) low.
 JERK_CONVERGENCE_NS = (100, 200, 400)

@@ -77,7 +77,7 @@ def test_jerk_converged_estimate(data):
     r"""The fixed-path-jerk row's reference: Richardson on the refined grids N = 100, 200,
     400 (order 2.0), within 1e-4 of 1.74052 s (tests/planning/test_jerk.py T_JERK_EXAM).
     Second route, measured once: the uniform grids N = 200, 400, 800 extrapolate to
-    1.7405225 (order 1.85), 2e-7 from the refined 1.7405229; the uniform triple 50, 100,
+    1.7405225 (order 1.85), 3e-7 from the refined 1.7405231; the uniform triple 50, 100,
     200 (order 1.5, the previous reference) to 1.739986, 3e-4 low: not yet asymptotic."""
     rows = {r["method"]: r for r in data.json["rows"]}
     jerk = rows["fixed-path-jerk"]
