@@ -28,8 +28,9 @@ EXAM = cubic_hermite_path([np.pi / 2, np.pi], [0, 0], [-2.5, 2.5], [-0.3, -0.1])
 B_EXAM = JointBounds((2.0, 3.0), (10.0, 10.0), (100.0, 100.0))
 T_VA_EXAM = 1.620280          # exact V+A optimum (phase plane)
 # converged estimate: Richardson on the refined grids N = 100, 200, 400 (T = 1.741266,
-# 1.740708, 1.740569; order 2.00) gives 1.740523; the uniform grids N = 200, 400 (1.741159,
-# 1.740700) with order 2 give 1.740547; the triple 50, 100, 200 (order 1.5) gives 1.740405
+# 1.740708, 1.740569; order 2.00) gives 1.7405231; second route, the uniform grids N = 200,
+# 400, 800 (1.7411588, 1.7406995, 1.7405717; order 1.85) give 1.7405225 (3e-7 apart); the
+# pre-asymptotic triples 50, 100, 200 (order 1.5) give 1.740406 (refined), 1.739986 (uniform)
 T_JERK_EXAM = 1.74052
 PATH1 = PolynomialPath(np.array([[0.0], [1.0], [0.5], [-0.7]]), (0.0, 2.0))
 B1 = JointBounds((1.0,), (2.0,), (5.0,))
@@ -231,3 +232,22 @@ def test_ur5_answer_independent_of_warm_start():
     quintic = fixed_path_jerk(path, B, n=50, warm=WarmStart(va.details["T_va"], None))
     assert va.ok and quintic.ok
     assert abs(va.T / quintic.T - 1) < 1e-6
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="IPOPT's path from the V+A warm start (issue 12): the "
+                   "warm start's path acceleration is nonzero at the ends and jumps at the "
+                   "switches, so the initial point violates its last intervals most (IPOPT's "
+                   "initial violation 3.8 on the uniform N = 100 grid, a speed defect; 8.4 on "
+                   "the refined one, whose last interval, 4x shorter, has jerk Bernstein "
+                   "coefficients up to 7.7 times the bound); with one time scale per phase "
+                   "the first steps "
+                   "slow the whole motion down (objective 1 -> 2.3) and the refined solve takes "
+                   "111 iterations against 65 for the uniform grid of the same size; changing only "
+                   "the warm start's slowdown factor (1.05 to 1.3) gives 46 to 188 iterations "
+                   "on the uniform grid and 84 to 415 on the refined one")
+def test_refined_grid_iterations_like_uniform(exam_warm):
+    uni = fixed_path_jerk(EXAM, B_EXAM, warm=exam_warm)
+    ref = fixed_path_jerk(EXAM, B_EXAM, warm=exam_warm, refine=1.0)
+    assert uni.ok and ref.ok and uni.details["n"] == ref.details["n"] == DEFAULT_N
+    assert ref.iterations <= uni.iterations
