@@ -197,6 +197,28 @@ def _lowest(curves, x0, d, best=None, ties=False):
     return best
 
 
+def _slope_cluster(pc, A, x0, w, d, sg, nz, key, ties):
+    """Where the smallest slopes tie (e.g. where a second joint's acceleration limit becomes
+    binding, both arcs leave the point with the same slope): ``(free arcs, )`` of the free
+    arcs whose slope key lies within SLOPE_GAP of the smallest (only these, and the ceiling
+    ties, can lie lowest: the others are above by a clear first-order gap), or None (the
+    full comparison) if the keys are not all finite or no clear gap separates the cluster
+    from the other free arcs."""
+    if not all(math.isfinite(v) for v in key):
+        return None
+    kf = key[:len(nz)]
+    if not kf:
+        return None
+    a = min(key)
+    inside = [v - a <= SLOPE_GAP * (abs(a) + abs(v)) + 1e-300 for v in kf]
+    top = max(v for v, i in zip(kf, inside) if i) if any(inside) else a
+    for v, i in zip(kf, inside):
+        if not i and not v - top > SLOPE_GAP * (abs(top) + abs(v)) + 1e-300:
+            return None
+    return ([free_curve(pc, A, x0, w, d, sg[n], pc.act[n])
+             for n, i in zip(nz, inside) if i],)
+
+
 class Solver:
     """Both passes over the pieces ``pcs`` with boundary types ``bt``."""
 
@@ -245,6 +267,8 @@ class Solver:
             break
         if math.isfinite(b0) and b0 != 0:
             c = self._decide_by_slopes(pc, x0, b0, w, d, sg, ties)
+            if isinstance(c, tuple):         # slopes tie: series of the tied arcs only
+                return _lowest(ties, x0, d, _lowest(c[0], x0, d), ties=True)[1], b0, w
             if c is not None:
                 return c, b0, w
         free = _free_matches(free_curves(pc, self.A, x0, w, d, sg), x0, b0,
@@ -285,7 +309,7 @@ class Solver:
             a = key[r]
             b = min(key[:r] + key[r + 1:])
             if not b - a > SLOPE_GAP * (abs(a) + abs(b)) + 1e-300:
-                return None
+                return _slope_cluster(pc, self.A, x0, w, d, sg, nz, key, ties)
         if r < len(nz):
             n = nz[r]
             return free_curve(pc, self.A, x0, w, d, sg[n], pc.act[n])
