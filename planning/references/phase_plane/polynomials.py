@@ -440,7 +440,9 @@ def _first_root_batch(C: np.ndarray, off: float, hi_t: float) -> float:
     of one call on all rows, at a fraction of the eigenvalue work (the roots usually
     lie far apart on the interval and the next event is near)."""
     m = C.shape[0]
-    if m <= STAGE_ROWS or off != 0.0:
+    if m <= STAGE_ROWS and off == 0.0:         # a few rows: the plain-float route
+        return _first_root_small(C.tolist(), C.shape[1], hi_t)
+    if off != 0.0:
         got = _real_roots(C, off, hi_t)
         return math.inf if got is None else _polish_min([got], off, hi_t)
     A_ = np.abs(C)
