@@ -37,6 +37,7 @@ import numpy as np
 
 from .polynomials import (
     _EXP,
+    amax,
     first_significant,
     laurent_shifted,
     laurent_value,
@@ -107,7 +108,7 @@ class Curve:
         """max |D| (the scale of the tests D(x) ~ 0)."""
         v = self._dmax
         if v is None:
-            v = self._dmax = np.abs(self.D).max()
+            v = self._dmax = amax(self.D)
         return v
 
     def d_der_at(self, x: float) -> float:
@@ -221,7 +222,7 @@ def free_curve(pc: Piece, A, x0: float, w, d: int, sp: float, j: int) -> Curve:
     fd = pc.cache.get(("fd", j))
     if fd is None:
         P = pc.P[j]
-        fd = pc.cache[("fd", j)] = (np.abs(pc.D[j]).max(),
+        fd = pc.cache[("fd", j)] = (amax(pc.D[j]),
                                     P[1:] * _EXP[1:len(P)] if len(P) > 1 else None)
     q0 = pval(pc.Q[j], x0)
     cst = w[j] - 2.0 * sig * A[j] * q0
@@ -423,12 +424,13 @@ def curve_events(pc: Piece, A, V, c: Curve) -> np.ndarray:
                  -np.convolve(N, Dx) if len(D) > 1 else np.zeros(1)) / pc.L
         D2 = np.convolve(D, D)
         ND = np.convolve(N, D)
+        d2max = amax(D2)
         for m in pc.act:
             base = padd(np.convolve(pc.P[m], W), 2.0 * np.convolve(pc.R[m], ND))
+            sc = amax(base) + 2 * A[m] * d2max
             for sgn in (1.0, -1.0):
                 e = padd(base, -sgn * 2.0 * A[m] * D2)
-                sc = np.abs(base).max() + 2 * A[m] * np.abs(D2).max()
-                if np.abs(e).max() > EVENT_ZERO * sc:
+                if amax(e) > EVENT_ZERO * sc:
                     out.append(e)
     got = pc.cache[key] = stack(out) if out else np.zeros((0, 2))
     return got

@@ -48,6 +48,7 @@ from .arcs import (
 )
 from .polynomials import (
     _EXP,
+    amax,
     compare,
     earliest_root,
     earliest_roots_each,
@@ -116,7 +117,7 @@ def _snap_to_zero_velocity(pc, x):
         P = pc.P[j]
         if len(P) < 2:
             continue
-        sc = np.abs(P).max()
+        sc = amax(P)
         v = pval(P, x)
         if abs(v) > SNAP_REL * sc:
             continue

@@ -109,6 +109,12 @@ def pder(a: np.ndarray) -> np.ndarray:
     return a[1:] * _EXP[1:len(a)]
 
 
+def amax(a: np.ndarray) -> float:
+    """max |a_k| of a non-empty coefficient array, as a plain float (exact, like
+    ``np.abs(a).max()``, without numpy's ~5 us per call on a few coefficients)."""
+    return max(map(abs, a.tolist()))
+
+
 def pval(a: np.ndarray, x: float) -> float:
     """Value at a scalar ``x`` (Horner in Python floats: faster than numpy for n <= 13)."""
     r = 0.0

@@ -9,6 +9,7 @@ import numpy as np
 
 from ...results import Status
 from .polynomials import (
+    amax,
     first_significant,
     laurent_shifted,
     laurent_value,
@@ -95,7 +96,7 @@ class Arc:
                 N = pval(n, x - x0)
         N = max(N, 0.0)
         p = pval(pc.P[j], x)
-        if abs(p) <= EVAL_D_ZERO * np.abs(pc.P[j]).max():
+        if abs(p) <= EVAL_D_ZERO * amax(pc.P[j]):
             p = pval(pc.P[j], min(max(x + side * 1e-7, self.xa), self.xb))
         sg = 1.0 if p > 0 else (-1.0 if p < 0 else (0.0 if p == 0 else p))
         return sg * math.sqrt(N)

@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .polynomials import _POW2, pder, pval, shift, stack
+from .polynomials import _POW2, amax, pder, pval, shift, stack
 
 #: A joint moves on a piece if some non-constant coefficient exceeds this fraction of
 #: its largest coefficient (rounding of a constant joint in shifted pieces is ~1e-16).
@@ -75,20 +75,21 @@ class Piece:
         self.P = [pder(q) / L for q in self.Q]
         self.R = [pder(p) / L for p in self.P]
         self.dof = len(self.Q)
+        # (maxima of |coefficients| as plain floats: max is exact, numpy's costs ~5 us a call)
         self.act = [j for j, q in enumerate(self.Q)
-                    if len(q) > 1 and np.abs(q[1:]).max() > MOVE_TOL * max(np.abs(q).max(), 1e-300)]
+                    if len(q) > 1 and amax(q[1:]) > MOVE_TOL * max(amax(q), 1e-300)]
         self.D = [np.convolve(p, p) for p in self.P]
         self.A, self.V = A, V
         self.vfin = [j for j in self.act if np.isfinite(V[j])]
         self.pairs = []
-        rmax = {j: np.abs(self.R[j]).max() for j in self.act}
-        pmax = {j: np.abs(self.P[j]).max() for j in self.act}
+        rmax = {j: amax(self.R[j]) for j in self.act}
+        pmax = {j: amax(self.P[j]) for j in self.act}
         for a_ in range(len(self.act)):
             for b_ in range(a_ + 1, len(self.act)):
                 i, j = self.act[a_], self.act[b_]
                 den = self.cross(i, j)
                 sc1 = rmax[i] * pmax[j] + rmax[j] * pmax[i]
-                if np.abs(den).max() > PAIR_ZERO * sc1:
+                if amax(den) > PAIR_ZERO * sc1:
                     self.pairs.append((i, j, den))
         # batches for the vectorised sign tests: moving joints' q', then pair cross terms
         polys = [self.P[j] for j in self.act] + [den for (_, _, den) in self.pairs]
@@ -106,7 +107,7 @@ class Piece:
                 Pm[r, :len(self.P[j])] = self.P[j]
                 dp = pder(self.P[j])
                 dPm[r, :len(dp)] = dp
-            Dmax = np.array([np.abs(self.D[j]).max() for j in self.act])
+            Dmax = np.array([amax(self.D[j]) for j in self.act])
             got = self.cache["free_base"] = (Pm, dPm, Dmax, n)
         return got
 
@@ -141,7 +142,7 @@ class Piece:
 
 
 def _taylor_order(c: np.ndarray, tol: float) -> int:
-    m = np.abs(c).max()
+    m = amax(c)
     if m == 0:
         return 10 ** 6
     return int(np.argmax(np.abs(c) > tol * m))
@@ -174,7 +175,7 @@ def _refine_stop(pc: Piece, z: float, kk: int) -> float:
         dpol = pc.P[m]
         for _ in range(kk - 1):
             dpol = pder(dpol)
-        sc_ = np.abs(dpol).max()
+        sc_ = amax(dpol)
         if sc_ > 0:
             ders.append((dpol / sc_, pder(dpol) / sc_))
     for _ in range(6):
@@ -189,7 +190,7 @@ def _refine_stop(pc: Piece, z: float, kk: int) -> float:
 def _is_stop(pc: Piece, z: float, kk: int) -> bool:
     for m in pc.act:
         dpol = pc.P[m]
-        sc_ = np.abs(dpol).max()
+        sc_ = amax(dpol)
         for o in range(kk):
             if abs(pval(dpol, z)) > STOP_TOL * sc_ * max(1, 10 ** (2 * o)):
                 return False
@@ -231,7 +232,7 @@ def interior_stops(pc: Piece) -> list[float]:
 
 def _zero_speed_at(pc: Piece, x: float) -> bool:
     """Every moving joint has q' = 0 at x (to END_ZERO relative)."""
-    return all(abs(pval(pc.P[j], x)) <= END_ZERO * np.abs(pc.P[j]).max() for j in pc.act)
+    return all(abs(pval(pc.P[j], x)) <= END_ZERO * amax(pc.P[j]) for j in pc.act)
 
 
 def _boundary_type(L_: Piece, R_: Piece, corner: str) -> str:
