@@ -664,7 +664,7 @@ def _cands_small(rows: list, hi_t: float, width: int = 0) -> list:
             if (re != 0) and re > T_MIN - 1e-6 and re <= hi_t + 1e-6:
                 cands.append((c, re))
         return cands
-    comps = []
+    firsts, subs = [], []
     same = min(tops) == n_
     for c, top in zip(Ct, tops):
         g = top - 1
@@ -672,14 +672,11 @@ def _cands_small(rows: list, hi_t: float, width: int = 0) -> list:
         first = [-c[g - 1 - k] / lead for k in range(g)]
         if not same:
             first += [0.0 / lead] * (D - g)
-        M = [first]
-        for i in range(D - 1):
-            row = [0.0] * D
-            if same or i < g - 1:
-                row[i] = 1.0
-            M.append(row)
-        comps.append(M)
-    ev = _eigvals(np.array(comps)).tolist()
+        firsts.append(first)
+        subs.append(_companion_template(D, D if same else g))
+    comps = np.array(subs)                    # the subdiagonal ones (first rows zero)
+    comps[:, 0, :] = firsts
+    ev = _eigvals(comps).tolist()
     for c, zs in zip(Ct, ev):
         for z in zs:
             re, im = z.real, z.imag
@@ -687,6 +684,21 @@ def _cands_small(rows: list, hi_t: float, width: int = 0) -> list:
                     and re > T_MIN - 1e-6 and re <= hi_t + 1e-6:
                 cands.append((c, re))
     return cands
+
+
+_COMP_TEMPLATE: dict = {}
+
+
+def _companion_template(D: int, g: int) -> np.ndarray:
+    """D x D zeros with ones at (i + 1, i) for i < g - 1 (the subdiagonal of a padded
+    companion matrix of degree g), cached."""
+    M = _COMP_TEMPLATE.get((D, g))
+    if M is None:
+        M = np.zeros((D, D))
+        for i in range(min(g - 1, D - 1)):
+            M[i + 1, i] = 1.0
+        _COMP_TEMPLATE[(D, g)] = M
+    return M
 
 
 def _polish_lists(cands: list, hi_t: float) -> float:
