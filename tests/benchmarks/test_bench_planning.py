@@ -46,6 +46,11 @@ def _with_cpu(benchmark, f, *args, **kwargs):
 # after the plain-float kernels and the staged root search (s4-phase): exam cubic
 # 22.3 -> ~12 ms, 7-DoF cubic 45 -> ~30 ms, 7-DoF spline 120 -> ~81 ms, UR5 reference
 # (retime) 93-103 -> ~60 ms (same results to the last bit on 149 seeded problems).
+# Round 2 (s4-phase2: slope-tie decisions on the tied arcs only, no event search along
+# segments of U in the forward pass, plain-float scale maxima and candidate matrices),
+# CPU median of this file, base 830e974 -> after, same machine and load: exam 12.0 -> 11.3
+# ms, 7-DoF cubic 30.8 -> 27.2 ms, 7-DoF spline 84.0 -> 71.6 ms, UR5 61.4 -> 57.1 ms
+# (alternating runs of 25 calls: UR5 61 -> 52-56 ms); bit-identical on 149 problems.
 def test_bench_phase_plane_exam_cubic(benchmark):
     # the exam's 2-DoF cubic: target < 5 ms
     path = cubic_hermite_path([np.pi / 2, np.pi], [0, 0], [-2.5, 2.5], [-0.3, -0.1])

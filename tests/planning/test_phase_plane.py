@@ -460,3 +460,66 @@ def test_event_search_paths_identical(monkeypatch):
     assert sum(C.shape[0] * C.shape[1] <= 160 for C, *_ in cases) > 50
     assert sum(C.shape[0] > 8 for C, *_ in cases) > 200
     assert got == ref
+
+
+def _shortcut_problems():
+    """Problems where the passes take the decision and segment shortcuts (6- and 7-DoF
+    splines and Hermite paths, the exam path)."""
+    out = [(cubic_hermite_path([np.pi / 2, np.pi], [0, 0], [-2.5, 2.5], [-0.3, -0.1]),
+            JointBounds((2.0, 3.0), (10.0, 10.0)))]
+    rng = np.random.default_rng(1)
+    out.append((waypoint_path(rng.normal(size=(5, 7))),
+                JointBounds(rng.uniform(0.5, 2, 7), rng.uniform(0.5, 2, 7))))
+    for pb in random_problems(11, 24):
+        if pb.A is not None and pb.path.dof >= 6 and "hermite" in pb.kinds:
+            out.append((pb.path, JointBounds(pb.V, pb.A)))
+    return out
+
+
+def test_slope_cluster_decides_as_full_comparison(monkeypatch):
+    """Where the smallest free-arc slopes tie, the Laurent comparison of the tied arcs only
+    (passes._slope_cluster) picks the curve the comparison of all arcs picks: the same
+    profile, bit for bit, with the shortcut disabled."""
+    from planning.references.phase_plane import passes
+
+    calls = []
+    orig = passes._slope_cluster
+
+    def counted(*a):
+        got = orig(*a)
+        calls.append(got is not None)
+        return got
+
+    probs = _shortcut_problems()
+    monkeypatch.setattr(passes, "_slope_cluster", counted)
+    fast = [phase_plane(p, b) for p, b in probs]
+    assert sum(calls) >= 5                     # the shortcut is taken
+    monkeypatch.setattr(passes, "_slope_cluster", lambda *a: None)
+    full = [phase_plane(p, b) for p, b in probs]
+    for r, f in zip(fast, full):
+        assert r.T == f.T and r.switching_points == f.switching_points
+        assert [(a.kind, a.joint, a.sign) for a in r.arcs] == \
+            [(a.kind, a.joint, a.sign) for a in f.arcs]
+
+
+def test_forward_pass_ceiling_segments_have_no_acceleration_event():
+    """The forward pass follows a segment of the ceiling U to its end without an event
+    search: the backward pass ended that segment at its curve's first acceleration event.
+    Checked here: along every forward segment on a maximum-velocity-curve member of U,
+    the curve's acceleration-event polynomials have no root strictly inside."""
+    from planning.references.phase_plane.arcs import Curve, curve_events
+    from planning.references.phase_plane.polynomials import earliest_root
+
+    n = 0
+    for p, b in _shortcut_problems():
+        r = phase_plane(p, b)
+        for a in r.arcs:
+            if a.kind not in ("velocity", "mvc"):
+                continue
+            c = Curve(a.N, a.D, a.kind, -1 if a.joint is None else a.joint, 0.0, a.pair,
+                      dp=a.dp)
+            span = a.xb - a.xa
+            t = earliest_root(curve_events(a.pc, b.a, b.v, c), a.xa, +1, span, True)
+            assert not t < span * (1 - 1e-9), (a, t, span)
+            n += 1
+    assert n >= 5
