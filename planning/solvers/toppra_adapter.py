@@ -431,7 +431,7 @@ def _lean_toppra():
     arguments (the objective vectors are built once per instance instead of once per
     stage), and return the same values: the parametrisation is bit-identical (tested
     against ``TOPPRA``); toppra's own passes (``compute_controllable_sets``,
-    ``compute_parameterization``) run unchanged.  Measured on the exam path, 200
+    ``compute_parameterization``) run unchanged.  Measured on the 2-DoF test path, 200
     intervals (loaded machine): 15.0 -> 8.2 ms CPU per ``compute_parameterization``.
     """
     hit = _CLASSES.get("lean")

@@ -441,7 +441,7 @@ def _root_batch(rng):
 def test_event_search_paths_identical(monkeypatch):
     """The plain-float path for small batches and the staged search for large ones give
     exactly (bit for bit) the earliest root of the one-call numpy route."""
-    from planning.references.phase_plane import polynomials as PL
+    from planning.references.phase_plane import roots as PL
 
     rng = np.random.default_rng(2024)
     cases = []
@@ -508,7 +508,7 @@ def test_forward_pass_ceiling_segments_have_no_acceleration_event():
     Checked here: along every forward segment on a maximum-velocity-curve member of U,
     the curve's acceleration-event polynomials have no root strictly inside."""
     from planning.references.phase_plane.arcs import Curve, curve_events
-    from planning.references.phase_plane.polynomials import earliest_root
+    from planning.references.phase_plane.roots import earliest_root
 
     n = 0
     for p, b in _shortcut_problems():

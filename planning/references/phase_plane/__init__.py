@@ -16,7 +16,7 @@ under the maximum velocity curve gives the controllable upper bound :math:`U`; a
 forward pass from the initial rest state under :math:`U` gives the optimum
 (:mod:`.passes`).  Events (a limit becomes binding, curves meet, a sign changes) are
 polynomial roots, found in batches by companion-matrix eigenvalues with Newton
-polish (:mod:`.polynomials`); the curve taken after an event is decided by comparing
+polish (:mod:`.roots`); the curve taken after an event is decided by comparing
 Taylor/Laurent series, so tangencies and zero-inertia points are exact.
 
 Stop points and reversals

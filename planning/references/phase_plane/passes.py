@@ -50,12 +50,11 @@ from .polynomials import (
     _EXP,
     amax,
     compare,
-    earliest_root,
-    earliest_roots_each,
     laurent_value,
     pval,
     stack,
 )
+from .roots import earliest_root, earliest_roots_each
 
 #: Relative agreement of a candidate's value with the current b to count as passing
 #: through the current point (event points are polished to ~1e-12 relative).
