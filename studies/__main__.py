@@ -36,12 +36,17 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {message}\n")
 
 
+def _parsed(text: str, conv, what: str):
+    r"""``conv(text)``, or an argparse error "expected WHAT, got TEXT"."""
+    try:
+        return conv(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected {what}, got {text!r}") from None
+
+
 def _int_in(lo: int, hi: int):
     def parse(text: str) -> int:
-        try:
-            v = int(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
+        v = _parsed(text, int, "an integer")
         if not lo <= v <= hi:
             raise argparse.ArgumentTypeError(f"expected an integer in [{lo}, {hi}], got {v}")
         return v
@@ -53,20 +58,14 @@ _positive_int = _int_in(1, 10**9)
 
 def _seconds(text: str) -> float:
     lo, hi = LOST_AFTER_RANGE
-    try:
-        v = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number of seconds, got {text!r}") from None
+    v = _parsed(text, float, "a number of seconds")
     if not lo <= v <= hi:
         raise argparse.ArgumentTypeError(f"expected seconds in [{lo:g}, {hi:g}], got {text!r}")
     return v
 
 
 def _bound(text: str) -> float:
-    try:
-        v = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    v = _parsed(text, float, "a number")
     if not (math.isfinite(v) and 0 < v <= MAX_BOUND):
         raise argparse.ArgumentTypeError(f"expected a finite bound in (0, {MAX_BOUND:g}], "
                                          f"got {text!r}")
