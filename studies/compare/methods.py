@@ -43,11 +43,13 @@ P_JERK = "fixed-path V+A+J (converged estimate)"
 
 
 #: Grids of the converged estimate: Richardson on the grids refined around the V+A
-#: switches (``refine`` = :data:`JERK_CONVERGENCE_REFINE`), N = 100, 200, 400: fitted
-#: order 2.0 on the exam path, 1.7405231 s, 3e-7 from the uniform grids' N = 200, 400, 800
-#: estimate (their N = 800 solve: 739 IPOPT iterations).  The uniform triple N = 50, 100,
-#: 200 (order 1.5, the previous choice) is not yet asymptotic there: 3e-4 (relative) low.
-JERK_CONVERGENCE_NS = (100, 200, 400)
+#: switches (``refine`` = :data:`JERK_CONVERGENCE_REFINE`), N = 50, 100, 200 (about 26 s
+#: CPU): 1.7404060 s on the exam path, 6.7e-5 (relative) below the asymptotic estimate
+#: 1.7405231 of the refined N = 100, 200, 400 (order 2.0), which two routes agree on to
+#: 3e-7 (the uniform N = 200, 400, 800: 1.7405225).  The refined 100/200/400 triple costs
+#: about 77 s CPU (168 IPOPT iterations at N = 400) in every comparison run; the uniform
+#: triple 50, 100, 200 (the previous choice) is 3.1e-4 low.
+JERK_CONVERGENCE_NS = (50, 100, 200)
 #: Mesh refinement of the convergence grids (``refine`` of ``fixed_path_jerk``).
 JERK_CONVERGENCE_REFINE = 1.0
 
