@@ -258,11 +258,19 @@ def main(argv=None) -> int:
             _quiet_libraries()
         return _run(args)
     except KeyboardInterrupt:
-        # a second Ctrl-C during the shutdown must not print a traceback either
-        signal.signal(signal.SIGINT, signal.SIG_IGN)
-        print("interrupted: rerun the same command to resume", file=sys.stderr)
+        # a second Ctrl-C while the line is printed must not print a traceback; the
+        # handler is restored afterwards (an ignored SIGINT would outlive main() in the
+        # calling process and be inherited by every process it starts)
+        previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+        try:
+            print("interrupted: rerun the same command to resume", file=sys.stderr)
+        finally:
+            signal.signal(signal.SIGINT, previous)
         return 130
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    code = main()
+    if code == 130:          # exiting after Ctrl-C: a second one must not interrupt that
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+    sys.exit(code)

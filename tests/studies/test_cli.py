@@ -154,7 +154,12 @@ def test_report_ctrl_c_outside_a_sweep(tmp_path, capsys, monkeypatch):
     def boom():
         raise KeyboardInterrupt
     monkeypatch.setattr(studies.compare.run, "run_comparison", boom)
+    import signal
+    before = signal.getsignal(signal.SIGINT)
     assert main(["report", "--out", str(tmp_path), "--no-progress"]) == 130
+    # the caller's SIGINT handler is left as it was (an ignored SIGINT would be inherited
+    # by every process started afterwards: the interrupted-sweep tests once failed so)
+    assert signal.getsignal(signal.SIGINT) is before
     err = capsys.readouterr().err
     assert len(err.strip().splitlines()) == 1 and "Traceback" not in err
     md = (tmp_path / "REPORT.md").read_text()
