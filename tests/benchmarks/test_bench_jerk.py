@@ -7,7 +7,6 @@ measured calls (``time.process_time``, less affected by a loaded machine than th
 wall time) is kept in ``extra_info``.
 """
 
-import time
 
 import numpy as np
 import pytest
@@ -16,20 +15,14 @@ from planning.bounds import JointBounds
 from planning.paths import cubic_hermite_path
 from planning.references.jerk import fixed_path_jerk, va_warm_start
 from studies.compare.ur5 import ur5_problem
+from tests.benchmarks._cpu import cpu_recorded
 
 EXAM = cubic_hermite_path([np.pi / 2, np.pi], [0, 0], [-2.5, 2.5], [-0.3, -0.1])
 B_EXAM = JointBounds((2.0, 3.0), (10.0, 10.0), (100.0, 100.0))
 
 
 def _cpu_timed(benchmark, fn, args, kwargs, rounds):
-    cpu = []
-
-    def call():
-        c0 = time.process_time()
-        out = fn(*args, **kwargs)
-        cpu.append(time.process_time() - c0)
-        return out
-
+    call, cpu = cpu_recorded(fn, *args, **kwargs)
     r = benchmark.pedantic(call, rounds=rounds, iterations=1)
     benchmark.extra_info["cpu_s"] = cpu
     benchmark.extra_info["iterations"] = r.iterations

@@ -27,16 +27,9 @@ def test_bench_exact_peak_search(benchmark):
 def _with_cpu(benchmark, f, *args, **kwargs):
     """benchmark(f, ...) with the median CPU time of the measured calls (time.process_time,
     less affected by the load of the shared 2-core machine) in extra_info["cpu_median_s"]."""
-    import time
+    from tests.benchmarks._cpu import cpu_recorded
 
-    cpu = []
-
-    def call():
-        c0 = time.process_time()
-        out = f(*args, **kwargs)
-        cpu.append(time.process_time() - c0)
-        return out
-
+    call, cpu = cpu_recorded(f, *args, **kwargs)
     r = benchmark(call)
     benchmark.extra_info["cpu_median_s"] = float(np.median(cpu))
     return r

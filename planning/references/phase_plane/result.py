@@ -252,10 +252,10 @@ class Arc:
             w = np.where(ts[k + 1] > ts[k], (tl - ts[k]) / (ts[k + 1] - ts[k]), 0.5)
             x = lo + (hi - lo) * np.clip(w, 0.0, 1.0)
         xtol = X_TOL * max(1.0, abs(self.xb))
-        prev = np.full(tl.shape, np.inf)            # the last Newton step's size
+        prev = np.full(tl.size, np.inf)             # the last Newton step's size
         act = np.arange(tl.size)                    # points not converged yet
-        x, lo, hi, tl_a = x.ravel().copy(), lo.ravel(), hi.ravel(), tl.ravel()
-        xa, lo_a, hi_a, tla = x, lo, hi, tl_a
+        x = x.ravel().copy()
+        xa, lo_a, hi_a, tla = x, lo.ravel(), hi.ravel(), tl.ravel()
         for _ in range(steps):
             gx, slope = self._residual(xa, tla)
             lo_a = np.where(gx < 0, xa, lo_a)
