@@ -129,3 +129,18 @@ def exam_tracker(exam_data):
     tr = FrenetTracker.for_dh(helix, ConstantSpeed(d["v"]),
                               spatial_3r(d["d1"], d["a2"], d["a3"]), tuple(d["K"]))
     return SimpleNamespace(tracker=tr, q0=np.array(d["q0"]), t_end=d["t_end"])
+
+
+#: Test files that share the session fixture ``exam_comparison`` (tests/studies/conftest.py):
+#: with pytest-xdist they run on one worker, so that the comparison is computed once.
+_SHARE_THE_COMPARISON = {"tests/studies/test_compare.py", "tests/studies/test_report_html.py"}
+
+
+def pytest_collection_modifyitems(config, items):
+    r"""``python -m pytest -n 2 --dist loadgroup`` (pytest-xdist) sends each test file
+    whole to one worker (its module fixtures are computed once) and the files of
+    :data:`_SHARE_THE_COMPARISON` to the same worker; without xdist the mark does nothing."""
+    for item in items:
+        path = item.nodeid.split("::", 1)[0]
+        group = "exam-comparison" if path in _SHARE_THE_COMPARISON else path
+        item.add_marker(pytest.mark.xdist_group(group))
