@@ -16,8 +16,6 @@ from planning.solvers.ruckig_adapter import ruckig_path_timing
 from planning.solvers.toppra_adapter import toppra_min_time
 from studies.exam.data import EX3
 from studies.io import timed
-from studies.palette import method_color
-from studies.plotting import plt, save
 from studies.sweeps.common import (
     EXTRA,
     by_method,
@@ -79,6 +77,9 @@ def point(point, settings):
 
 def figures(rows, out: Path, baseline=None):
     r"""The figures and the summary table (Markdown) of the rows."""
+    from studies.palette import method_color
+    from studies.plotting import plt, save  # the main process only
+
     fig, ax = plt.subplots(figsize=(7, 4.2))
     for k, (m, rs) in enumerate(by_method(rows).items()):
         rs = sorted((r for r in rs if r["T"] is not None), key=lambda r: r["A"])

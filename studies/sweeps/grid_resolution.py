@@ -15,7 +15,6 @@ from planning.solvers.toppra_adapter import toppra_min_time
 from studies.exam.data import EX3
 from studies.io import timed
 from studies.markdown import md_table
-from studies.plotting import plt, save
 from studies.sweeps.common import EXTRA, by_method, guard, problem, result_row
 from studies.sweeps.engine import ParameterSpace
 
@@ -62,6 +61,8 @@ def point(point, settings):
 
 def figures(rows, out: Path, baseline=None):
     r"""The figures and the summary table (Markdown) of the rows."""
+    from studies.plotting import plt, save  # the main process only
+
     fig, axes = plt.subplots(1, 2, figsize=(11, 4))
     body = []
     for (acc, ax) in zip((0.0, 10.0), axes):

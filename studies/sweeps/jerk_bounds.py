@@ -19,7 +19,6 @@ from planning.paths import cubic_hermite_path
 from planning.references.jerk import fixed_path_jerk, va_warm_start
 from planning.solvers.ruckig_adapter import ruckig_path_timing
 from studies.io import timed
-from studies.plotting import plt, save
 from studies.sweeps.common import EXTRA, by_method, guard, result_row, row, stats_table
 from studies.sweeps.engine import ParameterSpace
 
@@ -80,6 +79,8 @@ def point(point, settings):
 
 def figures(rows, out: Path, baseline=None):
     r"""T against J (log x) per problem, V+A time as a horizontal line; summary table."""
+    from studies.plotting import plt, save  # the main process only
+
     probs = sorted({r["problem"] for r in rows if r.get("problem")})
     fig, axes = plt.subplots(1, max(1, len(probs)), figsize=(5.2 * max(1, len(probs)), 4.0),
                              squeeze=False)

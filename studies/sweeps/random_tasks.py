@@ -21,7 +21,6 @@ from studies.exam.data import EX3
 from studies.exam.scaling import exam_uniform_scaling_time
 from studies.exam.tangent import tangent_problem
 from studies.io import timed
-from studies.plotting import plt, save
 from studies.sweeps.common import (
     EXTRA,
     by_method,
@@ -95,6 +94,8 @@ def point(point, settings):
 
 def figures(rows, out: Path, baseline=None):
     r"""The figures and the summary table (Markdown) of the rows."""
+    from studies.plotting import plt, save  # the main process only
+
     by = by_method(rows)
     names = list(by)
     fig, axes = plt.subplots(1, 2, figsize=(12, 4.2))

@@ -18,7 +18,6 @@ from planning.retime import retime
 from planning.verify import BoundaryConditions
 from planning.waypoints import waypoint_path
 from studies.io import timed
-from studies.plotting import plt, save
 from studies.sweeps.common import EXTRA, by_method, guard, result_row, row, stats_table
 from studies.sweeps.engine import ParameterSpace
 
@@ -69,6 +68,7 @@ def point(point, settings):
 def figures(rows, out: Path, baseline=None):
     r"""Time ratio to the reference against the number of joints, per method."""
     from studies.palette import method_color
+    from studies.plotting import plt, save  # the main process only
 
     fig, ax = plt.subplots(figsize=(7, 4))
     for k, (m, rs) in enumerate(by_method(rows).items()):

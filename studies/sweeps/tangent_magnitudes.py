@@ -11,7 +11,6 @@ from planning.references.phase_plane import phase_plane
 from studies.exam.data import EX3
 from studies.io import timed
 from studies.markdown import md_table
-from studies.plotting import plt, save
 from studies.sweeps.common import (
     EXTRA,
     guard,
@@ -55,6 +54,8 @@ def point(point, settings):
 def figures(rows, out: Path, baseline=None):
     r"""The T maps and the summary table; ``baseline``: the rows of :data:`BASELINE`
     (the exam's own magnitudes), computed by the run beside the sweep."""
+    from studies.plotting import plt, save  # the main process only
+
     ma = sorted({r["mag_A"] for r in rows})
     mb = sorted({r["mag_B"] for r in rows})
     figs, lines = [], []
