@@ -270,6 +270,46 @@ def test_random_problems_vs_oracle_slow(pb):
     _check_problem(pb)
 
 
+def _scale_disparity_problem():
+    """random_problems(13)[7]: 3-DoF Hermite path, bounds scaled by 1e-3 with V_1 = 1.1e-6
+    (1e3 below the others), q_1' vanishing inside several pieces: joint 1's velocity curve
+    V_1^2/q_1'^2 has poles next to which its slope and curvature are huge."""
+    pb = list(random_problems(13, 8))[7]
+    assert pb.name == "s13_7_hermite_dof3" and "bound_ratio_1e3" in pb.kinds
+    return pb
+
+
+def test_scale_disparity_next_to_velocity_poles():
+    # Three defects of the passes, all next to the poles of joint 1's velocity curve (on
+    # main before s5-phase: T 0.22 % below the oracle, joint 1's velocity 946 times its
+    # bound, acceleration 8 times): (1) the meet of two velocity curves located by the
+    # expanded meet polynomial, values there 1e-7 apart, read as no meet; (2) a velocity
+    # limit reached 5e-8 after a rest point, its row's constant term 9e-14 of the row's
+    # largest coefficient, divided out as a zero at the point; (3) slopes of a free arc
+    # and a velocity curve 3.6e-7 and 2.9e-5 apart at a tangency event, decided by the
+    # slopes alone, where the second-order terms overturn them within 1e-8 in x.
+    pb = _scale_disparity_problem()
+    b = JointBounds(pb.V, pb.A)
+    r = phase_plane(pb.path, b)
+    tr = r.trajectory()
+    t = np.unique(np.concatenate([np.linspace(0, tr.duration, 20001), tr.breakpoints]))
+    assert np.max(np.abs(tr(t, 1)) / b.v) <= 1 + 1e-9
+    assert np.max(np.abs(tr(t, 2)) / b.a) <= 1 + 1e-5
+    o = oracle_time(pb.path, pb.V, pb.A, tol=1e-6, max_nodes=70_000)
+    assert abs(r.T - o.T) <= max(1e-6 * r.T, 3 * o.error_estimate), (r.T, o.T)
+
+
+@pytest.mark.xfail(strict=True, reason="known defect: on random_problems(13)[7] the "
+                   "acceleration of joint 0 exceeds its bound by 1.5e-6 (relative) where a "
+                   "deceleration arc ends on joint 1's velocity curve next to its pole "
+                   "(s = 0.27465): the event point there is located to ~1e-8 only; "
+                   "verify() (tol 1e-6) reports it infeasible")
+def test_scale_disparity_verified():
+    pb = _scale_disparity_problem()
+    b = JointBounds(pb.V, pb.A)
+    check(phase_plane(pb.path, b), b)
+
+
 # ------------------------------------------------------------------ toppra
 @pytest.mark.parametrize("seed", [0, 1, 2])
 def test_toppra_fine_grid(seed):

@@ -403,6 +403,39 @@ def free_events(pc: Piece, A, V, c: Curve) -> np.ndarray:
     return out
 
 
+#: A velocity-limit event row of a free arc does not vanish at the arc's start if its two
+#: terms there differ by more than this (relative): the arc does not start on that
+#: velocity curve (the passes treat curves within MATCH_REL = 1e-8 as through a point).
+START_GAP = 1e-7
+
+
+def free_event_nonzero(pc: Piece, V, c: Curve) -> np.ndarray:
+    r"""Rows of :func:`free_events` known not to vanish at the arc's start ``c.x0``: the
+    velocity limits of the joints m whose velocity curve the arc does not start on
+    (away from zeros of q_i' and q_m'),
+    :math:`|w_i D_m(x_0) - V_m^2 D_i(x_0)| > START\_GAP\,(w_i D_m + V_m^2 D_i)` (no
+    cancellation: the value is no rounding residue of a zero).  Their constant term can
+    be far below the largest coefficient of the row when the bounds differ by orders of
+    magnitude (V_m = 1e-6 with the other terms ~1: 1e-13 relative, read as a zero at the
+    point, and a velocity limit reached 5e-8 later was missed); the acceleration rows
+    are left to the Taylor test."""
+    i = c.joint
+    na = sum(1 for m in pc.act if m != i)
+    out = np.zeros(2 * na + len(pc.vfin), bool)
+    w = float(c.nloc[0])
+    Di = pval(pc.P[i], c.x0) ** 2
+    if not (math.isfinite(w) and Di > D_ZERO * amax(pc.D[i])):
+        return out                            # next to a zero of q_i' (a stop): Taylor test
+    for r, m in enumerate(pc.vfin):
+        Dm = 1.0 if m == i else pval(pc.P[m], c.x0) ** 2
+        if m != i and not Dm > D_ZERO * amax(pc.D[m]):
+            continue
+        t1 = V[m] ** 2 * (1.0 if m == i else Di)
+        t2 = w * Dm
+        out[2 * na + r] = abs(t2 - t1) > START_GAP * (abs(t1) + abs(t2))
+    return out
+
+
 def curve_events(pc: Piece, A, V, c: Curve) -> np.ndarray:
     """Batch: q_m_ddot = +-A_m along a followed curve N/D (a = b'/2); cached per curve."""
     key = ("cev", c.kind, c.joint, c.pair, c.N.tobytes(), c.D.tobytes())
@@ -484,4 +517,5 @@ def meet_polynomial(c: Curve, cu: Curve) -> np.ndarray:
 __all__ = ["Curve", "curve_series", "curve_n_at", "Segment", "CandidateSet", "curve_value",
            "signs", "free_curve", "free_curves", "free_slopes",
            "mvc_candidates", "state_w", "curve_w", "free_events", "curve_events",
-           "follow_events", "meet_polynomial", "first_significant", "shift"]
+           "follow_events", "meet_polynomial", "free_event_nonzero", "first_significant",
+           "shift"]

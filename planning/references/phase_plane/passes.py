@@ -39,6 +39,7 @@ from .arcs import (
     follow_events,
     free_curve,
     free_curves,
+    free_event_nonzero,
     free_events,
     free_slopes,
     meet_polynomial,
@@ -67,6 +68,14 @@ END_SNAP = 1e-13
 #: Relative slope gap above which the lowest of several curves through one point is
 #: decided by the slopes alone (the series comparison resolves 1e-9).
 SLOPE_GAP = 1e-7
+#: A relative slope gap below this between the two lowest curves, one of them a ceiling
+#: tie, is left to the series comparison as well: at a tangency event (a free arc leaving
+#: a member of the maximum velocity curve where an acceleration limit becomes binding)
+#: the slopes are equal at the exact point, and next to a pole of a velocity curve (huge
+#: curvature) the located point's error leaves a gap that the second-order terms
+#: overturn within 1e-10 to 1e-8 in x (seen: 3.6e-7 and 2.9e-5, and the pass followed a
+#: velocity curve needing 8 to 1260 times the acceleration bound).
+TANGENT_GAP = 1e-3
 #: An event point where some moving joint has |q_j'| below this fraction of max|q_j'| is
 #: a simple zero of q_j' located inexactly (e.g. as a double root of a meet polynomial):
 #: it is snapped to the zero of q_j' (Newton) if that is within SNAP_X.  Left off by
@@ -142,10 +151,11 @@ def _slope(c, x0):
     return (nx * dv - n0 * dx) / (dv * dv)
 
 
-def _screen_by_slope(curves, x0, d):
+def _screen_by_slope(curves, x0, d, nfree=None):
     """The curve lowest beyond x0 if its slope alone decides (all pass through the same
     point), else None: a slope gap above SLOPE_GAP is far beyond the series comparison's
-    tolerance, so the result is the one the Laurent comparison would give."""
+    tolerance, so the result is the one the Laurent comparison would give (TANGENT_GAP
+    where one of the two lowest is a ceiling tie, ``curves[nfree:]``)."""
     if len(curves) < 2:
         return curves[0] if curves else None
     sl = [_slope(c, x0) for c in curves]
@@ -154,7 +164,8 @@ def _screen_by_slope(curves, x0, d):
     key = np.array(sl) * d
     order = np.argsort(key)
     a, b = key[order[0]], key[order[1]]
-    if b - a > SLOPE_GAP * (abs(a) + abs(b)) + 1e-300:
+    tie = nfree is not None and max(order[0], order[1]) >= nfree
+    if b - a > (TANGENT_GAP if tie else SLOPE_GAP) * (abs(a) + abs(b)) + 1e-300:
         return curves[order[0]]
     return None
 
@@ -178,6 +189,58 @@ def _polish_meet(c, cu, x, t, d, steps: int = 3):
             break
     tn = d * (xm - x)
     return tn if tn > 0.0 else t
+
+
+#: A velocity curve whose value at an event point of the backward pass lies this close
+#: (relative) to the followed curve's, but not within MATCH_REL, meets it at a point
+#: located inexactly (see :func:`_polish_member_meet`).
+MEET_NEAR = 1e-5
+
+
+def _polish_member_meet(c, cset, x, xn, d):
+    """The event point xn of the backward pass along the curve c (a member of the maximum
+    velocity curve or a free arc), moved onto the nearby point where a velocity curve
+    meets c (Newton steps on their difference from the curves' accurate forms, within
+    1e-7 in x), where the two values at xn differ by more than MATCH_REL but less than
+    MEET_NEAR (relative).
+
+    The meet polynomial N_c D_r - N_r D_c (for a free arc: its velocity-limit event) is
+    expanded; next to a zero of q_j' (a pole of joint j's velocity curve, b ~ 1/q_j'^2,
+    relative slope 2/|x - x_z|) its root can be off enough for the two values there to
+    differ by more than MATCH_REL: the velocity curve then reads as not passing through
+    the point, and the pass follows c on while that curve lies below it (seen: b 1e6 times
+    over the velocity limit).  Where the values agree to MATCH_REL nothing changes."""
+    bc = curve_value(c, xn)
+    if not (math.isfinite(bc) and bc > 0):
+        return xn
+    best = None
+    for r, kind in enumerate(cset.kinds):
+        if kind != "velocity":               # (the velocity rows come first)
+            break
+        cr = cset.curve(r)
+        if cr is c:
+            continue
+        v = curve_value(cr, xn)
+        if not (math.isfinite(v) and MATCH_REL * bc < abs(v - bc) <= MEET_NEAR * bc):
+            continue
+        xm = xn
+        for _ in range(4):
+            sc, sr = _slope(c, xm), _slope(cr, xm)
+            if sc is None or sr is None or sc == sr:
+                break
+            dx = (curve_value(c, xm) - curve_value(cr, xm)) / (sc - sr)
+            if not math.isfinite(dx):
+                break
+            xm -= dx
+            if dx == 0.0 or abs(xm - xn) > 1e-7:
+                break
+        if abs(xm - xn) > 1e-7 or d * (xm - x) <= 0.0:
+            continue
+        bm = curve_value(c, xm)
+        if abs(curve_value(cr, xm) - bm) <= MATCH_REL * bm and \
+                (best is None or abs(xm - xn) < abs(best - xn)):
+            best = xm
+    return xn if best is None else best
 
 
 def _lowest(curves, x0, d, best=None, ties=False):
@@ -272,7 +335,7 @@ class Solver:
                 return c, b0, w
         free = _free_matches(free_curves(pc, self.A, x0, w, d, sg), x0, b0,
                              not math.isfinite(b0))
-        fast = _screen_by_slope(free + ties, x0, d) if math.isfinite(b0) else None
+        fast = _screen_by_slope(free + ties, x0, d, len(free)) if math.isfinite(b0) else None
         choice = (None, fast) if fast is not None else \
             _lowest(ties, x0, d, _lowest(free, x0, d), ties=True)
         if choice is None:
@@ -309,6 +372,9 @@ class Solver:
             b = min(key[:r] + key[r + 1:])
             if not b - a > SLOPE_GAP * (abs(a) + abs(b)) + 1e-300:
                 return _slope_cluster(pc, self.A, x0, w, d, sg, nz, key, ties)
+            r2 = min((q for q in range(len(key)) if q != r), key=key.__getitem__)
+            if max(r, r2) >= len(nz) and not b - a > TANGENT_GAP * (abs(a) + abs(b)) + 1e-300:
+                return None                  # a ceiling tie near a tangency: the series
         if r < len(nz):
             n = nz[r]
             return free_curve(pc, self.A, x0, w, d, sg[n], pc.act[n])
@@ -326,7 +392,9 @@ class Solver:
     def _step_free(self, pc, k, x, d, span, c, useg):
         """Length of the step along a free arc: first event or meeting the ceiling U."""
         assert c.x0 == x                      # free arcs are anchored where they start
-        t = earliest_root(free_events(pc, self.A, self.V, c), x, d, span, True, local=True)
+        C = free_events(pc, self.A, self.V, c)
+        nz = free_event_nonzero(pc, self.V, c) if C.shape[0] else None
+        t = earliest_root(C, x, d, span, True, local=True, nonzero=nz)
         if useg is None:
             return t
         tlim = min(t, span)
@@ -382,6 +450,8 @@ class Solver:
                 xn = xe
             elif xn != xe:
                 xn = _snap_to_zero_velocity(pc, xn)
+                if cset is not None:         # the backward pass
+                    xn = _polish_member_meet(c, cset, x, xn, d)
             a_, b_ = (x, xn) if d > 0 else (xn, x)
             if b_ > a_:
                 segs.append(Segment(k, a_, b_, c))

@@ -273,17 +273,22 @@ def _deflate_far(C: np.ndarray, xe: float, small: bool = False) -> np.ndarray:
     Done in the original coordinates, where the zeros at a piece end are exact (x = 0)
     or one unit shift away (x = 1): dividing out the root at the current point first
     would perturb a multiple root at the far end into spurious nearby roots."""
+    return _deflate_far_sel(C, xe, small)[0]
+
+
+def _deflate_far_sel(C: np.ndarray, xe: float, small: bool = False):
+    """:func:`_deflate_far` and the mask of the rows it keeps (None: all)."""
     F = C if xe == 0.0 else shift_rows(C, xe)
     if small:                                 # the test below in plain floats
         if all(abs(r[0]) > SIGN_ZERO * max(map(abs, r)) for r in F.tolist()):
-            return C
+            return C, None
     A_ = np.abs(F)
     mx = A_.max(axis=1)
     if (A_[:, 0] > SIGN_ZERO * mx).all():   # no row vanishes at xe (j = 0 everywhere)
-        return C
+        return C, None
     j = _lead_index(F, SIGN_ZERO)
     if not j.any():
-        return C
+        return C, None
     n = C.shape[1]
     out = C.copy()
     for jr in np.unique(j):
@@ -294,7 +299,8 @@ def _deflate_far(C: np.ndarray, xe: float, small: bool = False) -> np.ndarray:
         if jr < n:
             g[:, :n - jr] = F[rows, jr:]
         out[rows] = g if xe == 0.0 else shift_rows(g, -xe)
-    return out[j < n - 1]                     # rows that keep a non-constant factor
+    sel = j < n - 1                           # rows that keep a non-constant factor
+    return out[sel], sel
 
 
 def _drop_leading(C: np.ndarray, i0: np.ndarray) -> np.ndarray:
@@ -306,7 +312,7 @@ def _drop_leading(C: np.ndarray, i0: np.ndarray) -> np.ndarray:
 
 
 def earliest_root(C: np.ndarray, x0: float, d: int, span: float,
-                  deflate_far: bool = True, local: bool = False) -> float:
+                  deflate_far: bool = True, local: bool = False, nonzero=None) -> float:
     r"""Smallest :math:`t \in (0, span]`, :math:`t = d (x - x_0)`, at which some row of the
     batch ``C`` (shape ``(m, n)``) vanishes; ``inf`` if none.
 
@@ -316,6 +322,9 @@ def earliest_root(C: np.ndarray, x0: float, d: int, span: float,
     (leading zero coefficients) are divided out, rows without a root on the interval are
     screened out (:func:`_no_root_screen`), the rest go to the batched eigenvalues.
     With ``local`` the rows are given as Taylor coefficients about :math:`x_0` already.
+    ``nonzero`` (a boolean per row, or None) marks rows known not to vanish at
+    :math:`x_0` (their value there is no cancellation, see :func:`.arcs.free_event_nonzero`):
+    their small leading coefficients are not divided out as zeros at the point.
     """
     if span <= 0.0 or C.shape[0] == 0 or C.shape[1] < 2:
         return math.inf
@@ -324,19 +333,22 @@ def earliest_root(C: np.ndarray, x0: float, d: int, span: float,
         xe = x0 + d * span
         xr = round(xe)                        # a piece end: -1, 0 or 1, exactly
         xe = float(xr) if abs(xe - xr) <= 1e-15 else xe
-        C = _deflate_far(C, xe - x0 if local else xe, small)
+        C, sel = _deflate_far_sel(C, xe - x0 if local else xe, small)
+        if nonzero is not None and sel is not None:
+            nonzero = nonzero[sel]
         if C.shape[0] == 0:
             return math.inf
     n = C.shape[1]
     if not local:
         C = shift_rows(C, x0)
     if small:
-        return _earliest_small(C.tolist(), n, d, span)
+        return _earliest_small(C.tolist(), n, d, span,
+                               None if nonzero is None else nonzero.tolist())
     if d < 0:
         C = C * (-1.0) ** _EXP[:n]
     i0 = _lead_index(C, SIGN_ZERO)
     for r in np.nonzero(i0)[0]:               # small, but not a zero at the point
-        i0[r] = lead_zeros(C[r], SIGN_ZERO)
+        i0[r] = 0 if nonzero is not None and nonzero[r] else lead_zeros(C[r], SIGN_ZERO)
     keep = i0 < n - 1
     C, i0 = C[keep], i0[keep]
     if i0.any():                              # divide out the zeros at the current point
@@ -355,14 +367,14 @@ def earliest_root(C: np.ndarray, x0: float, d: int, span: float,
 SMALL_BATCH = 160
 
 
-def _earliest_small(rows: list, n: int, d: int, span: float) -> float:
+def _earliest_small(rows: list, n: int, d: int, span: float, nonzero=None) -> float:
     """:func:`earliest_root` after the shift, for a small batch given as lists: the same
     arithmetic in plain floats (matrix products, the eigenvalues and Newton's sums stay
     numpy calls on the same arrays), so the same result."""
     if d < 0:                                 # reflection: times (-1)^k
         rows = [[v if k % 2 == 0 else -v for k, v in enumerate(r)] for r in rows]
     out = []
-    for r in rows:                            # divide out the zeros at the current point
+    for k, r in enumerate(rows):              # divide out the zeros at the current point
         ac = [abs(v) for v in r]
         mx = max(ac)
         if mx == 0.0:
@@ -372,7 +384,7 @@ def _earliest_small(rows: list, n: int, d: int, span: float) -> float:
         while not ac[i0] > t:
             i0 += 1
         if i0:
-            i0 = lead_zeros(r, SIGN_ZERO)
+            i0 = 0 if nonzero is not None and nonzero[k] else lead_zeros(r, SIGN_ZERO)
         if i0 >= n - 1:
             continue
         out.append(r[i0:] + [0.0] * i0 if i0 else r)
