@@ -214,12 +214,17 @@ def _polish_member_meet(c, cset, x, xn, d):
     if not (math.isfinite(bc) and bc > 0):
         return xn
     best = None
-    for r, kind in enumerate(cset.kinds):
-        if kind != "velocity":               # (the velocity rows come first)
+    lo, hi = bc * (1 - MEET_NEAR), bc * (1 + MEET_NEAR)
+    for r, j in enumerate(cset.joints):
+        if cset.kinds[r] != "velocity":      # (the velocity rows come first)
             break
-        cr = cset.curve(r)
-        if cr is c:
+        if c.kind == "velocity" and c.joint == j:
             continue
+        p = pval(cset.dps[r], xn)            # b = V_j^2 / q_j'^2 (the curve's own form)
+        v = float(cset.Nm[r, 0]) / (p * p) if p != 0.0 else math.inf
+        if not lo <= v <= hi:
+            continue
+        cr = cset.curve(r)
         v = curve_value(cr, xn)
         if not (math.isfinite(v) and MATCH_REL * bc < abs(v - bc) <= MEET_NEAR * bc):
             continue
