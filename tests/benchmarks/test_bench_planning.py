@@ -44,6 +44,15 @@ def _with_cpu(benchmark, f, *args, **kwargs):
 # CPU median of this file, base 830e974 -> after, same machine and load: exam 12.0 -> 11.3
 # ms, 7-DoF cubic 30.8 -> 27.2 ms, 7-DoF spline 84.0 -> 71.6 ms, UR5 61.4 -> 57.1 ms
 # (alternating runs of 25 calls: UR5 61 -> 52-56 ms); bit-identical on 149 problems.
+# Round 3 (s5-phase): no speed gain kept.  Per-path root caches of the backward pass's
+# event batches measured slower (32 distinct batches for 34 searches on the 7-DoF spline:
+# the eigenvalues of every row cost more than the staged search near the point); caching
+# the sign-change roots alone (23 of those 34 events) was within the load noise and moved
+# an ill-conditioned event by 1e-11 (a sampled acceleration check failed at 1.8e-9 over
+# the bound).  The round's correctness fixes (velocity-curve poles) cost 2-3 %: paired
+# alternating calls in one process, CPU medians of 50 on the loaded machine, exam 18.40 ->
+# 18.86 ms, 7-DoF cubic 44.75 -> 46.14, 7-DoF spline 117.9 -> 119.9, UR5 phase_plane
+# 100.2 -> 103.1 (paired ratios 1.029, 1.022, 1.030, 1.020).
 def test_bench_phase_plane_exam_cubic(benchmark):
     # the exam's 2-DoF cubic: target < 5 ms
     path = cubic_hermite_path([np.pi / 2, np.pi], [0, 0], [-2.5, 2.5], [-0.3, -0.1])

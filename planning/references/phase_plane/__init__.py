@@ -55,7 +55,10 @@ moves take no time and are dropped.
 
 Limitations: stops with :math:`\mathrm{ord}(q_i'' q_j' - q_j'' q_i') = 3m` exactly (finite
 joint speed limit at the stop) are treated as rest points (slightly conservative);
-joints that move on one side of a stop breakpoint only force rest.
+joints that move on one side of a stop breakpoint only force rest.  Known defect: next
+to a pole of a velocity curve (a zero of q_j' with V_j 1e3 below the other bounds) an
+event point can be located to ~1e-8 only, leaving an acceleration ~1.5e-6 (relative) over
+its bound at one junction (strict xfail ``test_scale_disparity_verified``).
 
 References
 ----------
