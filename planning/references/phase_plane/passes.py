@@ -69,13 +69,18 @@ END_SNAP = 1e-13
 #: decided by the slopes alone (the series comparison resolves 1e-9).
 SLOPE_GAP = 1e-7
 #: A relative slope gap below this between the two lowest curves, one of them a ceiling
-#: tie, is left to the series comparison as well: at a tangency event (a free arc leaving
+#: tie that is a member of the maximum velocity curve, is left to the series comparison
+#: as well: at a tangency event (a free arc leaving
 #: a member of the maximum velocity curve where an acceleration limit becomes binding)
 #: the slopes are equal at the exact point, and next to a pole of a velocity curve (huge
 #: curvature) the located point's error leaves a gap that the second-order terms
 #: overturn within 1e-10 to 1e-8 in x (seen: 3.6e-7 and 2.9e-5, and the pass followed a
 #: velocity curve needing 8 to 1260 times the acceleration bound).
 TANGENT_GAP = 1e-3
+#: Kinds of the maximum-velocity-curve members (the ties TANGENT_GAP applies to; a free
+#: arc followed as a segment of U is left to SLOPE_GAP: on a 1-DoF Hermite path the series
+#: comparison took a forward arc above such a segment, 2.5e-6 apart in slope).
+MEMBER_KINDS = ("velocity", "mvc")
 #: An event point where some moving joint has |q_j'| below this fraction of max|q_j'| is
 #: a simple zero of q_j' located inexactly (e.g. as a double root of a meet polynomial):
 #: it is snapped to the zero of q_j' (Newton) if that is within SNAP_X.  Left off by
@@ -155,7 +160,7 @@ def _screen_by_slope(curves, x0, d, nfree=None):
     """The curve lowest beyond x0 if its slope alone decides (all pass through the same
     point), else None: a slope gap above SLOPE_GAP is far beyond the series comparison's
     tolerance, so the result is the one the Laurent comparison would give (TANGENT_GAP
-    where one of the two lowest is a ceiling tie, ``curves[nfree:]``)."""
+    where one of the two lowest is a member among the ceiling ties ``curves[nfree:]``)."""
     if len(curves) < 2:
         return curves[0] if curves else None
     sl = [_slope(c, x0) for c in curves]
@@ -164,7 +169,8 @@ def _screen_by_slope(curves, x0, d, nfree=None):
     key = np.array(sl) * d
     order = np.argsort(key)
     a, b = key[order[0]], key[order[1]]
-    tie = nfree is not None and max(order[0], order[1]) >= nfree
+    tie = nfree is not None and any(q >= nfree and curves[q].kind in MEMBER_KINDS
+                                    for q in (order[0], order[1]))
     if b - a > (TANGENT_GAP if tie else SLOPE_GAP) * (abs(a) + abs(b)) + 1e-300:
         return curves[order[0]]
     return None
@@ -378,7 +384,9 @@ class Solver:
             if not b - a > SLOPE_GAP * (abs(a) + abs(b)) + 1e-300:
                 return _slope_cluster(pc, self.A, x0, w, d, sg, nz, key, ties)
             r2 = min((q for q in range(len(key)) if q != r), key=key.__getitem__)
-            if max(r, r2) >= len(nz) and not b - a > TANGENT_GAP * (abs(a) + abs(b)) + 1e-300:
+            member = any(q >= len(nz) and ties[q - len(nz)].kind in MEMBER_KINDS
+                         for q in (r, r2))
+            if member and not b - a > TANGENT_GAP * (abs(a) + abs(b)) + 1e-300:
                 return None                  # a ceiling tie near a tangency: the series
         if r < len(nz):
             n = nz[r]
