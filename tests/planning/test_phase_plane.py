@@ -310,6 +310,40 @@ def test_scale_disparity_verified():
     check(phase_plane(pb.path, b), b)
 
 
+#: Problems of random_problems(seed) (seeds 30-69, 837 with acceleration bounds, surveyed
+#: by s5-phase with check()'s criterion) on which phase_plane fails: "no admissible
+#: continuation" (6: stops and spline ends, 5e-8 before s = 1 on three), a bound exceeded
+#: (velocity up to 1382 times, acceleration up to 3.3e6 times; 0.414 = sqrt(2) - 1 on two
+#: straight 2- and 7-DoF paths) or verify() failing (positions and derivatives disagree).
+#: Causes not located; main before s5-phase failed on the same ones and on s42_11 (its
+#: velocity 219 times the bound, now verified).
+SURVEY_FAILURES = ((30, 12), (32, 6), (33, 2), (37, 18), (38, 11), (46, 11), (48, 19),
+                   (49, 3), (54, 20), (57, 5), (59, 12), (59, 13), (60, 14), (61, 5),
+                   (61, 23), (64, 12), (69, 6), (40, 15), (42, 9), (43, 3), (54, 12),
+                   (56, 4), (63, 12))
+
+
+@pytest.mark.parametrize("seed,idx", [(42, 11), (34, 6)], ids=lambda v: str(v))
+def test_survey_fixed(seed, idx):
+    # (42, 11): 6-DoF cusp stop, velocity 219 times its bound on main before s5-phase;
+    # (34, 6): 1-DoF Hermite path, inconsistent trajectory with the series decision
+    # against a free-arc segment of U (an intermediate state of s5-phase)
+    pb = list(random_problems(seed, idx + 1))[idx]
+    b = JointBounds(pb.V, pb.A)
+    check(phase_plane(pb.path, b), b)
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, raises=(AssertionError, InfeasibleBoundsError),
+                   reason="known defects, causes not located: see SURVEY_FAILURES")
+@pytest.mark.parametrize("seed,idx", SURVEY_FAILURES, ids=lambda v: str(v))
+def test_survey_failures(seed, idx):
+    pb = list(random_problems(seed, idx + 1))[idx]
+    assert pb.A is not None
+    b = JointBounds(pb.V, pb.A)
+    check(phase_plane(pb.path, b), b)
+
+
 # ------------------------------------------------------------------ toppra
 @pytest.mark.parametrize("seed", [0, 1, 2])
 def test_toppra_fine_grid(seed):
