@@ -270,6 +270,80 @@ def test_random_problems_vs_oracle_slow(pb):
     _check_problem(pb)
 
 
+def _scale_disparity_problem():
+    """random_problems(13)[7]: 3-DoF Hermite path, bounds scaled by 1e-3 with V_1 = 1.1e-6
+    (1e3 below the others), q_1' vanishing inside several pieces: joint 1's velocity curve
+    V_1^2/q_1'^2 has poles next to which its slope and curvature are huge."""
+    pb = list(random_problems(13, 8))[7]
+    assert pb.name == "s13_7_hermite_dof3" and "bound_ratio_1e3" in pb.kinds
+    return pb
+
+
+def test_scale_disparity_next_to_velocity_poles():
+    # Three defects of the passes, all next to the poles of joint 1's velocity curve (on
+    # main before s5-phase: T 0.22 % below the oracle, joint 1's velocity 946 times its
+    # bound, acceleration 8 times): (1) the meet of two velocity curves located by the
+    # expanded meet polynomial, values there 1e-7 apart, read as no meet; (2) a velocity
+    # limit reached 5e-8 after a rest point, its row's constant term 9e-14 of the row's
+    # largest coefficient, divided out as a zero at the point; (3) slopes of a free arc
+    # and a velocity curve 3.6e-7 and 2.9e-5 apart at a tangency event, decided by the
+    # slopes alone, where the second-order terms overturn them within 1e-8 in x.
+    pb = _scale_disparity_problem()
+    b = JointBounds(pb.V, pb.A)
+    r = phase_plane(pb.path, b)
+    tr = r.trajectory()
+    t = np.unique(np.concatenate([np.linspace(0, tr.duration, 20001), tr.breakpoints]))
+    assert np.max(np.abs(tr(t, 1)) / b.v) <= 1 + 1e-9
+    assert np.max(np.abs(tr(t, 2)) / b.a) <= 1 + 1e-5
+    o = oracle_time(pb.path, pb.V, pb.A, tol=1e-6, max_nodes=70_000)
+    assert abs(r.T - o.T) <= max(1e-6 * r.T, 3 * o.error_estimate), (r.T, o.T)
+
+
+@pytest.mark.xfail(strict=True, reason="known defect: on random_problems(13)[7] the "
+                   "acceleration of joint 0 exceeds its bound by 1.5e-6 (relative) where a "
+                   "deceleration arc ends on joint 1's velocity curve next to its pole "
+                   "(s = 0.27465): the event point there is located to ~1e-8 only; "
+                   "verify() (tol 1e-6) reports it infeasible")
+def test_scale_disparity_verified():
+    pb = _scale_disparity_problem()
+    b = JointBounds(pb.V, pb.A)
+    check(phase_plane(pb.path, b), b)
+
+
+#: Problems of random_problems(seed) (seeds 30-69, 837 with acceleration bounds, surveyed
+#: by s5-phase with check()'s criterion) on which phase_plane fails: "no admissible
+#: continuation" (6: stops and spline ends, 5e-8 before s = 1 on three), a bound exceeded
+#: (velocity up to 1382 times, acceleration up to 3.3e6 times; 0.414 = sqrt(2) - 1 on two
+#: straight 2- and 7-DoF paths) or verify() failing (positions and derivatives disagree).
+#: Causes not located; main before s5-phase failed on the same ones and on s42_11 (its
+#: velocity 219 times the bound, now verified).
+SURVEY_FAILURES = ((30, 12), (32, 6), (33, 2), (37, 18), (38, 11), (46, 11), (48, 19),
+                   (49, 3), (54, 20), (57, 5), (59, 12), (59, 13), (60, 14), (61, 5),
+                   (61, 23), (64, 12), (69, 6), (40, 15), (42, 9), (43, 3), (54, 12),
+                   (56, 4), (63, 12))
+
+
+@pytest.mark.parametrize("seed,idx", [(42, 11), (34, 6)], ids=lambda v: str(v))
+def test_survey_fixed(seed, idx):
+    # (42, 11): 6-DoF cusp stop, velocity 219 times its bound on main before s5-phase;
+    # (34, 6): 1-DoF Hermite path, inconsistent trajectory with the series decision
+    # against a free-arc segment of U (an intermediate state of s5-phase)
+    pb = list(random_problems(seed, idx + 1))[idx]
+    b = JointBounds(pb.V, pb.A)
+    check(phase_plane(pb.path, b), b)
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, raises=(AssertionError, InfeasibleBoundsError),
+                   reason="known defects, causes not located: see SURVEY_FAILURES")
+@pytest.mark.parametrize("seed,idx", SURVEY_FAILURES, ids=lambda v: str(v))
+def test_survey_failures(seed, idx):
+    pb = list(random_problems(seed, idx + 1))[idx]
+    assert pb.A is not None
+    b = JointBounds(pb.V, pb.A)
+    check(phase_plane(pb.path, b), b)
+
+
 # ------------------------------------------------------------------ toppra
 @pytest.mark.parametrize("seed", [0, 1, 2])
 def test_toppra_fine_grid(seed):
