@@ -159,6 +159,14 @@ def test_summary_from_rows_without_rerunning_points(tmp_path, monkeypatch):
     assert md == (tmp_path / "accel-bounds.md").read_text() and "| method |" in md
 
 
+def _sigint_as_in_a_terminal():
+    r"""The child's Ctrl-C handling as in an interactive shell.  A process started in the
+    background by a non-interactive shell (e.g. ``./.ci/run &``) inherits SIGINT
+    *ignored*, and Python then never raises KeyboardInterrupt: the sweep would rightly
+    run to its end (return code 0, every point done).  The test is about a user's Ctrl-C."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("sig,twice", [(signal.SIGINT, False), (signal.SIGINT, True),
                                        (signal.SIGKILL, False)],
@@ -169,7 +177,7 @@ def test_interrupted_sweep_resumes_every_point_exactly_once(tmp_path, sig, twice
            "--workers", "1", "--out", str(tmp_path), "--no-progress", "--no-figures"]
     csvp = tmp_path / "velocity-bounds.csv"
     proc = subprocess.Popen(cmd, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                            start_new_session=True, env=ENV)
+                            start_new_session=True, env=ENV, preexec_fn=_sigint_as_in_a_terminal)
     deadline = time.time() + 120
     while time.time() < deadline:
         if len(done_points(csvp)) >= 5:
