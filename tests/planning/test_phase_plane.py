@@ -318,16 +318,20 @@ def test_scale_disparity_verified():
 #: Causes not located; main before s5-phase failed on the same ones and on s42_11 (its
 #: velocity 219 times the bound, now verified).
 SURVEY_FAILURES = ((30, 12), (32, 6), (33, 2), (37, 18), (38, 11), (46, 11), (48, 19),
-                   (49, 3), (54, 20), (57, 5), (59, 12), (59, 13), (60, 14), (61, 5),
-                   (61, 23), (64, 12), (69, 6), (40, 15), (42, 9), (43, 3), (54, 12),
+                   (49, 3), (54, 20), (57, 5), (59, 12), (59, 13), (61, 5),
+                   (64, 12), (69, 6), (40, 15), (42, 9), (43, 3), (54, 12),
                    (56, 4), (63, 12))
 
 
-@pytest.mark.parametrize("seed,idx", [(42, 11), (34, 6)], ids=lambda v: str(v))
+@pytest.mark.parametrize("seed,idx", [(42, 11), (34, 6), (60, 14), (61, 23)],
+                         ids=lambda v: str(v))
 def test_survey_fixed(seed, idx):
     # (42, 11): 6-DoF cusp stop, velocity 219 times its bound on main before s5-phase;
     # (34, 6): 1-DoF Hermite path, inconsistent trajectory with the series decision
-    # against a free-arc segment of U (an intermediate state of s5-phase)
+    # against a free-arc segment of U (an intermediate state of s5-phase);
+    # (60, 14), (61, 23): straight paths, braking over dx ~ 2e-9 next to x = 1: the meet
+    # with U placed to ulp(1) only read as no tie, velocity sqrt(2) times its bound at the
+    # end (s5-survey: X_RES ties, origin at the final rest)
     pb = list(random_problems(seed, idx + 1))[idx]
     b = JointBounds(pb.V, pb.A)
     check(phase_plane(pb.path, b), b)

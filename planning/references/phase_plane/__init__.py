@@ -48,6 +48,16 @@ the stop; the numerator of an acceleration arc is stored about the point it star
 :math:`D = q_j'^2` is evaluated as a square.  The point where a forward arc meets the
 ceiling is polished by Newton steps on the accurate :math:`b_c - b_u`.
 
+The final rest state is put at a coordinate origin as well (the last piece gets origin 1,
+or is halved if it is also the first), unless the piece has a stop at either end: a
+braking arc over dx ~ 1e-9 next to x = 1 is placed only to ulp(1)/dx relative in b.  Ties
+with the ceiling are accepted within the value's x-resolution (|b'| times a few ulp(x))
+as well as within 1e-8 relative.  Known defect: next to a stop, halving (or any change of
+the piece length) moves the Taylor residues of the zeros of q' across the significance
+threshold of the series (D = q_j'^2 can get a negative leading term), so the start rest
+next to a stop at the right end, and the end rest next to a stop at the left end, keep
+the old coordinate (strict xfails ``test_survey_failures``).
+
 Breakpoints where :math:`q'` jumps: ``corner="continuous"`` keeps :math:`\dot s`
 continuous and feasible on both sides (the impulsive acceleration at the jump is
 ignored); ``corner="stop"`` forces rest at every such corner.  Pieces on which no joint
@@ -102,6 +112,10 @@ def _check_bounds(path, bounds):
     return A, V
 
 
+def _same_curve(a, p):
+    return (a.kind, a.joint, a.sign, a.pair) == (p.kind, p.joint, p.sign, p.pair)
+
+
 def phase_plane(path, bounds: JointBounds, *, corner: str = "continuous") -> PhasePlaneResult:
     r"""Exact time-optimal rest-to-rest parametrisation of ``path`` under ``bounds``.
 
@@ -145,6 +159,8 @@ def phase_plane(path, bounds: JointBounds, *, corner: str = "continuous") -> Pha
     segs, nev, nsub = solve_segments(pcs, bt, A, V)
     arcs = tuple(Arc(pcs[sg.k], sg, A, V) for sg in segs)
     T = float(sum(a.duration for a in arcs))
-    sw = tuple(float(a.s_a) for a in arcs[1:])
+    # a piece halved for accuracy (see stops.preprocess) does not switch the curve
+    sw = tuple(float(a.s_a) for a, p in zip(arcs[1:], arcs[:-1])
+               if not (a.pc.halved and a.xa == a.pc.x_lo and _same_curve(a, p)))
     msg = f"ok: {len(arcs)} arcs, {nev} events, {nsub} rest-to-rest sub-problem(s)"
     return PhasePlaneResult(T, Status.OPTIMAL, msg, sw, arcs, bps, path, tuple(pcs), (A, V))

@@ -88,6 +88,13 @@ MEMBER_KINDS = ("velocity", "mvc")
 #: pole and the arc through it would be lost.
 SNAP_REL = 1e-9
 SNAP_X = 1e-9
+#: A ceiling candidate whose value differs from b0 by more than MATCH_REL but by no more
+#: than its slope times X_RES units in the last place of x is a tie as well: an event
+#: point is a float x, so a curve steep on the scale of the step to it (b ~ 1e-12 reached
+#: over dx ~ 2e-9 next to the path end) is placed there only to |b'| ulp(x), i.e. to
+#: ~5e-8 relative; read as not passing through, the forward pass left U by an
+#: acceleration arc (velocity sqrt(2) times its bound at the end of a straight path).
+X_RES = 4.0
 #: Safety cap on the number of events of one pass.
 MAX_EVENTS = 100_000
 
@@ -321,11 +328,20 @@ class Solver:
         if below:
             return float(min(below)), []
         tol = MATCH_REL * max(abs(b0), 1e-300)
+        xres = X_RES * math.ulp(max(abs(x0), 1.0))
         for r, v in enumerate(vals):
-            if math.isfinite(v) and abs(v - b0) <= tol:
-                c = ceil.curve(r) if is_set else ceil[r]
-                if c.dmax() > 0:
-                    ties.append(c)
+            if not math.isfinite(v):
+                continue
+            dv = abs(v - b0)
+            if dv > tol and dv > MEET_NEAR * abs(b0):
+                continue
+            c = ceil.curve(r) if is_set else ceil[r]
+            if dv > tol:                     # within what x's resolution can place?
+                sl = _slope(c, x0)
+                if sl is None or dv > abs(sl) * xres:
+                    continue
+            if c.dmax() > 0:
+                ties.append(c)
         return None, ties
 
     def decide(self, k, x0, b0, w, d, ceil, sg):

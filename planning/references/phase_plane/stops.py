@@ -66,6 +66,7 @@ class Piece:
         # there (q' at a stop) keep their relative accuracy next to it: a stop at the
         # right end is put at the origin of its piece (see preprocess).
         self.origin = origin
+        self.halved = False
         self.x_lo, self.x_hi = (0.0, 1.0) if origin == 0 else (-1.0, 0.0)
         self.s_o = self.s_a if origin == 0 else self.s_b
         sc = L ** np.arange(coef_u.shape[0])
@@ -284,14 +285,21 @@ def preprocess(pieces, A, V, corner: str):
             cs = np.array([shift(coef[:, j], a_) for j in range(coef.shape[1])]).T
             parts.append((sa + a_, sa + b_ if b_ < pc.L else sb, cs, None))
     split = []
-    for sa, sb, cs, pc in parts:
+    parts = [pt for pt in parts if pt[3] is None or pt[3].act]
+    for n_, (sa, sb, cs, pc) in enumerate(parts):
         # every stop at the origin of its piece's coordinate: a piece with a stop at its
-        # right end gets origin 1; one with stops at both ends is halved
+        # right end gets origin 1; one with stops at both ends is halved.  The final rest
+        # state counts as a stop: b -> 0 there, and a braking arc of length dx next to
+        # x = 1 is placed only to ulp(1)/dx relative in b (5e-8 at dx = 2e-9: a velocity
+        # bound exceeded by 1.3e-7 at the junction on a straight path)
         if pc is None:
             pc = Piece(sa, sb, cs, A, V)
         if not pc.act:
             continue
+        last = n_ == len(parts) - 1
         zl, zr = _zero_speed_at(pc, 0.0), _zero_speed_at(pc, 1.0)
+        if last and not zr and not zl:      # (not next to a stop: see the module notes)
+            zl, zr = n_ == 0, True
         if not zr:
             split.append(pc)
             continue
@@ -302,6 +310,7 @@ def preprocess(pieces, A, V, corner: str):
         split.append(Piece(sa, sa + h, cs, A, V, 0))
         ch = np.array([shift(cs[:, j], h) for j in range(cs.shape[1])]).T
         split.append(Piece(sa + h, sb, ch, A, V, 1))
+        split[-1].halved = True              # its left end is no breakpoint of the path
     split = [p for p in split if p.act]
     n = len(split)
     btype = ["rest"] + [_boundary_type(split[k - 1], split[k], corner) for k in range(1, n)]
