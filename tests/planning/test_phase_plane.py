@@ -311,16 +311,29 @@ def test_scale_disparity_verified():
 
 
 #: Problems of random_problems(seed) (seeds 30-69, 837 with acceleration bounds, surveyed
-#: by s5-phase with check()'s criterion) on which phase_plane fails: "no admissible
-#: continuation" (6: stops and spline ends, 5e-8 before s = 1 on three), a bound exceeded
-#: (velocity up to 1382 times, acceleration up to 3.3e6 times; 0.414 = sqrt(2) - 1 on two
-#: straight 2- and 7-DoF paths) or verify() failing (positions and derivatives disagree).
-#: Causes not located; main before s5-phase failed on the same ones and on s42_11 (its
-#: velocity 219 times the bound, now verified).
-SURVEY_FAILURES = ((30, 12), (32, 6), (33, 2), (37, 18), (38, 11), (46, 11), (48, 19),
-                   (49, 3), (54, 20), (57, 5), (59, 12), (59, 13), (61, 5),
-                   (64, 12), (69, 6), (40, 15), (42, 9), (43, 3), (54, 12),
-                   (56, 4), (63, 12))
+#: by s5-phase with check()'s criterion) on which phase_plane fails, by category (s5-survey;
+#: (60, 14) and (61, 23), the sqrt(2) velocity excess at the end of straight paths, are
+#: fixed: see test_survey_fixed).
+#: A. a rest end far from its piece's coordinate origin next to a stop (the start rest of a
+#:    piece with a stop at its right end, origin 1, or the end rest of one with a stop at
+#:    its left end): an arc's meet with U is located ~3e-8 (relative b) off there, the
+#:    state reads as below U and the next acceleration arc crosses U (located on (49, 3):
+#:    velocity 1383 times its bound).  Halving these pieces fixes (33, 2), (49, 3),
+#:    (54, 20), (56, 4), (64, 12) but moves the Taylor residues of the stop's zeros of q'
+#:    across the series' significance threshold (D = q_j'^2 gets a negative leading term,
+#:    b = -inf at the stop) and breaks three problems of the 186-problem set: not applied.
+SURVEY_A = ((33, 2), (49, 3), (54, 20), (64, 12), (56, 4))
+#: B. an acceleration bound exceeded (by 1.35e-5 relative up to 3.3e6 times), cause not
+#:    located (Hermite and spline paths, no stop).
+SURVEY_B = ((30, 12), (32, 6), (37, 18), (61, 5), (69, 6))
+#: C. "no admissible continuation": at clamped spline ends (q' = 0 at s = 1 on all
+#:    three; the backward pass starts on a pair's acceleration-limit curve, b = 0.0075 on
+#:    (42, 9), and stops 5e-8 in) and at interior stops (cusp, monotone); cause not located.
+SURVEY_C = ((42, 9), (54, 12), (63, 12), (40, 15), (43, 3))
+#: D. verify() finds positions and derivatives inconsistent (mismatch up to a fraction of
+#:    a bound; 9.1e-6 to 2.1e-3), bounds kept; cause not located.
+SURVEY_D = ((38, 11), (46, 11), (48, 19), (57, 5), (59, 12), (59, 13))
+SURVEY_FAILURES = SURVEY_A + SURVEY_B + SURVEY_C + SURVEY_D
 
 
 @pytest.mark.parametrize("seed,idx", [(42, 11), (34, 6), (60, 14), (61, 23)],
@@ -339,7 +352,7 @@ def test_survey_fixed(seed, idx):
 
 @pytest.mark.slow
 @pytest.mark.xfail(strict=True, raises=(AssertionError, InfeasibleBoundsError),
-                   reason="known defects, causes not located: see SURVEY_FAILURES")
+                   reason="known defects by category: see SURVEY_FAILURES")
 @pytest.mark.parametrize("seed,idx", SURVEY_FAILURES, ids=lambda v: str(v))
 def test_survey_failures(seed, idx):
     pb = list(random_problems(seed, idx + 1))[idx]
