@@ -314,15 +314,15 @@ def test_scale_disparity_verified():
 #: by s5-phase with check()'s criterion) on which phase_plane fails, by category (s5-survey;
 #: (60, 14) and (61, 23), the sqrt(2) velocity excess at the end of straight paths, are
 #: fixed: see test_survey_fixed).
-#: A. a rest end far from its piece's coordinate origin next to a stop (the start rest of a
-#:    piece with a stop at its right end, origin 1, or the end rest of one with a stop at
-#:    its left end): an arc's meet with U is located ~3e-8 (relative b) off there, the
-#:    state reads as below U and the next acceleration arc crosses U (located on (49, 3):
-#:    velocity 1383 times its bound).  Halving these pieces fixes (33, 2), (49, 3),
-#:    (54, 20), (56, 4), (64, 12) but moves the Taylor residues of the stop's zeros of q'
-#:    across the series' significance threshold (D = q_j'^2 gets a negative leading term,
-#:    b = -inf at the stop) and breaks three problems of the 186-problem set: not applied.
-SURVEY_A = ((33, 2), (49, 3), (54, 20), (64, 12), (56, 4))
+#: A. a rest end far from its piece's coordinate origin next to a pass-through stop (the
+#:    start rest of a piece with a monotone stop at its right end, origin 1): an arc's meet
+#:    with U is located ~3e-8 (relative b) off there, the state reads as below U and the
+#:    next acceleration arc crosses U (velocity 1383 times its bound).  Halving such
+#:    pieces (as s5-survey does next to rest stops, which fixed (33, 2), (54, 20),
+#:    (56, 4), (64, 12)) moves the Taylor residues of the stop's zeros of q' across the
+#:    series' significance threshold (D = q_j'^2 gets a negative leading term, b = -inf at
+#:    the stop): two problems of the 186-problem set then fail; not applied there.
+SURVEY_A = ((49, 3),)
 #: B. an acceleration bound exceeded (by 1.35e-5 relative up to 3.3e6 times), cause not
 #:    located (Hermite and spline paths, no stop).
 SURVEY_B = ((30, 12), (32, 6), (37, 18), (61, 5), (69, 6))
@@ -336,7 +336,8 @@ SURVEY_D = ((38, 11), (46, 11), (48, 19), (57, 5), (59, 12), (59, 13))
 SURVEY_FAILURES = SURVEY_A + SURVEY_B + SURVEY_C + SURVEY_D
 
 
-@pytest.mark.parametrize("seed,idx", [(42, 11), (34, 6), (60, 14), (61, 23)],
+@pytest.mark.parametrize("seed,idx", [(42, 11), (34, 6), (60, 14), (61, 23), (33, 2),
+                                      (54, 20), (56, 4), (64, 12), (102, 2)],
                          ids=lambda v: str(v))
 def test_survey_fixed(seed, idx):
     # (42, 11): 6-DoF cusp stop, velocity 219 times its bound on main before s5-phase;
@@ -344,7 +345,10 @@ def test_survey_fixed(seed, idx):
     # against a free-arc segment of U (an intermediate state of s5-phase);
     # (60, 14), (61, 23): straight paths, braking over dx ~ 2e-9 next to x = 1: the meet
     # with U placed to ulp(1) only read as no tie, velocity sqrt(2) times its bound at the
-    # end (s5-survey: X_RES ties, origin at the final rest)
+    # end (s5-survey: X_RES ties, origin at the final rest); (33, 2), (54, 20), (56, 4),
+    # (64, 12): a rest end of a piece with a rest stop at its other end, far from the
+    # origin (velocity up to 766 times its bound, "no admissible continuation"), and
+    # (102, 2) (T 7.3e-6 low, velocity 124 times its bound on main): both ends at an origin
     pb = list(random_problems(seed, idx + 1))[idx]
     b = JointBounds(pb.V, pb.A)
     check(phase_plane(pb.path, b), b)

@@ -48,15 +48,16 @@ the stop; the numerator of an acceleration arc is stored about the point it star
 :math:`D = q_j'^2` is evaluated as a square.  The point where a forward arc meets the
 ceiling is polished by Newton steps on the accurate :math:`b_c - b_u`.
 
-The final rest state is put at a coordinate origin as well (the last piece gets origin 1,
-or is halved if it is also the first), unless the piece has a stop at either end: a
-braking arc over dx ~ 1e-9 next to x = 1 is placed only to ulp(1)/dx relative in b.  Ties
-with the ceiling are accepted within the value's x-resolution (|b'| times a few ulp(x))
-as well as within 1e-8 relative.  Known defect: next to a stop, halving (or any change of
-the piece length) moves the Taylor residues of the zeros of q' across the significance
-threshold of the series (D = q_j'^2 can get a negative leading term), so the start rest
-next to a stop at the right end, and the end rest next to a stop at the left end, keep
-the old coordinate (strict xfails ``test_survey_failures``).
+The path's rest ends are put at a coordinate origin as well (the last piece gets origin 1;
+a piece with rests at both ends -- the path's start or end, or a rest stop: reversal,
+cusp -- is halved): a braking arc over dx ~ 1e-9 next to x = 1 is placed only to
+ulp(1)/dx relative in b, and a meet with U far from the origin was located 3e-8 off.
+Ties with the ceiling are accepted within the value's x-resolution (|b'| times a few
+ulp(x)) as well as within 1e-8 relative.  Known defect: next to a pass-through stop,
+halving (or any change of the piece length) moves the Taylor residues of the zeros of q'
+across the significance threshold of the series (D = q_j'^2 can get a negative leading
+term), so a path end next to a pass-through stop keeps the old coordinate (strict xfail
+``test_survey_failures``, category A).
 
 Breakpoints where :math:`q'` jumps: ``corner="continuous"`` keeps :math:`\dot s`
 continuous and feasible on both sides (the impulsive acceleration at the jump is
