@@ -323,17 +323,27 @@ def test_scale_disparity_verified():
 #:    series' significance threshold (D = q_j'^2 gets a negative leading term, b = -inf at
 #:    the stop): two problems of the 186-problem set then fail; not applied there.
 SURVEY_A = ((49, 3),)
-#: B. an acceleration bound exceeded (by 1.35e-5 relative up to 3.3e6 times), cause not
-#:    located (Hermite and spline paths, no stop).
-SURVEY_B = ((30, 12), (32, 6), (37, 18), (61, 5), (69, 6))
+#: B. an acceleration bound exceeded (by 1.35e-5 relative up to 3.3e9 times), cause not
+#:    located (Hermite and spline paths; (80, 22) a cusp stop).
+SURVEY_B = ((30, 12), (32, 6), (37, 18), (61, 5), (69, 6), (81, 13), (80, 22))
 #: C. "no admissible continuation": at clamped spline ends (q' = 0 at s = 1 on all
 #:    three; the backward pass starts on a pair's acceleration-limit curve, b = 0.0075 on
-#:    (42, 9), and stops 5e-8 in) and at interior stops (cusp, monotone); cause not located.
-SURVEY_C = ((42, 9), (54, 12), (63, 12), (40, 15), (43, 3))
+#:    (42, 9), and stops 5e-8 in; (79, 17) at its end s = 1.5412 too) and at interior stops
+#:    (cusp, monotone); cause not located.
+SURVEY_C = ((42, 9), (54, 12), (63, 12), (40, 15), (43, 3), (73, 3), (79, 17), (85, 3),
+            (86, 20), (89, 3))
 #: D. verify() finds positions and derivatives inconsistent (mismatch up to a fraction of
 #:    a bound; 9.1e-6 to 2.1e-3), bounds kept; cause not located.
-SURVEY_D = ((38, 11), (46, 11), (48, 19), (57, 5), (59, 12), (59, 13))
-SURVEY_FAILURES = SURVEY_A + SURVEY_B + SURVEY_C + SURVEY_D
+SURVEY_D = ((38, 11), (46, 11), (48, 19), (57, 5), (59, 12), (59, 13), (73, 19), (79, 22),
+            (80, 21), (85, 8), (86, 12), (87, 0))
+#: E. a velocity bound exceeded by 1.2e-9 and 4.7e-9 (relative) next to a stop (monotone,
+#:    cusp): verify() passes, check()'s 1e-9 sampled test does not; cause not located
+#:    (main: (89, 23) 1.08e4 times over).
+SURVEY_E = ((73, 12), (89, 23))
+#: Seeds 70-89 (393 problems, surveyed blind after the s5-survey fixes) added to B-E:
+#: 15 failures (main: 17; (70, 10) and (77, 23), velocity 821 and acceleration 174 times
+#: over next to a reversal and a cusp, are fixed).
+SURVEY_FAILURES = SURVEY_A + SURVEY_B + SURVEY_C + SURVEY_D + SURVEY_E
 
 
 @pytest.mark.parametrize("seed,idx", [(42, 11), (34, 6), (60, 14), (61, 23), (33, 2),
