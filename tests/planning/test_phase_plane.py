@@ -311,23 +311,54 @@ def test_scale_disparity_verified():
 
 
 #: Problems of random_problems(seed) (seeds 30-69, 837 with acceleration bounds, surveyed
-#: by s5-phase with check()'s criterion) on which phase_plane fails: "no admissible
-#: continuation" (6: stops and spline ends, 5e-8 before s = 1 on three), a bound exceeded
-#: (velocity up to 1382 times, acceleration up to 3.3e6 times; 0.414 = sqrt(2) - 1 on two
-#: straight 2- and 7-DoF paths) or verify() failing (positions and derivatives disagree).
-#: Causes not located; main before s5-phase failed on the same ones and on s42_11 (its
-#: velocity 219 times the bound, now verified).
-SURVEY_FAILURES = ((30, 12), (32, 6), (33, 2), (37, 18), (38, 11), (46, 11), (48, 19),
-                   (49, 3), (54, 20), (57, 5), (59, 12), (59, 13), (60, 14), (61, 5),
-                   (61, 23), (64, 12), (69, 6), (40, 15), (42, 9), (43, 3), (54, 12),
-                   (56, 4), (63, 12))
+#: by s5-phase with check()'s criterion) on which phase_plane fails, by category (s5-survey;
+#: (60, 14) and (61, 23), the sqrt(2) velocity excess at the end of straight paths, are
+#: fixed: see test_survey_fixed).
+#: A. a rest end far from its piece's coordinate origin next to a pass-through stop (the
+#:    start rest of a piece with a monotone stop at its right end, origin 1): an arc's meet
+#:    with U is located ~3e-8 (relative b) off there, the state reads as below U and the
+#:    next acceleration arc crosses U (velocity 1383 times its bound).  Halving such
+#:    pieces (as s5-survey does next to rest stops, which fixed (33, 2), (54, 20),
+#:    (56, 4), (64, 12)) moves the Taylor residues of the stop's zeros of q' across the
+#:    series' significance threshold (D = q_j'^2 gets a negative leading term, b = -inf at
+#:    the stop): two problems of the 186-problem set then fail; not applied there.
+SURVEY_A = ((49, 3),)
+#: B. an acceleration bound exceeded (by 1.35e-5 relative up to 3.3e9 times), cause not
+#:    located (Hermite and spline paths; (80, 22) a cusp stop).
+SURVEY_B = ((30, 12), (32, 6), (37, 18), (61, 5), (69, 6), (81, 13), (80, 22))
+#: C. "no admissible continuation": at clamped spline ends (q' = 0 at s = 1 on all
+#:    three; the backward pass starts on a pair's acceleration-limit curve, b = 0.0075 on
+#:    (42, 9), and stops 5e-8 in; (79, 17) at its end s = 1.5412 too) and at interior stops
+#:    (cusp, monotone); cause not located.
+SURVEY_C = ((42, 9), (54, 12), (63, 12), (40, 15), (43, 3), (73, 3), (79, 17), (85, 3),
+            (86, 20), (89, 3))
+#: D. verify() finds positions and derivatives inconsistent (mismatch up to a fraction of
+#:    a bound; 9.1e-6 to 2.1e-3), bounds kept; cause not located.
+SURVEY_D = ((38, 11), (46, 11), (48, 19), (57, 5), (59, 12), (59, 13), (73, 19), (79, 22),
+            (80, 21), (85, 8), (86, 12), (87, 0))
+#: E. a velocity bound exceeded by 1.2e-9 and 4.7e-9 (relative) next to a stop (monotone,
+#:    cusp): verify() passes, check()'s 1e-9 sampled test does not; cause not located
+#:    (main: (89, 23) 1.08e4 times over).
+SURVEY_E = ((73, 12), (89, 23))
+#: Seeds 70-89 (393 problems, surveyed blind after the s5-survey fixes) added to B-E:
+#: 15 failures (main: 17; (70, 10) and (77, 23), velocity 821 and acceleration 174 times
+#: over next to a reversal and a cusp, are fixed).
+SURVEY_FAILURES = SURVEY_A + SURVEY_B + SURVEY_C + SURVEY_D + SURVEY_E
 
 
-@pytest.mark.parametrize("seed,idx", [(42, 11), (34, 6)], ids=lambda v: str(v))
+@pytest.mark.parametrize("seed,idx", [(42, 11), (34, 6), (60, 14), (61, 23), (33, 2),
+                                      (54, 20), (56, 4), (64, 12), (102, 2)],
+                         ids=lambda v: str(v))
 def test_survey_fixed(seed, idx):
     # (42, 11): 6-DoF cusp stop, velocity 219 times its bound on main before s5-phase;
     # (34, 6): 1-DoF Hermite path, inconsistent trajectory with the series decision
-    # against a free-arc segment of U (an intermediate state of s5-phase)
+    # against a free-arc segment of U (an intermediate state of s5-phase);
+    # (60, 14), (61, 23): straight paths, braking over dx ~ 2e-9 next to x = 1: the meet
+    # with U placed to ulp(1) only read as no tie, velocity sqrt(2) times its bound at the
+    # end (s5-survey: X_RES ties, origin at the final rest); (33, 2), (54, 20), (56, 4),
+    # (64, 12): a rest end of a piece with a rest stop at its other end, far from the
+    # origin (velocity up to 766 times its bound, "no admissible continuation"), and
+    # (102, 2) (T 7.3e-6 low, velocity 124 times its bound on main): both ends at an origin
     pb = list(random_problems(seed, idx + 1))[idx]
     b = JointBounds(pb.V, pb.A)
     check(phase_plane(pb.path, b), b)
@@ -335,7 +366,7 @@ def test_survey_fixed(seed, idx):
 
 @pytest.mark.slow
 @pytest.mark.xfail(strict=True, raises=(AssertionError, InfeasibleBoundsError),
-                   reason="known defects, causes not located: see SURVEY_FAILURES")
+                   reason="known defects by category: see SURVEY_FAILURES")
 @pytest.mark.parametrize("seed,idx", SURVEY_FAILURES, ids=lambda v: str(v))
 def test_survey_failures(seed, idx):
     pb = list(random_problems(seed, idx + 1))[idx]

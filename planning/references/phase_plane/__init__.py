@@ -48,6 +48,17 @@ the stop; the numerator of an acceleration arc is stored about the point it star
 :math:`D = q_j'^2` is evaluated as a square.  The point where a forward arc meets the
 ceiling is polished by Newton steps on the accurate :math:`b_c - b_u`.
 
+The path's rest ends are put at a coordinate origin as well (the last piece gets origin 1;
+a piece with rests at both ends -- the path's start or end, or a rest stop: reversal,
+cusp -- is halved): a braking arc over dx ~ 1e-9 next to x = 1 is placed only to
+ulp(1)/dx relative in b, and a meet with U far from the origin was located 3e-8 off.
+Ties with the ceiling are accepted within the value's x-resolution (|b'| times a few
+ulp(x)) as well as within 1e-8 relative.  Known defect: next to a pass-through stop,
+halving (or any change of the piece length) moves the Taylor residues of the zeros of q'
+across the significance threshold of the series (D = q_j'^2 can get a negative leading
+term), so a path end next to a pass-through stop keeps the old coordinate (strict xfail
+``test_survey_failures``, category A).
+
 Breakpoints where :math:`q'` jumps: ``corner="continuous"`` keeps :math:`\dot s`
 continuous and feasible on both sides (the impulsive acceleration at the jump is
 ignored); ``corner="stop"`` forces rest at every such corner.  Pieces on which no joint
@@ -102,6 +113,10 @@ def _check_bounds(path, bounds):
     return A, V
 
 
+def _same_curve(a, p):
+    return (a.kind, a.joint, a.sign, a.pair) == (p.kind, p.joint, p.sign, p.pair)
+
+
 def phase_plane(path, bounds: JointBounds, *, corner: str = "continuous") -> PhasePlaneResult:
     r"""Exact time-optimal rest-to-rest parametrisation of ``path`` under ``bounds``.
 
@@ -145,6 +160,8 @@ def phase_plane(path, bounds: JointBounds, *, corner: str = "continuous") -> Pha
     segs, nev, nsub = solve_segments(pcs, bt, A, V)
     arcs = tuple(Arc(pcs[sg.k], sg, A, V) for sg in segs)
     T = float(sum(a.duration for a in arcs))
-    sw = tuple(float(a.s_a) for a in arcs[1:])
+    # a piece halved for accuracy (see stops.preprocess) does not switch the curve
+    sw = tuple(float(a.s_a) for a, p in zip(arcs[1:], arcs[:-1])
+               if not (a.pc.halved and a.xa == a.pc.x_lo and _same_curve(a, p)))
     msg = f"ok: {len(arcs)} arcs, {nev} events, {nsub} rest-to-rest sub-problem(s)"
     return PhasePlaneResult(T, Status.OPTIMAL, msg, sw, arcs, bps, path, tuple(pcs), (A, V))
