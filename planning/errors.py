@@ -21,7 +21,8 @@ class InfeasibleBoundsError(PlanningError):
 
 
 class SolverFailedError(PlanningError):
-    """An external solver (toppra, ruckig, IPOPT) failed or is not installed."""
+    """A solver failed (toppra, ruckig, IPOPT, or the phase plane's own passes) or an
+    external one is not installed."""
 
 
 class InvalidTangentError(PlanningError, ValueError):

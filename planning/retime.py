@@ -13,7 +13,7 @@ import math
 import time
 
 from .bounds import JointBounds
-from .errors import InvalidInputError, PlanningError
+from .errors import InvalidInputError, PlanningError, SolverFailedError
 from .paths import as_path
 from .results import MinTimeResult, Status
 
@@ -99,6 +99,9 @@ def reference_min_time(path, bounds: JointBounds, **options) -> MinTimeResult:
                                 "bounds for every joint; use min_time_velocity otherwise")
     try:
         r = phase_plane(path, bounds, **options)
+    except SolverFailedError as exc:      # the passes' own failure: not an infeasibility
+        return MinTimeResult("reference-phase-plane", Status.FAILED, None, None,
+                             time.perf_counter() - t0, None, str(exc))
     except PlanningError as exc:
         return MinTimeResult("reference-phase-plane", Status.INFEASIBLE, None, None,
                              time.perf_counter() - t0, None, str(exc))

@@ -14,7 +14,7 @@ import pytest
 from scipy.interpolate import CubicSpline, PPoly
 
 from planning.bounds import JointBounds
-from planning.errors import InfeasibleBoundsError, InvalidInputError
+from planning.errors import InfeasibleBoundsError, InvalidInputError, SolverFailedError
 from planning.paths import CallablePath, PiecewisePolynomialPath, PolynomialPath, cubic_hermite_path
 from planning.references.phase_plane import PhasePlaneResult, phase_plane
 from planning.results import Status
@@ -365,7 +365,7 @@ def test_survey_fixed(seed, idx):
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, raises=(AssertionError, InfeasibleBoundsError),
+@pytest.mark.xfail(strict=True, raises=(AssertionError, SolverFailedError),
                    reason="known defects by category: see SURVEY_FAILURES")
 @pytest.mark.parametrize("seed,idx", SURVEY_FAILURES, ids=lambda v: str(v))
 def test_survey_failures(seed, idx):
@@ -628,3 +628,22 @@ def test_forward_pass_ceiling_segments_have_no_acceleration_event():
             assert not t < span * (1 - 1e-9), (a, t, span)
             n += 1
     assert n >= 5
+
+
+def test_retime_reports_a_failure_of_the_passes_as_failed(monkeypatch):
+    # the passes' own failure (survey category C) is not an infeasibility: every
+    # rest-to-rest problem with positive bounds is feasible
+    import planning.references.phase_plane as pp
+    from planning.results import Status
+    from planning.retime import retime
+
+    def fails(*args, **kw):
+        raise SolverFailedError("phase plane: no admissible continuation at s=0.5")
+
+    monkeypatch.setattr(pp, "phase_plane", fails)
+    p = waypoint_path(np.random.default_rng(7).normal(size=(4, 2)))
+    r = retime(p, JointBounds((1.0, 2.0), (1.5, 1.0)))
+    assert r.status == Status.FAILED and r.T is None and r.trajectory is None
+    assert "no admissible continuation" in r.message
+    with pytest.raises(InvalidInputError, match="acceleration"):      # a bad request stays one
+        retime(p, JointBounds((1.0, 2.0), (1.5, np.inf)))

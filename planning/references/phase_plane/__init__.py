@@ -141,7 +141,11 @@ def phase_plane(path, bounds: JointBounds, *, corner: str = "continuous") -> Pha
         A path without exact pieces (e.g. a CallablePath), bounds of another joint count,
         an unknown ``corner``.
     InfeasibleBoundsError
-        Non-finite acceleration bounds, or no admissible motion.
+        Non-finite acceleration bounds.
+    SolverFailedError
+        The event-driven passes found no admissible continuation (or too many events):
+        an internal failure, since every rest-to-rest problem with positive bounds is
+        feasible (known cases: ``SURVEY_FAILURES`` in tests/planning/test_phase_plane.py).
 
     References
     ----------

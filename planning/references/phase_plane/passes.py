@@ -26,7 +26,7 @@ import math
 
 import numpy as np
 
-from ...errors import InfeasibleBoundsError
+from ...errors import SolverFailedError
 from .arcs import (
     D_ZERO,
     CandidateSet,
@@ -366,8 +366,10 @@ class Solver:
         choice = (None, fast) if fast is not None else \
             _lowest(ties, x0, d, _lowest(free, x0, d), ties=True)
         if choice is None:
-            raise InfeasibleBoundsError(f"phase plane: no admissible continuation at "
-                                        f"s={pc.s_at(x0)!r}")
+            raise SolverFailedError(f"phase plane: no admissible continuation at "
+                                    f"s={pc.s_at(x0)!r} (an internal failure: every "
+                                    "rest-to-rest problem with positive bounds is "
+                                    "feasible)")
         return choice[1], b0, w
 
     def _decide_by_slopes(self, pc, x0, b0, w, d, sg, ties):
@@ -504,7 +506,7 @@ class Solver:
                 if math.isfinite(b0):
                     w = state_w(self.pcs[k], x, b0)
         else:
-            raise InfeasibleBoundsError("phase plane: too many events")
+            raise SolverFailedError("phase plane: too many events")
         if d < 0:
             segs.reverse()
         return segs
