@@ -235,19 +235,19 @@ def test_ur5_answer_independent_of_warm_start():
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="IPOPT's path from the V+A warm start (issue 12): the "
-                   "warm start's path acceleration is nonzero at the ends and jumps at the "
-                   "switches, so the initial point violates its last intervals most (IPOPT's "
-                   "initial violation 3.8 on the uniform N = 100 grid, a speed defect; 8.4 on "
-                   "the refined one, whose last interval, 4x shorter, has jerk Bernstein "
-                   "coefficients up to 7.7 times the bound); with one time scale per phase "
-                   "the first steps "
-                   "slow the whole motion down (objective 1 -> 2.3) and the refined solve takes "
-                   "111 iterations against 65 for the uniform grid of the same size; changing only "
-                   "the warm start's slowdown factor (1.05 to 1.3) gives 46 to 188 iterations "
-                   "on the uniform grid and 84 to 415 on the refined one")
+@pytest.mark.xfail(strict=True, raises=AssertionError,
+                   reason="IPOPT's path on the refined grid depends erratically on "
+                   "its start (issue 12): the V+A warm start's path acceleration is nonzero at "
+                   "the ends and jumps at the switches (initial violation 3.8 uniform, 8.4 "
+                   "refined), and with one time scale per phase the first steps slow the whole "
+                   "motion down (objective 1 -> 2.3).  Iterations, uniform / refined N = 100: "
+                   "58 / 66 before the session-5 phase-plane fixes, 64 / 54 after them (the "
+                   "warm start differs at the 1e-16 level); from the quintic start 75 / 500 "
+                   "(the refined solve fails); the warm start's slowdown factor 1.05-1.3 alone "
+                   "gave 46-188 / 84-415")
 def test_refined_grid_iterations_like_uniform(exam_warm):
-    uni = fixed_path_jerk(EXAM, B_EXAM, warm=exam_warm)
-    ref = fixed_path_jerk(EXAM, B_EXAM, warm=exam_warm, refine=1.0)
-    assert uni.ok and ref.ok and uni.details["n"] == ref.details["n"] == DEFAULT_N
-    assert ref.iterations <= uni.iterations
+    for warm in (exam_warm, WarmStart(exam_warm.T_va, None)):     # V+A, quintic law
+        uni = fixed_path_jerk(EXAM, B_EXAM, warm=warm)
+        ref = fixed_path_jerk(EXAM, B_EXAM, warm=warm, refine=1.0)
+        assert uni.ok and ref.ok and uni.details["n"] == ref.details["n"] == DEFAULT_N
+        assert ref.iterations <= 1.25 * uni.iterations
