@@ -163,6 +163,17 @@ def _slope(c, x0):
     return (nx * dv - n0 * dx) / (dv * dv)
 
 
+def _gap(a, b, rel):
+    """The keys a <= b differ by more than ``rel`` (relative): equal keys never do."""
+    return b - a > rel * (abs(a) + abs(b)) + 1e-300
+
+
+def _member_tie(ties, nfree, idx):
+    """Some index of ``idx`` (over the free curves, then ``ties``) is a ceiling tie that is
+    a member of the maximum velocity curve (TANGENT_GAP applies)."""
+    return any(q >= nfree and ties[q - nfree].kind in MEMBER_KINDS for q in idx)
+
+
 def _screen_by_slope(curves, x0, d, nfree=None):
     """The curve lowest beyond x0 if its slope alone decides (all pass through the same
     point), else None: a slope gap above SLOPE_GAP is far beyond the series comparison's
@@ -176,9 +187,8 @@ def _screen_by_slope(curves, x0, d, nfree=None):
     key = np.array(sl) * d
     order = np.argsort(key)
     a, b = key[order[0]], key[order[1]]
-    tie = nfree is not None and any(q >= nfree and curves[q].kind in MEMBER_KINDS
-                                    for q in (order[0], order[1]))
-    if b - a > (TANGENT_GAP if tie else SLOPE_GAP) * (abs(a) + abs(b)) + 1e-300:
+    tie = nfree is not None and _member_tie(curves[nfree:], nfree, (order[0], order[1]))
+    if _gap(a, b, TANGENT_GAP if tie else SLOPE_GAP):
         return curves[order[0]]
     return None
 
@@ -293,7 +303,7 @@ def _slope_cluster(pc, A, x0, w, d, sg, nz, key, ties):
     inside = [v - a <= SLOPE_GAP * (abs(a) + abs(v)) + 1e-300 for v in kf]
     top = max(v for v, i in zip(kf, inside) if i) if any(inside) else a
     for v, i in zip(kf, inside):
-        if not i and not v - top > SLOPE_GAP * (abs(top) + abs(v)) + 1e-300:
+        if not i and not _gap(top, v, SLOPE_GAP):
             return None
     return ([free_curve(pc, A, x0, w, d, sg[n], pc.act[n])
              for n, i in zip(nz, inside) if i],)
@@ -399,12 +409,10 @@ class Solver:
             r = min(range(len(key)), key=key.__getitem__)
             a = key[r]
             b = min(key[:r] + key[r + 1:])
-            if not b - a > SLOPE_GAP * (abs(a) + abs(b)) + 1e-300:
+            if not _gap(a, b, SLOPE_GAP):
                 return _slope_cluster(pc, self.A, x0, w, d, sg, nz, key, ties)
             r2 = min((q for q in range(len(key)) if q != r), key=key.__getitem__)
-            member = any(q >= len(nz) and ties[q - len(nz)].kind in MEMBER_KINDS
-                         for q in (r, r2))
-            if member and not b - a > TANGENT_GAP * (abs(a) + abs(b)) + 1e-300:
+            if _member_tie(ties, len(nz), (r, r2)) and not _gap(a, b, TANGENT_GAP):
                 return None                  # a ceiling tie near a tangency: the series
         if r < len(nz):
             n = nz[r]
