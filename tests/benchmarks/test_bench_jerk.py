@@ -50,7 +50,8 @@ def test_bench_fixed_path_jerk_exam_refined_n50(benchmark):
 @pytest.mark.slow
 def test_bench_fixed_path_jerk_ur5(benchmark):
     if benchmark.disabled:                  # 20 s: a timing, run with --benchmark-enable
-        pytest.skip("timing only: python -m pytest tests/benchmarks --benchmark-enable")
+        pytest.skip("timing only: python -m pytest tests/benchmarks --benchmark-enable "
+                    "--dist no")
     path, _, _, _, VAJ, _ = ur5_problem()
     warm = va_warm_start(path, VAJ)
     r = _cpu_timed(benchmark, fixed_path_jerk, (path, VAJ), {"warm": warm}, 1)

@@ -7,7 +7,7 @@ the plain test run stays short; 10 gives the 100-point figure); the issue's targ
 ``SWEEP_BENCH_POINTS=50``:
 
     SWEEP_BENCH_POINTS=50 python -m pytest tests/benchmarks/test_bench_sweeps.py \
-        --benchmark-enable
+        --benchmark-enable --dist no
 
 ``extra_info`` of each sweep: ``points_per_second`` (wall, cluster start included),
 ``extrapolated_2500_s`` (2,500 points at that rate), ``cpu_s`` (CPU of this process
