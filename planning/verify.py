@@ -8,7 +8,12 @@ It never trusts a method's own claims and trusts nothing but the positions:
   integral of :math:`q^{(k)}` (Gauss-Legendre, exact for polynomial pieces up
   to degree 9).  The mismatch is expressed as a mean derivative error relative
   to the bound (or to the peak where there is no bound); above
-  ``consistency_tol`` the trajectory is inconsistent and not feasible.
+  ``consistency_tol`` the trajectory is inconsistent and not feasible.  An
+  interval that fails is integrated again with composite rules on 2, 4, 8, ...
+  sub-intervals (:func:`_refined_mismatch`): quadrature error (a sharp peak, an
+  undeclared kink) shrinks with the sub-intervals, a derivative that disagrees
+  with the positions keeps its mismatch, and the rules stop where it has
+  converged.
 * **bounds**: checked with the exact peak search of :mod:`planning.feasibility`
   *and* dense sampling;
 * **boundary conditions** (positions, rest, Cartesian departure and arrival
@@ -36,8 +41,14 @@ GL_NODES = 5
 #: above rounding (1e-12 for exact trajectories, 1e-9 for interpolated s(t)),
 #: far below a wrong derivative (the phase-plane defect showed 1e4).
 CONSISTENCY_TOL = 1e-6
-#: Samples of the second consistency pass, run only when the first one fails.
-REFINED_SAMPLES = 32001
+#: Bisection levels of the refined consistency pass (:func:`_refined_mismatch`), run on
+#: the failing intervals only: up to 2**REFINE_LEVELS sub-intervals each.
+REFINE_LEVELS = 12
+#: A failing interval's mismatch counts as converged (a true inconsistency) when one more
+#: bisection level changes it by less than this fraction.
+REFINE_CONVERGED = 1e-3
+#: Largest number of times per trajectory call of the refined pass (bounds its memory).
+REFINE_CHUNK = 200_000
 
 
 @dataclass(frozen=True)
@@ -163,12 +174,46 @@ def consistency_errors(traj, bounds: JointBounds, samples: int = 2001,
     return _consistency(traj, bounds, samples, nodes)[0]
 
 
-def _consistency(traj, bounds, samples, nodes, extra=None):
+def _refined_mismatch(traj, order, a, b, joint, change, scale, tol, nodes):
+    r"""Mismatch of the intervals :math:`[a_i, b_i]` (joint ``joint[i]``) with the integral
+    of :math:`q^{(k)}` by composite Gauss-Legendre rules on :math:`2^l` sub-intervals,
+    :math:`l = 1, 2, \dots` up to :data:`REFINE_LEVELS`.  An interval leaves the
+    refinement when its mismatch is within ``tol`` (the first rule's excess was
+    quadrature error) or has converged (changed by less than :data:`REFINE_CONVERGED`
+    of itself over one level: the derivative disagrees with the positions); the value
+    returned is that of the finest rule used."""
+    g, w = _leggauss(nodes)
+    h = b - a
+    m = np.full(a.size, np.inf)
+    live = np.arange(a.size)
+    for level in range(1, REFINE_LEVELS + 1):
+        k = 2 ** level
+        n = live.size
+        half = 0.5 * h[live] / k
+        mid = a[live, None] + h[live, None] * ((np.arange(k) + 0.5) / k)[None]    # (n, k)
+        tq = mid[..., None] + half[:, None, None] * g                            # (n, k, nodes)
+        tq = np.minimum(np.maximum(tq, a[live, None, None]), b[live, None, None])
+        tq, jq = tq.ravel(), np.repeat(joint[live], k * nodes)
+        d = np.concatenate([traj(tq[c:c + REFINE_CHUNK], order)[np.arange(min(
+            REFINE_CHUNK, tq.size - c)), jq[c:c + REFINE_CHUNK]]
+            for c in range(0, tq.size, REFINE_CHUNK)])
+        integral = (d.reshape(n, k, nodes) @ w).sum(axis=1) * half
+        new = np.abs(change[live] - integral) / (h[live] * scale[live])
+        done = (new <= tol) | (np.abs(new - m[live]) <= REFINE_CONVERGED * new)
+        m[live] = new
+        live = live[~done]
+        if not live.size:
+            break
+    return m
+
+
+def _consistency(traj, bounds, samples, nodes, extra=None, refine=0.0):
     r""":func:`consistency_errors`, the times and positions it evaluated (``t[0] = 0``,
     ``t[-1] = T``), which :func:`verify` reuses for the boundary conditions, and
     ``traj(extra[k], k)`` for each order ``k`` in ``extra``: evaluated in the same call
     as the check's own times of that order where it has one (fewer calls; the values
-    are computed point by point, the same numbers either way)."""
+    are computed point by point, the same numbers either way).  Intervals whose
+    mismatch exceeds ``refine`` (> 0) are refined (:func:`_refined_mismatch`)."""
     extra = dict(extra or {})
     got = {}
 
@@ -210,6 +255,10 @@ def _consistency(traj, bounds, samples, nodes, extra=None):
             typical = np.maximum(np.max(np.abs(d), axis=(1, 2)), np.ptp(pT, axis=1) / T)
             scale = np.where(np.isfinite(lim), lim, np.maximum(typical, 1e-300))
         err = np.abs(change - integral) / ((b - a) * scale[:, None])
+        if refine and err.size and np.max(err) > refine:
+            j, i = np.nonzero(err > refine)
+            err[j, i] = _refined_mismatch(traj, order, a[i], b[i], j, change[j, i],
+                                          scale[j], refine, nodes)
         out[ORDER_NAMES[order]] = float(np.max(err)) if err.size else 0.0
         if order < last:
             prev = traj(t, order)
@@ -259,7 +308,8 @@ def verify(traj, bounds: JointBounds, bc: BoundaryConditions | None = None, *,
     if probes:
         dt = bc.direction_probe * T
         extra[0] = np.array([dt, T - dt])
-    consistency, _, qc, sampled_at = _consistency(traj, bounds, 2001, GL_NODES, extra)
+    consistency, _, qc, sampled_at = _consistency(traj, bounds, 2001, GL_NODES, extra,
+                                                  refine=consistency_tol)
     ratios, peaks, worst = {}, {}, {}
     for order, pk in rep.peaks.items():
         name = ORDER_NAMES[order]
@@ -270,12 +320,6 @@ def verify(traj, bounds: JointBounds, bc: BoundaryConditions | None = None, *,
         ratios[name] = r.tolist()
         peaks[name] = [(float(v), p.t) for v, p in zip(vals, pk)]
         worst[name] = float(max(np.max(r) - 1.0, 0.0))
-    if any(e > consistency_tol for e in consistency.values()):
-        # an undeclared kink of the integrated derivative (e.g. where the path's third
-        # derivative jumps) costs quadrature accuracy O(h): a finer sample tells it from
-        # a derivative that disagrees with the positions, whose mismatch does not shrink
-        fine = consistency_errors(traj, bounds, samples=REFINED_SAMPLES)
-        consistency = {k: min(v, fine[k]) for k, v in consistency.items()}
     reasons = [f"{k} over its bound by {100 * w:.3g} %" for k, w in worst.items() if w > tol]
     reasons += [f"{k} disagrees with the positions (mismatch {e:.2g} of the bound)"
                 for k, e in consistency.items() if e > consistency_tol]

@@ -336,3 +336,51 @@ def test_profile_on_a_callable_path_keeps_the_sampled_route():
     exact = ProfileTrajectory(PROB.path, s, np.r_[0.0, np.full(29, 1.0)])
     a, b = peak_report(tr, V), peak_report(exact, V)
     assert np.allclose(a.ratios[1], b.ratios[1], rtol=1e-9)
+
+
+class _LogCosh:
+    r"""q(t) = eps log cosh((t - t0)/eps) (+ c t), 1 joint: q' = tanh(.) (+ c),
+    q'' = sech^2(.)/eps, an acceleration peak of width ~eps; ``lie`` scales one order's
+    function (a derivative that disagrees with the positions)."""
+
+    dof, max_order, breakpoints = 1, 2, (0.0, 1.0)
+    duration = 1.0
+
+    def __init__(self, eps, t0=0.4003, lie=None):
+        self.eps, self.t0, self.lie = eps, t0, lie or {}
+
+    def __call__(self, t, order=0):
+        x = (np.asarray(t, float) - self.t0) / self.eps
+        f = {0: lambda: self.eps * (np.logaddexp(x, -x) - np.log(2.0)),
+             1: lambda: np.tanh(x),
+             2: lambda: 1.0 / np.cosh(np.minimum(np.abs(x), 300.0)) ** 2 / self.eps}[order]()
+        return (f * self.lie.get(order, 1.0))[:, None]
+
+
+def test_verify_refines_the_quadrature_across_a_sharp_peak():
+    # the peak (width 1e-5) sits inside one of the 2000 sample intervals: 5-node
+    # Gauss-Legendre misses its integral (raw mismatch ~4e-2 of the bound); the composite
+    # rules of the failing interval resolve it, and the trajectory is consistent
+    from planning.verify import consistency_errors
+
+    eps = 1e-5
+    tr = _LogCosh(eps)
+    b = JointBounds((1.0 + 1e-9,), (1.0 / eps * (1 + 1e-9),))
+    assert consistency_errors(tr, b)["acceleration"] > 1e-3
+    rep = verify(tr, b)
+    assert rep.consistency["acceleration"] <= 1e-6 and rep.consistency["velocity"] <= 1e-6
+    assert rep.feasible, rep.reasons
+
+
+@pytest.mark.parametrize("order,factor", [(1, 1 + 1e-4), (2, 1.01), (2, 1 - 1e-3)])
+def test_verify_flags_a_derivative_that_disagrees_with_the_positions(order, factor):
+    # the same trajectory with one derivative function scaled: the refinement must not
+    # explain the mismatch away (on the peak's interval the acceleration's lie is 1e-3 to
+    # 1e-2 of its integral; elsewhere the velocity's is 1e-4 of the bound)
+    eps = 1e-5
+    tr = _LogCosh(eps, lie={order: factor})
+    b = JointBounds((2.0,), (2.0 / eps,))
+    rep = verify(tr, b)
+    name = {1: "velocity", 2: "acceleration"}[order]
+    assert not rep.feasible and rep.consistency[name] > 1e-6, rep.consistency
+    assert any(name in r and "disagrees" in r for r in rep.reasons), rep.reasons
