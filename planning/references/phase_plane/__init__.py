@@ -71,6 +71,17 @@ to a pole of a velocity curve (a zero of q_j' with V_j 1e3 below the other bound
 event point can be located to ~1e-8 only, leaving an acceleration ~1.5e-6 (relative) over
 its bound at one junction (strict xfail ``test_scale_disparity_verified``).
 
+Self-check
+----------
+No profile is reported ``OPTIMAL`` unchecked: before returning, :func:`phase_plane`
+checks the arcs it built (:mod:`.selfcheck`: the bounds at 9 nodes per arc in
+division-free closed forms, :math:`b \ge 0`, the continuity of :math:`b` at the
+junctions, monotone time maps, the tiling of the path, finite positive durations),
+each comparison against a rounding-error bound propagated from its inputs, so that
+cancellation next to stops widens the tolerance instead of rejecting a correct profile.
+A rejected profile raises ``SolverFailedError`` (``retime`` reports status failed).
+It does not prove optimality, nor see a violation confined between two nodes of an arc.
+
 References
 ----------
 .. [1] J. E. Bobrow, S. Dubowsky and J. S. Gibson, "Time-optimal control of robotic
@@ -90,11 +101,12 @@ from __future__ import annotations
 import numpy as np
 
 from ...bounds import JointBounds
-from ...errors import InfeasibleBoundsError, InvalidInputError
+from ...errors import InfeasibleBoundsError, InvalidInputError, SolverFailedError
 from ...paths import exact_pieces
 from ...results import Status
 from .passes import solve_segments
 from .result import Arc, PhasePlaneResult
+from .selfcheck import find_defects
 from .stops import preprocess
 from .trajectory import PhasePlaneTrajectory
 
@@ -117,7 +129,8 @@ def _same_curve(a, p):
     return (a.kind, a.joint, a.sign, a.pair) == (p.kind, p.joint, p.sign, p.pair)
 
 
-def phase_plane(path, bounds: JointBounds, *, corner: str = "continuous") -> PhasePlaneResult:
+def phase_plane(path, bounds: JointBounds, *, corner: str = "continuous",
+                check: bool = True) -> PhasePlaneResult:
     r"""Exact time-optimal rest-to-rest parametrisation of ``path`` under ``bounds``.
 
     Parameters
@@ -128,6 +141,10 @@ def phase_plane(path, bounds: JointBounds, *, corner: str = "continuous") -> Pha
         Velocity (``inf`` allowed per joint) and finite acceleration bounds.
     corner : {"continuous", "stop"}
         Treatment of breakpoints where :math:`q'` jumps (see the module notes).
+    check : bool
+        Run the self-check (:mod:`.selfcheck`) before returning (default).  ``False``
+        returns the passes' profile unchecked (for debugging and for measuring the
+        check's cost); its status is then ``OPTIMAL`` without that guarantee.
 
     Returns
     -------
@@ -143,9 +160,15 @@ def phase_plane(path, bounds: JointBounds, *, corner: str = "continuous") -> Pha
     InfeasibleBoundsError
         Non-finite acceleration bounds.
     SolverFailedError
-        The event-driven passes found no admissible continuation (or too many events):
-        an internal failure, since every rest-to-rest problem with positive bounds is
-        feasible (known cases: ``SURVEY_FAILURES`` in tests/planning/test_phase_plane.py).
+        An internal failure (every rest-to-rest problem with positive bounds is
+        feasible; known cases: ``SURVEY_FAILURES`` in tests/planning/test_phase_plane.py):
+        the event-driven passes found no admissible continuation (or too many events),
+        or the self-check rejects the profile they built (a bound exceeded at a node of
+        an arc beyond its rounding bound, :math:`b < 0`, a jump of :math:`b` at a
+        junction, a time map that runs backwards, arcs that do not tile the path); the
+        message names the check, the joint, where in s and by how much, and the
+        exception's ``result`` attribute holds the rejected, unverified
+        :class:`PhasePlaneResult`.
 
     References
     ----------
@@ -168,4 +191,12 @@ def phase_plane(path, bounds: JointBounds, *, corner: str = "continuous") -> Pha
     sw = tuple(float(a.s_a) for a, p in zip(arcs[1:], arcs[:-1])
                if not (a.pc.halved and a.xa == a.pc.x_lo and _same_curve(a, p)))
     msg = f"ok: {len(arcs)} arcs, {nev} events, {nsub} rest-to-rest sub-problem(s)"
-    return PhasePlaneResult(T, Status.OPTIMAL, msg, sw, arcs, bps, path, tuple(pcs), (A, V))
+    res = PhasePlaneResult(T, Status.OPTIMAL, msg, sw, arcs, bps, path, tuple(pcs), (A, V))
+    if check:
+        defects = find_defects(res)
+        if defects:
+            exc = SolverFailedError("phase plane: the self-check rejects the profile: "
+                                    + "; ".join(defects))
+            exc.result = res            # the unverified result, for debugging
+            raise exc
+    return res
