@@ -647,3 +647,173 @@ def test_retime_reports_a_failure_of_the_passes_as_failed(monkeypatch):
     assert "no admissible continuation" in r.message
     with pytest.raises(InvalidInputError, match="acceleration"):      # a bad request stays one
         retime(p, JointBounds((1.0, 2.0), (1.5, np.inf)))
+
+
+# ------------------------------------------------------------------ the self-check
+def _exam_problem():
+    return (cubic_hermite_path([np.pi / 2, np.pi], [0, 0], [-2.5, 2.5], [-0.3, -0.1]),
+            JointBounds((2.0, 3.0), (10.0, 10.0)))
+
+
+def _with_arc(r, k, **changes):
+    """r with arc k replaced by a copy carrying ``changes`` (b scaled by ``scale``)."""
+    import copy
+    import dataclasses
+
+    a = copy.copy(r.arcs[k])
+    f = changes.pop("scale", None)
+    if f is not None:
+        a.N, a.nl, a.nlx = a.N * f, a.nl * f, a.nlx * f
+    for name, v in changes.items():
+        setattr(a, name, v)
+    return dataclasses.replace(r, arcs=r.arcs[:k] + (a,) + r.arcs[k + 1:])
+
+
+def test_self_check_rejects_a_corrupted_profile():
+    from planning.references.phase_plane.selfcheck import find_defects
+
+    p, b = _exam_problem()
+    r = phase_plane(p, b)
+    assert find_defects(r) == []
+    kinds = [a.kind for a in r.arcs]
+    # b scaled by 1.01 on a velocity arc: its joint at sqrt(1.01) = 1.00499 of its bound
+    kv = kinds.index("velocity")
+    j = r.arcs[kv].joint
+    d = find_defects(_with_arc(r, kv, scale=1.01))
+    assert any(m.startswith(f"arc {kv} (velocity joint {j}): joint {j} velocity 1.00499 times")
+               for m in d), d
+    # ... on the first acceleration arc (from rest): b jumps by 1 - 1/1.01 at its end
+    d = find_defects(_with_arc(r, 0, scale=1.01))
+    assert any(m.startswith("b jumps by 0.0099 (relative)") and
+               f"between arc 0 ({r.arcs[0].kind})" in m for m in d), d
+    # ... by 0.99 on a braking arc: the jumps at both ends
+    kd = kinds.index("decel")
+    d = find_defects(_with_arc(r, kd, scale=0.99))
+    assert any(m.startswith("b jumps by 0.01 (relative)") for m in d), d
+    # a zero or non-finite duration, a gap between arcs
+    assert "zero duration" in find_defects(_with_arc(r, 1, duration=0.0))[0]
+    assert "duration nan" in find_defects(_with_arc(r, 1, duration=math.nan))[0]
+    assert "gap between arcs" in find_defects(_with_arc(r, 1, s_a=r.arcs[1].s_a + 1e-9))[0]
+
+
+def _self_check_cases():
+    """Correct profiles of hard kinds (stops, reversals, cusps, 1-DoF, bounds 1e-3 and
+    1e3 apart) with their exact times (closed forms; None: checked elsewhere), and survey
+    problems whose arcs end at events next to velocity-curve poles (bounds exceeded there
+    by up to 3e-9 relative: the events' accuracy, accepted at arc ends)."""
+    out = [(PolynomialPath(np.array([[0., 0], [-1, -2], [1, 2]])), JointBounds((1, 1), (1, 1)),
+            2 * math.sqrt(2)),
+           (PolynomialPath(np.array([[0.0], [0.48], [-1.2], [1.0]])),
+            JointBounds((1e3,), (1.0,)), 2 * math.sqrt(0.28)),
+           (PolynomialPath(np.array([[0.3], [-1.0], [1.2]])), JointBounds((0.5,), (2.0,)),
+            closed_form_1d(PPoly(np.array([[1.2], [-1.0], [0.3]]), [0.0, 1.0]), 0.5, 2.0)),
+           (line([1.0, -2.0, 0.5], [0.0, 1.0, -1.0], np.zeros(3)),
+            JointBounds((0.3, 1.0, 1.0), (1.0, 1.0, 0.2)), 2 * trap(0.25, 0.3, 0.2 / 0.5)),
+           (PolynomialPath(np.array([[0, 0], [-.5, -.5], [.5, -.25], [0, 1.]])),
+            JointBounds((1e-3, 1e-3), (1e-3, 1e-3)), None),
+           (PolynomialPath(np.array([[0, 0], [-.5, -.5], [.5, -.25], [0, 1.]])),
+            JointBounds((1e3, 1.0), (1.0, 1e3)), None)]
+    for seed, idx in ((64, 6), (86, 22), (72, 9), (42, 11), (102, 2)):
+        pb = list(random_problems(seed, idx + 1))[idx]
+        out.append((pb.path, JointBounds(pb.V, pb.A), None))
+    return out
+
+
+@pytest.mark.parametrize("case", range(11))
+def test_self_check_silent_on_correct_hard_cases(case):
+    from planning.references.phase_plane.selfcheck import find_defects
+
+    p, b, T = _self_check_cases()[case]
+    r = phase_plane(p, b, check=False)
+    assert find_defects(r) == []
+    if T is not None:
+        assert abs(r.T - T) <= REL * T, (r.T, T)
+    check(r, b)                            # and correct by verify and the sampled bounds
+    assert phase_plane(p, b).T == r.T      # the checked call returns the same profile
+
+
+def test_self_check_failure_raises_with_the_result(monkeypatch):
+    import planning.references.phase_plane as pp
+    from planning.results import Status
+    from planning.retime import retime
+
+    p, b = _exam_problem()
+    monkeypatch.setattr(pp, "find_defects", lambda r: ["arc 3 (velocity joint 1): joint 1 "
+                                                       "velocity 1.5 times its bound at s = 0.5"])
+    with pytest.raises(SolverFailedError, match="self-check rejects.*joint 1 velocity 1.5") as ei:
+        phase_plane(p, b)
+    assert isinstance(ei.value.result, PhasePlaneResult)
+    assert abs(ei.value.result.T - 1.620280260446) < 1e-11
+    r = retime(p, b)
+    assert r.status == Status.FAILED and r.T is None and "self-check" in r.message
+    assert phase_plane(p, b, check=False).status == Status.OPTIMAL
+
+
+#: Problems outside SURVEY_FAILURES that fail check() on this branch (new since that
+#: survey; s6-check): (37, 8), (39, 19), (44, 12) acceleration up to 1.6e11 % over next to
+#: cusp stops, (40, 0) 6.4e-9 over; (41, 16), (43, 8), (67, 4) no admissible continuation.
+SURVEY_NEW = ((37, 8), (39, 19), (44, 12), (40, 0), (41, 16), (43, 8), (67, 4))
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("seed,idx", SURVEY_FAILURES + SURVEY_NEW, ids=lambda v: str(v))
+def test_survey_failures_never_optimal_with_a_bound_exceeded(seed, idx):
+    # the self-check's guarantee on the known failures: a profile that exceeds a bound is
+    # not returned as optimal (a failure raises, the rejected result attached); profiles
+    # that verify() calls inconsistent but that keep every bound (category D: verify's
+    # 5-node quadrature across sharp acceleration peaks) are returned
+    from planning.references.phase_plane.selfcheck import find_defects
+
+    pb = list(random_problems(seed, idx + 1))[idx]
+    b = JointBounds(pb.V, pb.A)
+    try:
+        r = phase_plane(pb.path, b)
+    except SolverFailedError as exc:
+        if "self-check" in str(exc):
+            assert find_defects(exc.result) and exc.result.T == phase_plane(
+                pb.path, b, check=False).T
+        return
+    tr = r.trajectory()
+    assert verify(tr, b).bounds_ok
+    t = np.unique(np.concatenate([np.linspace(0, tr.duration, 3001), tr.breakpoints]))
+    for order, lim in ((1, b.v), (2, b.a)):
+        assert np.max(np.abs(tr(t, order)) / lim) <= 1 + 1e-8
+
+
+def _sharp_peak_problem():
+    """random_problems(57)[5] (survey category D): joint 0's acceleration rises from 0.03
+    to 264 within the last 0.3 s of a 353 s velocity arc of joint 1 (V_1 = 1.9e-3)."""
+    pb = list(random_problems(57, 6))[5]
+    b = JointBounds(pb.V, pb.A)
+    tr = phase_plane(pb.path, b).trajectory()
+    return tr, b, (764.5572383529495, 764.8641965661088)
+
+
+def test_sharp_acceleration_peak_is_consistent():
+    # the independent route: adaptive quadrature of the acceleration over verify's worst
+    # sample interval reproduces the velocity change to 1e-10 of A*dt (measured 1.6e-13;
+    # verify's 5-node
+    # Gauss-Legendre there is off by 1e-3 of A*dt)
+    from scipy.integrate import quad
+
+    tr, b, (ta, tb) = _sharp_peak_problem()
+    bps = [t for t in tr.breakpoints if ta < t < tb]
+    integral = quad(lambda t: tr(np.array([t]), 2)[0, 0], ta, tb, points=bps or None,
+                    limit=400, epsabs=0.0, epsrel=1e-11)[0]
+    dv = tr(np.array([tb]), 1)[0, 0] - tr(np.array([ta]), 1)[0, 0]
+    assert abs(dv - integral) <= 1e-10 * b.a[0] * (tb - ta)
+    g, w = np.polynomial.legendre.leggauss(5)
+    gl = tr(0.5 * (ta + tb) + 0.5 * (tb - ta) * g, 2)[:, 0] @ w * 0.5 * (tb - ta)
+    assert abs(dv - gl) >= 1e-4 * b.a[0] * (tb - ta)        # what verify's quadrature sees
+
+
+@pytest.mark.xfail(strict=True, raises=AssertionError,
+                   reason="known defect of planning.verify: its consistency check "
+                   "integrates each sample interval with 5 Gauss-Legendre nodes, which "
+                   "misses a sharp acceleration peak (0.03 -> 264 within 0.3 s) by 1e-3 of "
+                   "A*dt; the trajectory is consistent to 1e-12 "
+                   "(test_sharp_acceleration_peak_is_consistent): 10 of the 12 survey "
+                   "category D problems are this")
+def test_verify_accepts_a_sharp_acceleration_peak():
+    tr, b, _ = _sharp_peak_problem()
+    assert verify(tr, b).feasible

@@ -60,8 +60,10 @@ NODES = 9
 JUMP_REL = 1e-7
 #: Relative excess of a bound accepted at an arc's ends: an arc ends at an event (a
 #: root, polished to the passes' accuracy); where the bound changes fast the value there
-#: exceeds the bound by the slope times the root's error (up to 3e-9 measured on
-#: correct profiles, next to the poles of velocity curves).  Interior nodes get none.
+#: exceeds the bound by the slope times the root's error.  Measured on the 1,191 survey
+#: problems (random_problems seeds 30-89) that pass verify() and a 1e-9 sampled bound
+#: check: up to 7.6e-10 (interior nodes: at most 8e-4 of their rounding tolerance); on
+#: the wrong profiles of that survey it caught, at least 2.4e-5.  Interior nodes get none.
 END_REL = 1e-8
 #: Arcs must meet to this many ulps of the path's parameter scale.
 S_ULPS = 64
