@@ -69,7 +69,8 @@ joint speed limit at the stop) are treated as rest points (slightly conservative
 joints that move on one side of a stop breakpoint only force rest.  Known defect: next
 to a pole of a velocity curve (a zero of q_j' with V_j 1e3 below the other bounds) an
 event point can be located to ~1e-8 only, leaving an acceleration ~1.5e-6 (relative) over
-its bound at one junction (strict xfail ``test_scale_disparity_verified``).
+its bound at one junction (strict xfail ``test_scale_disparity_verified``); the
+self-check rejects that profile (``SolverFailedError``).
 
 Self-check
 ----------
@@ -80,7 +81,8 @@ junctions, monotone time maps, the tiling of the path, finite positive durations
 each comparison against a rounding-error bound propagated from its inputs, so that
 cancellation next to stops widens the tolerance instead of rejecting a correct profile.
 A rejected profile raises ``SolverFailedError`` (``retime`` reports status failed).
-It does not prove optimality, nor see a violation confined between two nodes of an arc.
+It does not prove optimality, nor see a violation confined between two nodes of an arc
+or an excess below 1e-8 (relative) at the events where arcs end.
 
 References
 ----------

@@ -32,11 +32,19 @@ values, whose error is taken from the sum of the absolute coefficients (coarse, 
 the coefficients of a shifted piece or of an anchored arc carry errors of that size, not
 of their own) -- so a cancellation next to a stop or a zero-inertia point widens the
 tolerance instead of flagging a correct profile.  A check fails only where the excess is
-larger than ``SAFETY`` times that bound.  Junctions use the passes' own acceptance of
-ties as well (``JUMP_REL`` relative), since the passes accept a meet within it.
+larger than ``SAFETY`` times that bound.  Two tolerances are not rounding: at an arc's
+two end nodes a bound may be exceeded by ``END_REL`` (1e-8) relative, since an arc ends
+at an event located by root finding (measured: up to 7.6e-10 on correct profiles), and
+junctions accept the passes' ties (``JUMP_REL`` relative).
 
 Not checked: points between the nodes (a violation confined between two nodes of one arc
-passes), and the optimality of the profile.
+passes), excesses below ``END_REL`` at events, and the optimality of the profile.
+
+Measured on the survey of random_problems seeds 30-89 (1,230 problems with acceleration
+bounds; s6-check): no false rejection among the 1,191 profiles that pass verify() and a
+1e-9 sampled bound check; every profile with a bound exceeded by more than 1e-8 rejected
+(12: velocity 37-820 times, acceleration 1.00002-15123 times its bound at a node, a
+zero-duration arc with b < 0).  Cost: about 1-1.6 ms CPU per solve (9 nodes x arcs).
 """
 
 from __future__ import annotations
