@@ -828,13 +828,8 @@ def test_sharp_acceleration_peak_is_consistent():
     assert abs(dv - gl) >= 1e-4 * b.a[0] * (tb - ta)        # what verify's quadrature sees
 
 
-@pytest.mark.xfail(strict=True, raises=AssertionError,
-                   reason="known defect of planning.verify: its consistency check "
-                   "integrates each sample interval with 5 Gauss-Legendre nodes, which "
-                   "misses a sharp acceleration peak (0.03 -> 264 within 0.3 s) by 1e-3 of "
-                   "A*dt; the trajectory is consistent to 1e-12 "
-                   "(test_sharp_acceleration_peak_is_consistent): 10 of the 12 survey "
-                   "category D problems are this")
 def test_verify_accepts_a_sharp_acceleration_peak():
+    # survey D: verify's 5-node rule misses the peak by 1e-3 of A*dt; its refinement of
+    # the failing intervals (composite rules) finds the trajectory consistent
     tr, b, _ = _sharp_peak_problem()
     assert verify(tr, b).feasible
