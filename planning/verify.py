@@ -7,8 +7,10 @@ It never trusts a method's own claims and trusts nothing but the positions:
   trajectory's breakpoints) the change of :math:`q^{(k-1)}` must equal the
   integral of :math:`q^{(k)}` (Gauss-Legendre, exact for polynomial pieces up
   to degree 9).  The mismatch is expressed as a mean derivative error relative
-  to the bound (or to the peak where there is no bound); above
-  ``consistency_tol`` the trajectory is inconsistent and not feasible.  An
+  to the bound (or to the peak where there is no bound), less a rounding
+  allowance of :data:`ROUNDING_EPS` ulps of the integrated values (it matters on
+  intervals far shorter than the sampling step, e.g. between close breakpoints);
+  above ``consistency_tol`` the trajectory is inconsistent and not feasible.  An
   interval that fails is integrated again with composite rules on 2, 4, 8, ...
   sub-intervals (:func:`_refined_mismatch`): quadrature error (a sharp peak, an
   undeclared kink) shrinks with the sub-intervals, a derivative that disagrees
@@ -41,6 +43,10 @@ GL_NODES = 5
 #: above rounding (1e-12 for exact trajectories, 1e-9 for interpolated s(t)),
 #: far below a wrong derivative (the phase-plane defect showed 1e4).
 CONSISTENCY_TOL = 1e-6
+#: Rounding allowance of the consistency check, in ulps of the largest value of the
+#: integrated order (positions for the velocity): a position evaluated through s(t) and
+#: a polynomial is accurate to a few hundred ulps of its magnitude.
+ROUNDING_EPS = 1e3
 #: Bisection levels of the refined consistency pass (:func:`_refined_mismatch`), run on
 #: the failing intervals only: up to 2**REFINE_LEVELS sub-intervals each.
 REFINE_LEVELS = 12
@@ -174,7 +180,7 @@ def consistency_errors(traj, bounds: JointBounds, samples: int = 2001,
     return _consistency(traj, bounds, samples, nodes)[0]
 
 
-def _refined_mismatch(traj, order, a, b, joint, change, scale, tol, nodes):
+def _refined_mismatch(traj, order, a, b, joint, change, scale, tol, nodes, floor):
     r"""Mismatch of the intervals :math:`[a_i, b_i]` (joint ``joint[i]``) with the integral
     of :math:`q^{(k)}` by composite Gauss-Legendre rules on :math:`2^l` sub-intervals,
     :math:`l = 1, 2, \dots` up to :data:`REFINE_LEVELS`.  An interval leaves the
@@ -198,7 +204,8 @@ def _refined_mismatch(traj, order, a, b, joint, change, scale, tol, nodes):
             REFINE_CHUNK, tq.size - c)), jq[c:c + REFINE_CHUNK]]
             for c in range(0, tq.size, REFINE_CHUNK)])
         integral = (d.reshape(n, k, nodes) @ w).sum(axis=1) * half
-        new = np.abs(change[live] - integral) / (h[live] * scale[live])
+        new = np.maximum(np.abs(change[live] - integral) - floor[live], 0.0) / (
+            h[live] * scale[live])
         done = (new <= tol) | (np.abs(new - m[live]) <= REFINE_CONVERGED * new)
         m[live] = new
         live = live[~done]
@@ -254,11 +261,15 @@ def _consistency(traj, bounds, samples, nodes, extra=None, refine=0.0):
         else:
             typical = np.maximum(np.max(np.abs(d), axis=(1, 2)), np.ptp(pT, axis=1) / T)
             scale = np.where(np.isfinite(lim), lim, np.maximum(typical, 1e-300))
-        err = np.abs(change - integral) / ((b - a) * scale[:, None])
+        # the rounding of the values of order - 1 (ROUNDING_EPS ulps of their magnitude)
+        # is no mismatch: it dominates on intervals far shorter than T / samples
+        floor = ROUNDING_EPS * np.finfo(float).eps * np.max(np.abs(pT), axis=1)
+        err = np.maximum(np.abs(change - integral) - floor[:, None], 0.0) / (
+            (b - a) * scale[:, None])
         if refine and err.size and np.max(err) > refine:
             j, i = np.nonzero(err > refine)
             err[j, i] = _refined_mismatch(traj, order, a[i], b[i], j, change[j, i],
-                                          scale[j], refine, nodes)
+                                          scale[j], refine, nodes, floor[j])
         out[ORDER_NAMES[order]] = float(np.max(err)) if err.size else 0.0
         if order < last:
             prev = traj(t, order)

@@ -384,3 +384,27 @@ def test_verify_flags_a_derivative_that_disagrees_with_the_positions(order, fact
     name = {1: "velocity", 2: "acceleration"}[order]
     assert not rep.feasible and rep.consistency[name] > 1e-6, rep.consistency
     assert any(name in r and "disagrees" in r for r in rep.reasons), rep.reasons
+
+
+class _Line:
+    r"""q(t) = c + v t on [0, T] with two breakpoints 4e-11 apart (a consistency interval
+    where the rounding of q ~ c is far above v times its length)."""
+
+    dof, max_order = 1, 1
+
+    def __init__(self, c=1e3, v=1e-3, T=1679.0, lie=1.0):
+        self.c, self.v, self.duration, self.lie = c, v, T, lie
+        self.breakpoints = (0.0, 800.0, 800.0 + 4e-11, T)
+
+    def __call__(self, t, order=0):
+        t = np.asarray(t, float)
+        return ((self.c + self.v * t) if order == 0
+                else np.full(t.shape, self.v * self.lie))[:, None]
+
+
+def test_verify_allows_position_rounding_on_a_tiny_interval():
+    b = JointBounds((1e-3 * (1 + 1e-9),))
+    rep = verify(_Line(), b)
+    assert rep.feasible and rep.consistency["velocity"] <= 1e-6, rep.reasons
+    lying = verify(_Line(lie=1 + 1e-5), JointBounds((2e-3,)))
+    assert not lying.feasible and abs(lying.consistency["velocity"] - 0.5e-5) < 3e-7
