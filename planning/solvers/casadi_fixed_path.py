@@ -45,6 +45,7 @@ from ..errors import InvalidInputError
 from ..grids import gridpoints
 from ..results import MinTimeResult, Status
 from ..trajectory import ProfileTrajectory
+from ._arc import arc_path
 from ._caps import (
     caps_profile,
     velocity_setup,
@@ -147,7 +148,7 @@ def fixed_path_min_time(path, bounds: JointBounds, *, n: int | None = None,
                         grid: str | None = None,
                         acc_at: str = "midpoint", ipopt: dict | None = None,
                         repair: bool = True, max_repairs: int = 6,
-                        refine: bool = False) -> MinTimeResult:
+                        refine: bool = False, arc: bool = True) -> MinTimeResult:
     r"""Verscheure et al.'s fixed-path minimum-time problem, solved by IPOPT.
 
     Minimise :math:`\sum_k 2\Delta w_k / (\sqrt{b_k} + \sqrt{b_{k+1}})` subject to
@@ -215,6 +216,8 @@ def fixed_path_min_time(path, bounds: JointBounds, *, n: int | None = None,
     name = "casadi-fixed-path-vel-acc" if acc else "casadi-fixed-path-velocity"
     t0 = time.perf_counter()
     P = solver_path(path)
+    if acc and arc:        # b smooth where |q'| is small against |q''| h (_arc)
+        P = arc_path(P, bounds, reversal_points_u(P))
     default_n = n is None         # the default output: adaptive grid (V+A)
     n = (N_ACC if acc else 400) if n is None else int(n)
     # as in toppra: monotone stops keep the Chebyshev grid (q'' singular in their window)

@@ -51,6 +51,7 @@ from ..grids import gridpoints
 from ..paths import as_path
 from ..results import MinTimeResult, Status
 from ..trajectory import ProfileTrajectory
+from ._arc import arc_path
 from ._caps import (
     caps_profile,
     velocity_setup,
@@ -257,7 +258,7 @@ def toppra_min_time(path, bounds: JointBounds, *, n: int | None = None,
                     grid: str | None = None, method: str | None = None,
                     extrapolate: bool = False, repair: bool = True,
                     max_repairs: int = 6,
-                    refine: bool = False, acc_at: str = "ends") -> MinTimeResult:
+                    refine: bool = False, arc: bool = True, acc_at: str = "ends") -> MinTimeResult:
     r"""Minimum-time rest-to-rest parametrization of ``path`` by TOPP-RA.
 
     Parameters
@@ -322,6 +323,8 @@ def toppra_min_time(path, bounds: JointBounds, *, n: int | None = None,
     name = method or ("toppra-vel-acc" if acc else "toppra-velocity")
     t0 = time.perf_counter()
     P = solver_path(path)
+    if acc and arc:        # b smooth where |q'| is small against |q''| h (_arc)
+        P = arc_path(P, bounds, reversal_points_u(P))
     # the adaptive indicator assumes a smooth optimum; in a monotone stop's window q'' is
     # singular and refining there makes the profile slower (s5_25: +1.1 % on the Chebyshev
     # grid of 400, +10.9 % adaptive), so paths with such stops keep the Chebyshev grid
