@@ -199,6 +199,12 @@ def fixed_path_min_time(path, bounds: JointBounds, *, n: int | None = None,
         Hermite problem s5_15 (C^1, q'' jumps 20x at a breakpoint): the raw casadi
         optimum goes from +24 % to +1e-4, but neither the repaired output nor toppra
         improves yet (+27 to +33 %), and on a 2R cubic benchmark path it only adds nodes.
+    arc : bool
+        With acceleration bounds, on a path with monotone stop points and no reversal:
+        solve on the path in its weighted joint-space arc length
+        (:func:`~planning.solvers._arc.arc_path`; default).  Next to a stop window
+        :math:`b \sim \dot q^2/q'^2` is stiff and a feasible linear b loses first order
+        there (s5_26: +3.4 % without, +6e-5 with, toppra n=400).  ``False``: the old path.
 
     Returns
     -------
@@ -216,7 +222,7 @@ def fixed_path_min_time(path, bounds: JointBounds, *, n: int | None = None,
     name = "casadi-fixed-path-vel-acc" if acc else "casadi-fixed-path-velocity"
     t0 = time.perf_counter()
     P = solver_path(path)
-    if acc and arc:        # b smooth where |q'| is small against |q''| h (_arc)
+    if acc and arc and P.stops:    # b smooth next to the stop windows (_arc)
         P = arc_path(P, bounds, reversal_points_u(P))
     default_n = n is None         # the default output: adaptive grid (V+A)
     n = (N_ACC if acc else 400) if n is None else int(n)

@@ -303,6 +303,12 @@ def toppra_min_time(path, bounds: JointBounds, *, n: int | None = None,
         Hermite problem s5_15 (C^1, q'' jumps 20x at a breakpoint): the raw casadi
         optimum goes from +24 % to +1e-4, but neither the repaired output nor toppra
         improves yet (+27 to +33 %), and on a 2R cubic benchmark path it only adds nodes.
+    arc : bool
+        With acceleration bounds, on a path with monotone stop points and no reversal:
+        solve on the path in its weighted joint-space arc length
+        (:func:`~planning.solvers._arc.arc_path`; default).  Next to a stop window
+        :math:`b \sim \dot q^2/q'^2` is stiff and a feasible linear b loses first order
+        there (s5_26: +3.4 % without, +6e-5 with, toppra n=400).  ``False``: the old path.
 
     Returns
     -------
@@ -323,7 +329,7 @@ def toppra_min_time(path, bounds: JointBounds, *, n: int | None = None,
     name = method or ("toppra-vel-acc" if acc else "toppra-velocity")
     t0 = time.perf_counter()
     P = solver_path(path)
-    if acc and arc:        # b smooth where |q'| is small against |q''| h (_arc)
+    if acc and arc and P.stops:    # b smooth next to the stop windows (_arc)
         P = arc_path(P, bounds, reversal_points_u(P))
     # the adaptive indicator assumes a smooth optimum; in a monotone stop's window q'' is
     # singular and refining there makes the profile slower (s5_25: +1.1 % on the Chebyshev

@@ -21,19 +21,22 @@ from tests.oracle.problems import random_problems, reference_time
 EXAM = cubic_hermite_path([math.pi / 2, math.pi], [0, 0], [-2.5, 2.5], [-0.3, -0.1])
 T_EXAM = 1.620280260446
 #: Stated accuracy (relative, from above) of the default settings (toppra n=400, casadi
-#: n=200, repaired), per method.  Where it comes from: the worst errors measured on seeds 3
-#: and 5 are the monotone stops (toppra +3.4 % on s5_26, casadi +2.2 % on s5_25) and the
-#: 1-DoF C^1 Hermite s5_15 (+30 %, both: q'' jumps 20x at a knot, see refine_grid);
+#: n=200, repaired), per method.  Where it comes from: measured on seeds 3 and 5 the worst
+#: errors are the 1-DoF C^1 Hermite s5_15 (+30 %, both, KNOWN) and then under 2e-3 (the
+#: monotone stops s5_25/s5_26, +2.2 % / +3.4 % before the arc-length map of
+#: planning.solvers._arc, are now <= 6e-5: test_monotone_stops_in_arc_length);
 #: 2 % is the target for the rest (first order in h where ``u''`` is stiff).
 TOL = {"toppra": 2e-2, "casadi": 2e-2}
 #: Known misses of TOL (measured, not yet fixed): expected to fail, with the reason.
+_S515 = ("b ~ qdot^2/q'^2 changes by ~100x within a few intervals after the knots where q' "
+         "~ -1 and q'' jumps 20x; a linear b that keeps the bound at every point of an "
+         "interval has b_k+1/b_k >= 1 - 2h|q''/q'| (first order, compounding; the raw "
+         "midpoint optimum near the exact T exceeds the bound 375x between its gridpoints). "
+         "The arc-length map (_arc) fixes it (casadi +0.7 %) but is off on paths with "
+         "reversals: toppra 'not controllable' there")
 KNOWN = {
-    ("s5_15_hermite_dof1", "toppra"): "+30 %: linear b cannot follow b ~ 1/q'^2 after the knots "
-                                      "where q'' jumps 20x (h > |q'/2q''|); see refine_grid",
-    ("s5_15_hermite_dof1", "casadi"): "+30 % after repair (raw +24 %; raw +1e-4 with refine=True)",
-    ("s5_26_stop_monotone_dof1", "toppra"): "+3.4 % (raw +3.1 %): velocity-limited arc after the "
-                                            "stop window, first order in h",
-    ("s5_25_stop_monotone_dof2", "casadi"): "+2.2 % after repair (raw -1e-4)",
+    ("s5_15_hermite_dof1", "toppra"): "+30 %: " + _S515,
+    ("s5_15_hermite_dof1", "casadi"): "+30 % after repair (raw +24 %): " + _S515,
 }
 
 
@@ -170,15 +173,47 @@ def test_ruckig_ratio_to_va_optimum():
     assert r.T / T_EXAM < 1.56                    # was 1.6 with path-wide maxima
 
 
-@pytest.mark.xfail(strict=True, reason="toppra's default grid (2500 Chebyshev intervals with a "
-                   "monotone stop) is +10.5 % on s5_25 against +1.1 % with 400: inside the stop "
-                   "window q'' is singular like |tau|^-m and finer grids sample closer to it")
-def test_toppra_default_output_on_a_monotone_stop():
-    pb = next(p for p in SLOW if p.name == "s5_25_stop_monotone_dof2")
+STOPS = [p for p in SLOW if p.name in ("s5_25_stop_monotone_dof2", "s5_26_stop_monotone_dof1")]
+
+
+@pytest.mark.parametrize("pb", STOPS, ids=[p.name for p in STOPS])
+@pytest.mark.parametrize("solver", ["toppra", "casadi", "toppra-default"])
+def test_monotone_stops_in_arc_length(pb, solver):
+    # measured before the arc-length map: toppra +1.1 % / +3.4 %, casadi +2.2 % / +1.8 %,
+    # toppra's default +10.5 % on s5_25; now <= 6e-5 (n=400/200) and 1e-5 (default)
     b = _bounds(pb)
-    r = toppra_min_time(pb.path, b)
-    assert r.ok and verify(r.trajectory, b).feasible       # verified: holds
-    assert r.T <= _reference(pb) * (1 + TOL["toppra"])      # accuracy: the defect
+    r = (toppra_min_time(pb.path, b) if solver == "toppra-default" else _run(pb, solver)[1])
+    assert r.ok and verify(r.trajectory, b).feasible
+    ref = _reference(pb)
+    assert ref * (1 - 1e-6) <= r.T <= ref * (1 + 2e-4), r.T / ref - 1
+    # the map is what does it: without it the same solve is far slower
+    off = (toppra_min_time(pb.path, b, n=400, arc=False) if solver != "casadi"
+           else fixed_path_min_time(pb.path, b, n=200, arc=False))
+    assert off.T > ref * (1 + 5e-3)
+
+
+def test_arc_path_derivatives_and_nodes():
+    from planning.solvers._arc import ArcPath, arc_path
+    from planning.solvers._common import solver_path
+    pb = STOPS[0]
+    b = _bounds(pb)
+    P = solver_path(pb.path)
+    Q = arc_path(P, b)
+    assert isinstance(Q, ArcPath) and Q.ok
+    assert arc_path(P, b, reversals=(0.5,)) is P                  # reversals: left alone
+    assert arc_path(P, JointBounds(tuple(pb.V))) is P              # velocity only
+    u = np.random.default_rng(0).uniform(0.01, 0.99, 500)
+    e = 1e-6
+    for k in (1, 2):                                # central differences of the order below
+        fd = (Q(u + e, k - 1) - Q(u - e, k - 1)) / (2 * e)
+        assert np.max(np.abs(fd - Q(u, k))) < 1e-5 * np.max(np.abs(Q(u, k)))
+    ends = Q(np.array([0.0, 1.0]))
+    assert np.allclose(ends, pb.path(np.array(pb.path.s_range)), atol=1e-12)
+    assert np.allclose(Q.s_of_u(np.array(Q.breakpoints)),               # map nodes in s
+                       P.s_of_u(Q.v), atol=1e-12)
+    # the weighted tangent has about unit norm (relative): what makes b smooth
+    w = np.linalg.norm(Q(u, 1) / b.a, axis=1)
+    assert np.ptp(w) < 0.1 * np.mean(w)
 
 
 #: casadi's default (2500 intervals) costs 4-23 s CPU on 6-7 joints: in the normal run it
