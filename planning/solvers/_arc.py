@@ -204,11 +204,11 @@ class ArcPath:
         return out.reshape(shape + (self.dof,))
 
 
-def arc_path(P, bounds, reversals=()):
+def arc_path(P, bounds):
     r"""``P`` in the weighted arc length (:class:`ArcPath`), weights :math:`1/A_i` (0 for
     an infinite :math:`A_i`), on a path with monotone stop points (``P.stops``) and no
-    reversal (``reversals``, in P's parameter); ``P`` itself otherwise, without a finite
-    acceleration bound, or if the map does not fit.
+    reversal; ``P`` itself otherwise, without a finite acceleration bound, or if the
+    map does not fit.
 
     Reversals are left out: there the weighted tangent turns round inside a zone of
     width about :math:`\delta^2` in :math:`\sigma` where :math:`d^2q/d\sigma^2` is large;
@@ -218,7 +218,10 @@ def arc_path(P, bounds, reversals=()):
     the bound in the zone)."""
     a = np.asarray(bounds.a, float)
     fin = np.isfinite(a)
-    if not np.any(fin) or not P.stops or len(reversals):
+    if not np.any(fin) or not P.stops:
+        return P
+    from ._grids import reversal_points_u
+    if reversal_points_u(P):
         return P
     Q = ArcPath(P, np.where(fin, 1.0 / np.where(fin, a, 1.0), 0.0))
     return Q if Q.ok else P

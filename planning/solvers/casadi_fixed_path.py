@@ -222,8 +222,8 @@ def fixed_path_min_time(path, bounds: JointBounds, *, n: int | None = None,
     name = "casadi-fixed-path-vel-acc" if acc else "casadi-fixed-path-velocity"
     t0 = time.perf_counter()
     P = solver_path(path)
-    if acc and arc and P.stops:    # b smooth next to the stop windows (_arc)
-        P = arc_path(P, bounds, reversal_points_u(P))
+    if acc and arc:        # b smooth next to monotone stop windows (_arc)
+        P = arc_path(P, bounds)
     default_n = n is None         # the default output: adaptive grid (V+A)
     n = (N_ACC if acc else 400) if n is None else int(n)
     # as in toppra: monotone stops keep the Chebyshev grid (q'' singular in their window)

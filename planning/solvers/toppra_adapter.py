@@ -329,8 +329,8 @@ def toppra_min_time(path, bounds: JointBounds, *, n: int | None = None,
     name = method or ("toppra-vel-acc" if acc else "toppra-velocity")
     t0 = time.perf_counter()
     P = solver_path(path)
-    if acc and arc and P.stops:    # b smooth next to the stop windows (_arc)
-        P = arc_path(P, bounds, reversal_points_u(P))
+    if acc and arc:        # b smooth next to monotone stop windows (_arc)
+        P = arc_path(P, bounds)
     # the adaptive indicator assumes a smooth optimum; in a monotone stop's window q'' is
     # singular and refining there makes the profile slower (s5_25: +1.1 % on the Chebyshev
     # grid of 400, +10.9 % adaptive), so paths with such stops keep the Chebyshev grid

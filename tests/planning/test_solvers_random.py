@@ -200,7 +200,9 @@ def test_arc_path_derivatives_and_nodes():
     P = solver_path(pb.path)
     Q = arc_path(P, b)
     assert isinstance(Q, ArcPath) and Q.ok
-    assert arc_path(P, b, reversals=(0.5,)) is P                  # reversals: left alone
+    # q' = (s - .3)^2 (s - .7): a monotone stop at .3 and a reversal at .7: left alone
+    both = solver_path(PolynomialPath(np.array([[0.0], [-0.063], [0.255], [-1.3 / 3], [0.25]])))
+    assert both.stops and not isinstance(arc_path(both, JointBounds((1.0,), (1.0,))), ArcPath)
     assert arc_path(P, JointBounds(tuple(pb.V))) is P              # velocity only
     u = np.random.default_rng(0).uniform(0.01, 0.99, 500)
     e = 1e-6
