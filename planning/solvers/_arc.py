@@ -35,7 +35,7 @@ Used (by :func:`arc_path`) on paths with monotone stop points and no reversal, V
 there the stop window's edges made b ~ 1/q'^2 stiff.  Measured (toppra n=400, casadi
 n=200, repaired): s5_25 (2-DoF) toppra +1.1 % -> +3.9e-5, casadi +2.2 % -> +2.9e-5;
 s5_26 (1-DoF) toppra +3.4 % -> +6.0e-5, casadi +1.8 % -> +4.0e-5; toppra's default
-grid on s5_25 +10.5 % -> +9.1e-6.  Not used on other paths: on the exam path it costs
+grid on s5_25 +10.5 % -> +9.1e-6.  Not used on other paths: on the 2R cubic benchmark path it costs
 toppra's default 2.7x the CPU time and +9.4e-5 instead of +3.9e-5.
 """
 
