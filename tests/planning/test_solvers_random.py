@@ -235,3 +235,16 @@ def test_default_outputs(pb, solver):
     assert r.ok and verify(r.trajectory, b).feasible, (pb.name, r.message)
     ref = _reference(pb)
     assert ref * (1 - 1e-6) <= r.T <= ref * (1 + 1e-3), (pb.name, r.T / ref - 1)
+
+
+@pytest.mark.slow
+def test_toppra_default_repair_converges_on_a_7dof_hermite():
+    # blind set random_problems(8, 30): with 6 re-solves (the old default) toppra's default
+    # was FAILED here (still 0.153 % over a bound); MAX_REPAIRS = 16 converges (+1.1e-4)
+    pb = next(p for p in random_problems(8, 30) if p.name == "s8_26_hermite_dof7")
+    b = _bounds(pb)
+    assert not toppra_min_time(pb.path, b, max_repairs=6).ok
+    r = toppra_min_time(pb.path, b)
+    assert r.ok and verify(r.trajectory, b).feasible, r.message
+    ref = _reference(pb)
+    assert ref * (1 - 1e-6) <= r.T <= ref * (1 + 1e-3), r.T / ref - 1
