@@ -254,7 +254,8 @@ def test_toppra_default_repair_converges_on_a_7dof_hermite():
                    "straight paths the profile's accel/decel switch node at T/2 lies 1e-11 .. "
                    "4e-11 s from the sample T/2 of the check's linspace, and on that interval "
                    "position rounding (eps |q| ~ 3.5e-16) reads as a velocity mismatch of "
-                   "5.8e-6 .. 6.6e-5 (s8_1, T = 3.58 s) or 0.27 % (s7_15, 1e-3 bounds, T = 1679 s); the "
+                   "5.8e-6 .. 6.6e-5 (s8_1, T = 3.58 s) or 0.27 % (s7_15, 1e-3 bounds, "
+                   "T = 1679 s); the "
                    "verifier's 1e-14 T floor on interval lengths is below rounding (found blind "
                    "on random_problems(7, 30) and (8, 30))")
 @pytest.mark.parametrize("seed,name", [(7, "s7_15_straight_dof2"), (7, "s7_29_straight_dof3"),
@@ -270,8 +271,9 @@ def test_casadi_default_on_a_straight_path_verified(seed, name):
 
 @pytest.mark.xfail(strict=True, reason="toppra's default on a 2-DoF Hermite path with bounds 1e3 "
                    "apart (blind set random_problems(7, 30) s7_28): the adaptive grid's coarse "
-                   "solve fails, the fallback Chebyshev grid of 2500 is 'not controllable' (toppra's "
-                   "LP) and the status says INFEASIBLE on a feasible problem (n=400 solves it); "
+                   "solve fails, the fallback Chebyshev grid of 2500 is 'not controllable' "
+                   "(toppra's LP) and the status says INFEASIBLE on a feasible problem "
+                   "(n=400 solves it); "
                    "the same on the main branch")
 def test_toppra_default_on_a_hermite_path_with_a_bound_ratio():
     pb = next(p for p in random_problems(7, 30) if p.name == "s7_28_hermite_dof2")
