@@ -259,7 +259,8 @@ def test_toppra_default_repair_converges_on_a_7dof_hermite():
                    "verifier's 1e-14 T floor on interval lengths is below rounding (found blind "
                    "on random_problems(7, 30) and (8, 30))")
 @pytest.mark.parametrize("seed,name", [(7, "s7_15_straight_dof2"), (7, "s7_29_straight_dof3"),
-                                       (8, "s8_1_straight_dof6"), (8, "s8_13_straight_dof3"),
+                                       (8, "s8_1_straight_dof6"), (8, "s8_10_straight_dof3"),
+                                       (8, "s8_13_straight_dof3"),
                                        (8, "s8_16_straight_dof1")])
 def test_casadi_default_on_a_straight_path_verified(seed, name):
     pb = next(p for p in random_problems(seed, 30) if p.name == name)
