@@ -250,14 +250,7 @@ def test_toppra_default_repair_converges_on_a_7dof_hermite():
     assert ref * (1 - 1e-6) <= r.T <= ref * (1 + 1e-3), r.T / ref - 1
 
 
-@pytest.mark.xfail(strict=True, reason="verify's consistency check, not the trajectory: on these "
-                   "straight paths the profile's accel/decel switch node at T/2 lies 1e-11 .. "
-                   "4e-11 s from the sample T/2 of the check's linspace, and on that interval "
-                   "position rounding (eps |q| ~ 3.5e-16) reads as a velocity mismatch of "
-                   "5.8e-6 .. 6.6e-5 (s8_1, T = 3.58 s) or 0.27 % (s7_15, 1e-3 bounds, "
-                   "T = 1679 s); the "
-                   "verifier's 1e-14 T floor on interval lengths is below rounding (found blind "
-                   "on random_problems(7, 30) and (8, 30))")
+@pytest.mark.slow
 @pytest.mark.parametrize("seed,name", [(7, "s7_15_straight_dof2"), (7, "s7_29_straight_dof3"),
                                        (8, "s8_1_straight_dof6"), (8, "s8_10_straight_dof3"),
                                        (8, "s8_13_straight_dof3"),
@@ -266,8 +259,12 @@ def test_casadi_default_on_a_straight_path_verified(seed, name):
     pb = next(p for p in random_problems(seed, 30) if p.name == name)
     b = _bounds(pb)
     r = fixed_path_min_time(pb.path, b)
+    # found blind on random_problems(7, 30) and (8, 30): the accel/decel switch node at T/2
+    # lies 1e-11 .. 4e-11 s from a sample of verify's consistency check, where position
+    # rounding read as a velocity mismatch of 5.8e-6 .. 0.27 % before verify's rounding
+    # allowance (ROUNDING_EPS)
     assert r.ok and abs(r.T / pb.exact - 1) < 1e-6            # the time is right
-    assert verify(r.trajectory, b).feasible                      # the defect
+    assert verify(r.trajectory, b).feasible
 
 
 @pytest.mark.xfail(strict=True, reason="toppra's default on a 2-DoF Hermite path with bounds 1e3 "
