@@ -21,6 +21,7 @@ def test_readme_benchmark_command_times_the_benchmarks(tmp_path):
     # must really time the calls (it switches itself off under any xdist distribution
     # mode, e.g. the --dist loadgroup of pyproject.toml's addopts)
     import json
+    import os
     import shlex
     import subprocess
     import sys
@@ -31,8 +32,11 @@ def test_readme_benchmark_command_times_the_benchmarks(tmp_path):
     args = shlex.split(cmd.group(1))
     args[args.index("tests/benchmarks")] = "tests/benchmarks/test_bench_kinematics.py"
     out = tmp_path / "bench.json"
+    # as a user runs it: not inside this run's xdist worker (its PYTEST_XDIST_* variables
+    # would switch pytest-benchmark off in the child too)
+    env = {k: v for k, v in os.environ.items() if not k.startswith("PYTEST_")}
     subprocess.run([sys.executable] + args[1:] + [f"--benchmark-json={out}", "-p",
                     "no:cacheprovider"], cwd=README.parent, check=True,
-                   capture_output=True, timeout=600)
+                   capture_output=True, timeout=600, env=env)
     stats = [b["stats"] for b in json.loads(out.read_text())["benchmarks"]]
     assert stats and all(s["rounds"] >= 1 and s["mean"] > 0 for s in stats)
