@@ -314,27 +314,18 @@ def test_scale_disparity_verified():
 #: by s5-phase with check()'s criterion) on which phase_plane fails, by category (s5-survey;
 #: (60, 14) and (61, 23), the sqrt(2) velocity excess at the end of straight paths, are
 #: fixed: see test_survey_fixed).
-#: A. a rest end far from its piece's coordinate origin next to a pass-through stop (the
-#:    start rest of a piece with a monotone stop at its right end, origin 1): an arc's meet
-#:    with U is located ~3e-8 (relative b) off there, the state reads as below U and the
-#:    next acceleration arc crosses U (velocity 1383 times its bound).  Halving such
-#:    pieces (as s5-survey does next to rest stops, which fixed (33, 2), (54, 20),
-#:    (56, 4), (64, 12)) moves the Taylor residues of the stop's zeros of q' across the
-#:    series' significance threshold (D = q_j'^2 gets a negative leading term, b = -inf at
-#:    the stop): two problems of the 186-problem set then fail; not applied there.
-SURVEY_A = ((49, 3),)
+#: A. a rest end far from its piece's coordinate origin next to a pass-through stop:
+#:    (49, 3), fixed by s6-causes with category C (see SURVEY_C_FIXED).
+SURVEY_A = ()
 #: B. an acceleration bound exceeded (by 1.35e-5 relative up to 3.3e9 times), cause not
-#:    located (Hermite and spline paths; (80, 22) a cusp stop).
-SURVEY_B = ((30, 12), (32, 6), (37, 18), (61, 5), (69, 6), (81, 13), (80, 22))
-#: C. "no admissible continuation": at clamped spline ends (q' = 0 at s = 1 on all
-#:    three; the backward pass starts on a pair's acceleration-limit curve, b = 0.0075 on
-#:    (42, 9), and stops 5e-8 in; (79, 17) at its end s = 1.5412 too) and at interior stops
-#:    (cusp, monotone); cause not located.
-SURVEY_C = ((42, 9), (54, 12), (63, 12), (40, 15), (43, 3), (73, 3), (79, 17), (85, 3),
-            (86, 20), (89, 3))
+#:    located (Hermite paths).
+SURVEY_B = ((30, 12), (32, 6), (37, 18), (69, 6), (81, 13))
+#: C. "no admissible continuation" (at clamped spline ends and interior stops): fixed by
+#:    s6-causes, see test_survey_fixed.
+SURVEY_C = ()
 #: D. verify() finds positions and derivatives inconsistent (mismatch up to a fraction of
 #:    a bound; 9.1e-6 to 2.1e-3), bounds kept; cause not located.
-SURVEY_D = ((38, 11), (46, 11), (48, 19), (57, 5), (59, 12), (59, 13), (73, 19), (79, 22),
+SURVEY_D = ((46, 11), (48, 19), (57, 5), (59, 12), (59, 13), (73, 19), (79, 22),
             (80, 21), (85, 8), (86, 12), (87, 0))
 #: E. a velocity bound exceeded by 1.2e-9 and 4.7e-9 (relative) next to a stop (monotone,
 #:    cusp): verify() passes, check()'s 1e-9 sampled test does not; cause not located
@@ -346,8 +337,22 @@ SURVEY_E = ((73, 12), (89, 23))
 SURVEY_FAILURES = SURVEY_A + SURVEY_B + SURVEY_C + SURVEY_D + SURVEY_E
 
 
+#: Category C of the survey (s6-causes): "no admissible continuation".  Monotone stops
+#: (43, 3), (73, 3), (85, 3), (86, 20), (89, 3): the zero of D = q_j'^2 decided on D's own
+#: coefficients read a point 3e-4 before the stop (|q_j'| 1e-7 of its maximum) as the stop
+#: (b = inf); with that fixed, the meet polynomial's 4-fold zero at the stop split into a
+#: spurious event 4.8e-4 before it (a 5e-10 s arc, positions and velocities inconsistent
+#: over it).  Clamped spline ends (42, 9), (54, 12), (63, 12), (79, 17): a pair's cross
+#: term, cancelling 1e4 times, kept a rounding residue of q' at the rest end at 2e-13 of
+#: its largest coefficient, read as no zero: b = 0 there (a pole).  Cusp (40, 15).  The
+#: same fixes: (49, 3) (category A), (61, 5), (80, 22) (B), (38, 11) (D).
+SURVEY_C_FIXED = ((42, 9), (54, 12), (63, 12), (40, 15), (43, 3), (73, 3), (79, 17),
+                  (85, 3), (86, 20), (89, 3), (49, 3), (61, 5), (80, 22), (38, 11))
+
+
 @pytest.mark.parametrize("seed,idx", [(42, 11), (34, 6), (60, 14), (61, 23), (33, 2),
-                                      (54, 20), (56, 4), (64, 12), (102, 2)],
+                                      (54, 20), (56, 4), (64, 12), (102, 2)]
+                         + list(SURVEY_C_FIXED),
                          ids=lambda v: str(v))
 def test_survey_fixed(seed, idx):
     # (42, 11): 6-DoF cusp stop, velocity 219 times its bound on main before s5-phase;
@@ -361,7 +366,10 @@ def test_survey_fixed(seed, idx):
     # (102, 2) (T 7.3e-6 low, velocity 124 times its bound on main): both ends at an origin
     pb = list(random_problems(seed, idx + 1))[idx]
     b = JointBounds(pb.V, pb.A)
-    check(phase_plane(pb.path, b), b)
+    r = phase_plane(pb.path, b)
+    check(r, b)
+    if pb.exact is not None:                 # straight paths, monotone stops: closed form
+        assert abs(r.T - pb.exact) <= REL * pb.exact, (r.T, pb.exact)
 
 
 @pytest.mark.slow

@@ -37,15 +37,20 @@ import numpy as np
 
 from .polynomials import (
     _EXP,
+    CROSS_NEAR,
+    SQUARE_ZERO,
     amax,
+    cross_order,
     first_significant,
     laurent_shifted,
     laurent_value,
+    lead_zeros,
     padd,
     pval,
     shift,
     shift_rows,
     side_signs,
+    square_series,
     stack,
 )
 from .stops import Piece
@@ -62,10 +67,10 @@ class Curve:
     """A rational curve b = N/D on one piece, with what it is (kind, joint, sign, pair)."""
 
     __slots__ = ("N", "D", "kind", "joint", "sigma", "pair", "useg", "cst", "key", "x0",
-                 "nloc", "dp", "_dmax", "_dpx", "_dx", "_nlx")
+                 "nloc", "dp", "_dmax", "_dpx", "_dx", "_nlx", "fac")
 
     def __init__(self, N, D, kind, joint=-1, sigma=0.0, pair=None, useg=None, cst=0.0,
-                 key=None, x0=None, nloc=None, dp=None, dmax=None, dpx=None):
+                 key=None, x0=None, nloc=None, dp=None, dmax=None, dpx=None, fac=None):
         self.N, self.D, self.kind, self.joint, self.sigma = N, D, kind, joint, sigma
         # derived coefficients, computed once when first needed (see dmax(), slope parts)
         self._dmax, self._dpx, self._dx, self._nlx = dmax, dpx, None, None
@@ -82,6 +87,8 @@ class Curve:
         #: evaluated as a square, without the cancellation of its expanded coefficients
         #: next to a zero of q_j' (relative error ~1e-10 where |q_j'| ~ 1e-3 max|q_j'|)
         self.dp = dp
+        #: the factors of D where D is a pair's cross term (see polynomials.cross_order)
+        self.fac = fac
 
     def d_at(self, x: float) -> float:
         """D at x."""
@@ -95,6 +102,29 @@ class Curve:
             p = shift(self.dp, x)
             return np.convolve(p, p)
         return shift(self.D, x)
+
+    def d_lead(self, x: float):
+        """Taylor coefficients of D about x and the order of D's zero there (None: decided
+        by :func:`first_significant`; from q_j' where D = q_j'^2, see square_series)."""
+        if self.dp is not None:
+            return square_series(shift(self.dp, x))
+        d = shift(self.D, x)
+        if self.fac is not None and abs(d[0]) <= CROSS_NEAR * amax(d):
+            return d, cross_order(self.fac, x)
+        return d, None
+
+    def n_lead(self, x: float):
+        """Taylor coefficients of N about x and the order of N's zero there (None: decided
+        by :func:`first_significant`).  A free arc started from rest (N(x0) = w_j = 0) has
+        N = 2 sigma A_j (q_j - q_j(x0)), whose zero at x0 is one order above that of q_j':
+        decided with D's (square_series on the same q_j'), so that N/D's limit there is
+        that of its factors, not of two rounding tests (a reversal whose q_j' residue
+        passed one and not the other read as a pole, b = -inf at the rest point)."""
+        n = self.n_series(x)
+        if x == self.x0 and self.dp is not None and self.kind in ("accel", "decel") \
+                and n[0] == 0.0:
+            return n, 1 + lead_zeros(shift(self.dp, x), SQUARE_ZERO)
+        return n, None
 
     def n_series(self, x: float) -> np.ndarray:
         """Taylor coefficients of N about x."""
@@ -137,7 +167,9 @@ class Curve:
 
 def curve_series(c: Curve, x0: float):
     """Laurent series of c's b = N/D at x0 (:func:`laurent`) from the anchored N."""
-    return laurent_shifted(c.n_series(x0), c.d_series(x0))
+    d, i_d = c.d_lead(x0)
+    n, i_n = c.n_lead(x0)
+    return laurent_shifted(n, d, i_n=i_n, i_d=i_d)
 
 
 def curve_n_at(c: Curve, x0: float) -> tuple[float, float]:
@@ -160,11 +192,12 @@ class CandidateSet:
     :class:`Curve` objects are made only when asked for (:meth:`curve`)."""
 
     __slots__ = ("Nm", "Dm", "Dscale", "events", "kinds", "joints", "pairs", "dps", "_curves",
-                 "n", "_dlim")
+                 "n", "_dlim", "facs")
 
-    def __init__(self, Nm, Dm, kinds, joints, pairs, dps):
+    def __init__(self, Nm, Dm, kinds, joints, pairs, dps, facs=None):
         self.Nm, self.Dm = Nm, Dm
         self.kinds, self.joints, self.pairs, self.dps = kinds, joints, pairs, dps
+        self.facs = facs if facs is not None else [None] * len(kinds)
         self.n = len(kinds)
         self.Dscale = np.abs(Dm).max(axis=1) if self.n else np.zeros(0)
         self._curves = [None] * self.n
@@ -176,7 +209,8 @@ class CandidateSet:
         c = self._curves[r]
         if c is None:
             c = self._curves[r] = Curve(self.Nm[r], self.Dm[r], self.kinds[r], self.joints[r],
-                                        0.0, self.pairs[r], dp=self.dps[r])
+                                        0.0, self.pairs[r], dp=self.dps[r],
+                                        fac=self.facs[r])
         return c
 
     @property
@@ -330,7 +364,9 @@ def mvc_candidates(pc: Piece, A, V, sg) -> CandidateSet:
     joints = list(vj) + [-1] * len(keep)
     pairs = [None] * len(vj) + [pc.pairs[n][:2] for n in keep]
     dps = [pc.P[j] for j in vj] + [None] * len(keep)
-    cs = pc.cache[key] = CandidateSet(Nm, Dm, kinds, joints, pairs, dps)
+    facs = [None] * len(vj) + [(pc.R[i], pc.P[j], pc.R[j], pc.P[i], float(sd[n]))
+                               for n in keep for (i, j, _) in (pc.pairs[n],)]
+    cs = pc.cache[key] = CandidateSet(Nm, Dm, kinds, joints, pairs, dps, facs)
     return cs
 
 
@@ -345,9 +381,14 @@ def state_w(pc: Piece, x: float, b0: float) -> np.ndarray:
 def curve_w(pc: Piece, c: Curve, x: float) -> np.ndarray:
     """Limits of q_j'^2 N/D at x (finite at a pass-through stop where b -> inf)."""
     w = np.zeros(pc.dof)
+    n, i_n = c.n_lead(x)
+    if i_n is None:
+        i_n = first_significant(n)
+    d, i_d = c.d_lead(x)
     for j in pc.act:
-        pj = shift(pc.P[j], x)
-        L = laurent_shifted(np.convolve(np.convolve(pj, pj), c.n_series(x)), c.d_series(x))
+        Dj, o_j = square_series(shift(pc.P[j], x))
+        num = np.convolve(Dj, n)
+        L = laurent_shifted(num, d, i_n=o_j + i_n if i_n < len(n) else len(num), i_d=i_d)
         w[j] = laurent_value(L) if L is not None else math.inf
     return w
 

@@ -55,7 +55,7 @@ from .polynomials import (
     pval,
     stack,
 )
-from .roots import earliest_root, earliest_roots_each
+from .roots import SMALL_BATCH, _deflate_far_sel, earliest_root, earliest_roots_each
 
 #: Relative agreement of a candidate's value with the current b to count as passing
 #: through the current point (event points are polished to ~1e-12 relative).
@@ -447,7 +447,16 @@ class Solver:
         mp = stack([meet_polynomial(c, us.curve) for us in segs])
         lo_r = np.array([max(us.xa - x, 0.0) for us in segs])
         hi_r = np.array([min(hi, us.xb) - x for us in segs])
-        tt = earliest_roots_each(mp, x, lo_r, hi_r)
+        # zeros at the piece end are no meets (at a stop both curves' D vanish there, the
+        # meet polynomial with them to the order of the stop; rounding splits such a
+        # 4-fold zero into roots ~1e-4 away: a spurious event, seen 4.8e-4 before a
+        # pass-through stop): divided out as in earliest_root's far-end deflation
+        mp, sel = _deflate_far_sel(mp, pc.x_hi, mp.size <= SMALL_BATCH)
+        tt = np.full(len(segs), math.inf)
+        if sel is None:
+            tt = earliest_roots_each(mp, x, lo_r, hi_r)
+        elif sel.any():
+            tt[sel] = earliest_roots_each(mp, x, lo_r[sel], hi_r[sel])
         hit = np.nonzero(np.isfinite(tt))[0]
         if hit.size and tt[hit[0]] < t:
             t = _polish_meet(c, segs[hit[0]].curve, x, float(tt[hit[0]]), d)
@@ -534,7 +543,7 @@ def _find_u(useg, k, x):
         return None
     c = best.curve
     return Curve(c.N, c.D, c.kind, c.joint, c.sigma, c.pair, best, c.cst, x0=c.x0,
-                 nloc=c.nloc, dp=c.dp, dmax=c._dmax, dpx=c._dpx)
+                 nloc=c.nloc, dp=c.dp, dmax=c._dmax, dpx=c._dpx, fac=c.fac)
 
 
 def solve_segments(pieces, btype, A, V):

@@ -167,6 +167,54 @@ def lead_zeros(c: np.ndarray, tol: float = SIGN_ZERO) -> int:
     return m
 
 
+#: Relative size (of the factor's largest coefficient) up to which a Taylor coefficient of
+#: a factor p of D = p^2 (D = q_j'^2) can be a zero of p at the point: TAYLOR_ZERO on D's
+#: coefficients, applied to p (see :func:`square_series`).
+SQUARE_ZERO = math.sqrt(TAYLOR_ZERO)
+
+
+def square_series(p: np.ndarray):
+    r"""Taylor coefficients of :math:`D = p^2` from those of p about a point, and the
+    order of D's zero there: twice the number of leading zeros of p (:func:`lead_zeros`
+    with tolerance SQUARE_ZERO: a coefficient above TAYLOR_ZERO counts only with a zero of
+    p within ROOT_NEAR).  Decided on D's own coefficients (TAYLOR_ZERO), a point where
+    :math:`|q_j'|` is 1e-7 of its maximum next to a double zero (a pass-through stop, 3e-4
+    away) read as a zero of D: b = N/D there is finite, and the pass took it for infinite
+    (b = inf away from the stop: no admissible continuation)."""
+    return np.convolve(p, p), 2 * lead_zeros(p, SQUARE_ZERO)
+
+
+#: A Taylor coefficient of D counts as zero only well below this fraction (relative):
+#: above it D's own coefficients decide (see :func:`cross_order`).
+CROSS_NEAR = 1e-6
+
+
+def cross_order(fac, x: float) -> int:
+    r"""Order of the zero at x of :math:`D = s (r_i p_j - r_j p_i)` (the cross term of a
+    joint pair, ``fac = (r_i, p_j, r_j, p_i, s)``), decided on the factors: their shifted
+    coefficients with their own leading zeros (:func:`first_significant`) set to exact
+    zeros, and each product coefficient compared with TAYLOR_ZERO times its rounding scale
+    :math:`\sum |r||p|` (the factors' absolute coefficients shifted by :math:`|x|`).  D's
+    coefficients relative to its own largest do not decide this: where the products cancel
+    (D ~ 1e-2, the products ~1e2) a rounding residue of :math:`q'` at a rest end (~1e-16
+    of its scale) leaves D's constant term at 2e-13 of max|D|, read as no zero, and b = 0
+    at the rest end of a clamped spline (a double zero of D, a simple one of N: a pole)."""
+    ri, pj, rj, pi_, sg = fac
+    ax = abs(x)
+    f = []
+    for a in (ri, pj, rj, pi_):
+        c = shift(a, x)
+        c[:first_significant(c)] = 0.0
+        f.append(c)
+    D = padd(np.convolve(f[0], f[1]), -np.convolve(f[2], f[3]))
+    M = padd(np.convolve(shift(np.abs(ri), ax), shift(np.abs(pj), ax)),
+             np.convolve(shift(np.abs(rj), ax), shift(np.abs(pi_), ax)))
+    for k, (dk, mk) in enumerate(zip(D.tolist(), M.tolist())):
+        if abs(dk) > TAYLOR_ZERO * mk:
+            return k
+    return len(D)
+
+
 def laurent(N: np.ndarray, D: np.ndarray, x0: float, K: int = N_LAURENT):
     r"""Laurent expansion of :math:`N/D` at :math:`x_0`.
 
@@ -176,12 +224,15 @@ def laurent(N: np.ndarray, D: np.ndarray, x0: float, K: int = N_LAURENT):
     return laurent_shifted(shift(N, x0), shift(D, x0), K)
 
 
-def laurent_shifted(n: np.ndarray, d: np.ndarray, K: int = N_LAURENT):
-    """:func:`laurent` from the Taylor coefficients ``n``, ``d`` about the point."""
-    i_d = first_significant(d)
+def laurent_shifted(n: np.ndarray, d: np.ndarray, K: int = N_LAURENT, i_n=None, i_d=None):
+    """:func:`laurent` from the Taylor coefficients ``n``, ``d`` about the point; ``i_n``,
+    ``i_d``: the orders of their zeros there where known (else :func:`first_significant`)."""
+    if i_d is None or (i_d < len(d) and d[i_d] == 0.0):
+        i_d = first_significant(d)
     if i_d >= len(d):
         return None
-    i_n = first_significant(n)
+    if i_n is None:
+        i_n = first_significant(n)
     if i_n >= len(n):
         return (10 ** 6, [0.0] * K)
     nn = n[i_n:].tolist()

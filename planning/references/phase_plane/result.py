@@ -17,6 +17,7 @@ from .polynomials import (
     pval,
     pvals,
     shift,
+    square_series,
 )
 
 #: |D| below this fraction of max|D| at an evaluation point: b and b' are replaced by
@@ -65,12 +66,14 @@ class Arc:
         self.dpx = pder(c.dp) if c.dp is not None else None
         self.A, self.V = A, V
         self.cross = None
-        self.ends = [_deflated(c.n_series(x0), c.d_series(x0), x0) for x0 in (self.xa, self.xb)
-                     if first_significant(c.d_series(x0)) > 0]
+        self.ends = [_deflated(*c.n_lead(x0), d, x0, i_d) for x0 in (self.xa, self.xb)
+                     for d, i_d in (c.d_lead(x0),)
+                     if (first_significant(d) if i_d is None else i_d) > 0]
         self.n_ends = []
         for x0 in (self.xa, self.xb):
-            n = c.n_series(x0)
-            i0 = first_significant(n)
+            n, i0 = c.n_lead(x0)
+            if i0 is None:
+                i0 = first_significant(n)
             if 0 < i0 < len(n):              # a rest or zero-inertia end: N vanishes there
                 n[:i0] = 0.0
                 self.n_ends.append((x0, n))
@@ -137,9 +140,9 @@ class Arc:
         out = np.array(out, float, copy=True)
         for n in np.nonzero(bad)[0]:
             xn = float(x[n])
-            dn = shift(self.dp, xn) if self.dp is not None else None
-            L = laurent_shifted(shift(self.nl, xn - self.x_anc),
-                                np.convolve(dn, dn) if dn is not None else shift(self.D, xn))
+            d, i_d = square_series(shift(self.dp, xn)) if self.dp is not None else \
+                (shift(self.D, xn), None)
+            L = laurent_shifted(shift(self.nl, xn - self.x_anc), d, i_d=i_d)
             if L is None:
                 continue
             p, c = L
@@ -322,12 +325,14 @@ def _gauss_legendre():
     return _GL[0]
 
 
-def _deflated(n, d, x0):
+def _deflated(n, i_n, d, x0, i_d=None):
     """N/D about a zero x0 of D as v^p nn(v)/dd(v), v = x - x0, with the common (and the
     rounding-level) leading zeros divided out: b stays accurate next to x0.  ``n``, ``d``
-    are N's and D's Taylor series about x0."""
+    are N's and D's Taylor series about x0, ``i_n``, ``i_d`` the orders of their zeros
+    there where known (None: :func:`first_significant`)."""
     n, d = np.asarray(n, float), np.asarray(d, float)
-    i_n, i_d = first_significant(n), first_significant(d)
+    i_n = first_significant(n) if i_n is None else min(i_n, len(n))
+    i_d = first_significant(d) if i_d is None else i_d
     nn = n[i_n:] if i_n < len(n) else np.zeros(1)
     dd = d[i_d:]
     return (x0, i_n - i_d, nn, dd, pder(nn), pder(dd))
