@@ -325,12 +325,12 @@ SURVEY_B = ((30, 12), (32, 6), (37, 18), (69, 6), (81, 13))
 SURVEY_C = ()
 #: D. verify() finds positions and derivatives inconsistent (mismatch up to a fraction of
 #:    a bound; 9.1e-6 to 2.1e-3), bounds kept; cause not located.
-SURVEY_D = ((46, 11), (48, 19), (57, 5), (59, 12), (59, 13), (73, 19), (79, 22),
+SURVEY_D = ((48, 19), (57, 5), (59, 12), (59, 13), (73, 19), (79, 22),
             (80, 21), (85, 8), (86, 12), (87, 0))
 #: E. a velocity bound exceeded by 1.2e-9 and 4.7e-9 (relative) next to a stop (monotone,
 #:    cusp): verify() passes, check()'s 1e-9 sampled test does not; cause not located
 #:    (main: (89, 23) 1.08e4 times over).
-SURVEY_E = ((73, 12), (89, 23))
+SURVEY_E = ((89, 23),)
 #: Seeds 70-89 (393 problems, surveyed blind after the s5-survey fixes) added to B-E:
 #: 15 failures (main: 17; (70, 10) and (77, 23), velocity 821 and acceleration 174 times
 #: over next to a reversal and a cusp, are fixed).
@@ -345,9 +345,14 @@ SURVEY_FAILURES = SURVEY_A + SURVEY_B + SURVEY_C + SURVEY_D + SURVEY_E
 #: over it).  Clamped spline ends (42, 9), (54, 12), (63, 12), (79, 17): a pair's cross
 #: term, cancelling 1e4 times, kept a rounding residue of q' at the rest end at 2e-13 of
 #: its largest coefficient, read as no zero: b = 0 there (a pole).  Cusp (40, 15).  The
-#: same fixes: (49, 3) (category A), (61, 5), (80, 22) (B), (38, 11) (D).
+#: same fixes: (49, 3) (category A), (61, 5), (80, 22) (B), (38, 11) (D).  (46, 11) (D,
+#: 1-DoF Hermite path): q' at a reversal 3.3e-13 against q'' L = 0.01 (the rounding of
+#: the stop's location), taken for the side sign there: b < 0 at the rest point and a
+#: zero-duration arc over ds = 1.2e-5 (fixed by exact zeros of q' at stops, Piece(stop=));
+#: with it (73, 12) (E: velocity 1.2e-9 over its bound next to a monotone stop, now 2e-10).
 SURVEY_C_FIXED = ((42, 9), (54, 12), (63, 12), (40, 15), (43, 3), (73, 3), (79, 17),
-                  (85, 3), (86, 20), (89, 3), (49, 3), (61, 5), (80, 22), (38, 11))
+                  (85, 3), (86, 20), (89, 3), (49, 3), (61, 5), (80, 22), (38, 11), (46, 11),
+                  (73, 12))
 
 
 @pytest.mark.parametrize("seed,idx", [(42, 11), (34, 6), (60, 14), (61, 23), (33, 2),

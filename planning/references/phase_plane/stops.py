@@ -55,7 +55,7 @@ class Piece:
     per joint, the moving joints ``act`` and the curved joint pairs with their cross
     term :math:`q_i'' q_j' - q_j'' q_i'` (``pairs``), plus caches used by the passes."""
 
-    def __init__(self, s_a, s_b, coef_u, A, V, origin: int = 0):
+    def __init__(self, s_a, s_b, coef_u, A, V, origin: int = 0, stop: bool = False):
         self.cache = {}
         self.s_a, self.s_b = float(s_a), float(s_b)
         L = self.s_b - self.s_a
@@ -74,11 +74,13 @@ class Piece:
                                                   for j in range(coef_u.shape[1])]).T
         self.Q = [cu[:, j] * sc for j in range(cu.shape[1])]
         self.P = [pder(q) / L for q in self.Q]
-        self.R = [pder(p) / L for p in self.P]
         self.dof = len(self.Q)
         # (maxima of |coefficients| as plain floats: max is exact, numpy's costs ~5 us a call)
         self.act = [j for j, q in enumerate(self.Q)
                     if len(q) > 1 and amax(q[1:]) > MOVE_TOL * max(amax(q), 1e-300)]
+        if stop:
+            self._exact_stop()
+        self.R = [pder(p) / L for p in self.P]
         self.D = [np.convolve(p, p) for p in self.P]
         self.A, self.V = A, V
         self.vfin = [j for j in self.act if np.isfinite(V[j])]
@@ -96,6 +98,27 @@ class Piece:
         polys = [self.P[j] for j in self.act] + [den for (_, _, den) in self.pairs]
         self.sign_batch = stack(polys)
         self.sign_bound = (np.abs(self.sign_batch) @ _POW2[:self.sign_batch.shape[1]]).tolist()
+
+    def _exact_stop(self):
+        r"""Make the zeros of the moving joints' :math:`q_j'` at the origin exact where
+        the origin is a stop or rest point (every moving :math:`|q_j'(0)|` within END_ZERO
+        of its scale): the leading Taylor coefficients of :math:`q_j'` within ORDER_TOL_P
+        of its largest are set to 0 (in Q, so that Q, P and R agree).  Their residues are
+        the rounding of the stop's location (4e-16 in s on a 1-DoF Hermite path: q' =
+        3.3e-13 against q'' L = 0.01 on a piece of length 1.2e-5) and decided the side sign
+        of q' at the rest point: the zero-velocity arc there read b < 0."""
+        if not self.act or not all(abs(self.P[j][0]) <= END_ZERO * amax(self.P[j])
+                                   for j in self.act):
+            return
+        for j in self.act:
+            P, Q = self.P[j].copy(), self.Q[j].copy()
+            sc = amax(P)
+            o = 0
+            while o < len(P) - 1 and abs(P[o]) <= ORDER_TOL_P * sc:
+                P[o] = 0.0
+                Q[o + 1] = 0.0
+                o += 1
+            self.P[j], self.Q[j] = P, Q
 
     def free_base(self):
         """Moving joints' q' and d(q')/dx as stacked rows, max |D_j|, row length (cached)."""
@@ -315,16 +338,17 @@ def preprocess(pieces, A, V, corner: str):
             zl = True                        # the initial rest, a rest stop at the right
         elif last and zl and not zr and _rest_next(parts, n_ - 1, n_, A, V, corner):
             zr = True                        # the final rest, a rest stop at the left
+        # (the zeros of q' at a stop or rest point at the origin made exact: Piece(stop=))
         if not zr:
-            split.append(pc)
+            split.append(Piece(sa, sb, cs, A, V, 0, True) if zl else pc)
             continue
         if not zl:
-            split.append(Piece(sa, sb, cs, A, V, 1))
+            split.append(Piece(sa, sb, cs, A, V, 1, True))
             continue
         h = 0.5 * (sb - sa)
-        split.append(Piece(sa, sa + h, cs, A, V, 0))
+        split.append(Piece(sa, sa + h, cs, A, V, 0, True))
         ch = np.array([shift(cs[:, j], h) for j in range(cs.shape[1])]).T
-        split.append(Piece(sa + h, sb, ch, A, V, 1))
+        split.append(Piece(sa + h, sb, ch, A, V, 1, True))
         split[-1].halved = True              # its left end is no breakpoint of the path
     split = [p for p in split if p.act]
     n = len(split)
