@@ -317,20 +317,29 @@ def test_scale_disparity_verified():
 #: A. a rest end far from its piece's coordinate origin next to a pass-through stop:
 #:    (49, 3), fixed by s6-causes with category C (see SURVEY_C_FIXED).
 SURVEY_A = ()
-#: B. an acceleration bound exceeded (by 1.35e-5 relative up to 3.3e9 times), cause not
-#:    located (Hermite paths).
-SURVEY_B = ((30, 12), (32, 6), (37, 18), (69, 6), (81, 13))
+#: B. an acceleration bound exceeded (by 1.35e-5 up to 4.5e4 times): fixed by s6-causes
+#:    (see SURVEY_B_FIXED): (32, 6), (69, 6); the bounds of (30, 12), (81, 13), (37, 18)
+#:    hold to 6e-13 now (they are in D).
+SURVEY_B = ()
 #: C. "no admissible continuation" (at clamped spline ends and interior stops): fixed by
 #:    s6-causes, see test_survey_fixed.
 SURVEY_C = ()
-#: D. verify() finds positions and derivatives inconsistent (mismatch up to a fraction of
-#:    a bound; 9.1e-6 to 2.1e-3), bounds kept; cause not located.
-SURVEY_D = ((48, 19), (57, 5), (59, 12), (59, 13), (73, 19), (79, 22),
-            (80, 21), (85, 8), (86, 12), (87, 0))
-#: E. a velocity bound exceeded by 1.2e-9 and 4.7e-9 (relative) next to a stop (monotone,
-#:    cusp): verify() passes, check()'s 1e-9 sampled test does not; cause not located
-#:    (main: (89, 23) 1.08e4 times over).
-SURVEY_E = ((89, 23),)
+#: D. verify() reports positions and derivatives inconsistent (mismatch 9e-6 to 6e-3 of a
+#:    bound) where they are consistent: its 5-node Gauss-Legendre integral over a sample
+#:    interval is exact for polynomials, and q_m_dot = q_m' V_j/|q_j'| on a velocity arc of
+#:    a joint with V_j 1e3 below the others is rational with a pole 1e-3 (in x) beyond the
+#:    interval, whose length is 10 times that.  scipy's adaptive quadrature on the same
+#:    intervals (split at the trajectory's breakpoints) leaves at most 3.6e-13 of the bound
+#:    on every problem here (s6-causes, on the flagged intervals; a refined sample of 32001
+#:    points shrinks the GL error only 4x: the pole is not resolved).  A defect of the
+#:    verifier's quadrature on non-polynomial trajectories, not of the phase plane.
+SURVEY_D = ((48, 19), (57, 5), (59, 12), (59, 13), (73, 19), (79, 22), (80, 21), (85, 8),
+            (86, 12), (87, 0), (30, 12), (81, 13), (37, 18))
+#: E. a velocity bound exceeded by 1.2e-9 and 4.7e-9 (relative) next to a stop: fixed by
+#:    s6-causes ((73, 12) with C; (89, 23): the forward pass ended a segment of U at
+#:    x + (x_b - x), x_b only to ulp(x), 3e-8 off the braking arc's start 3.7e-9 from the
+#:    path end; now at x_b exactly).
+SURVEY_E = ()
 #: Seeds 70-89 (393 problems, surveyed blind after the s5-survey fixes) added to B-E:
 #: 15 failures (main: 17; (70, 10) and (77, 23), velocity 821 and acceleration 174 times
 #: over next to a reversal and a cusp, are fixed).
@@ -355,9 +364,21 @@ SURVEY_C_FIXED = ((42, 9), (54, 12), (63, 12), (40, 15), (43, 3), (73, 3), (79, 
                   (73, 12))
 
 
+#: Category B (s6-causes): (32, 6), (69, 6) and the bounds of (30, 12), (81, 13) (now D):
+#: (1) the Laurent comparison's absolute tolerance set by the largest coefficient of all
+#: orders (4.5e19 next to a zero of q_0') tied a slope gap of 2e4 (acceleration 4.5e4 times
+#: a bound); (2) a gap that the next order overturns within CMP_XRES = 1e-8 in x decides
+#: nothing (a tangency next to a pole of a velocity curve); (3) acceleration events on a
+#: member of the maximum velocity curve polished on the accurate form (located 1.3e-11
+#: off by the expanded event row: 1.34 A_4 along a velocity curve); (4) the forward pass's
+#: meets with U from the curves' local forms (the expanded meet polynomial cancelled next
+#: to a zero of q_1': U crossed without an event, b clipped, a jump).  (89, 23): category E.
+SURVEY_B_FIXED = ((32, 6), (69, 6), (89, 23))
+
+
 @pytest.mark.parametrize("seed,idx", [(42, 11), (34, 6), (60, 14), (61, 23), (33, 2),
                                       (54, 20), (56, 4), (64, 12), (102, 2)]
-                         + list(SURVEY_C_FIXED),
+                         + list(SURVEY_C_FIXED) + list(SURVEY_B_FIXED),
                          ids=lambda v: str(v))
 def test_survey_fixed(seed, idx):
     # (42, 11): 6-DoF cusp stop, velocity 219 times its bound on main before s5-phase;

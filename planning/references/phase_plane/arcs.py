@@ -38,6 +38,7 @@ import numpy as np
 from .polynomials import (
     _EXP,
     CROSS_NEAR,
+    ROOT_NEAR,
     SQUARE_ZERO,
     amax,
     cross_order,
@@ -555,8 +556,45 @@ def meet_polynomial(c: Curve, cu: Curve) -> np.ndarray:
     return padd(np.convolve(c.N, cu.D), -np.convolve(cu.N, c.D))
 
 
+def meet_series(c: Curve, cu: Curve, x: float) -> np.ndarray:
+    r""":func:`meet_polynomial` as Taylor coefficients about x, multiplied from the curves'
+    local forms (anchored N, D as the square of the shifted :math:`q_j'`).  Expanded about
+    the piece origin, the products cancel next to a zero of :math:`q_j'` (values ~1e-9
+    against coefficients ~1e4, near a zero of :math:`q_1'` on a Hermite path): the constant
+    term at the current point read as a rounding zero and the forward pass crossed the
+    ceiling without an event (b then clipped: a jump down, acceleration 1.3 times a bound
+    inconsistent with the velocities)."""
+    return meet_series_nz(c, cu, x)[0]
+
+
+#: The constant term of a meet series is a rounding zero (the curves meet at the point)
+#: below this fraction of its terms' size |N_c D_u| + |N_u D_c| there.
+MEET_ZERO = 1e-13
+
+
+def meet_series_nz(c: Curve, cu: Curve, x: float):
+    """:func:`meet_series` and whether it is known not to vanish at x: its constant term
+    above MEET_ZERO times its terms' size there and no simple or double zero within
+    ROOT_NEAR (as :func:`.polynomials.lead_zeros`).  Relative to the row's largest
+    coefficient (that of v^5, ~4e4, irrelevant 1e-4 from the point), a genuine value
+    1.7e-9 read as a rounding zero there (and was divided out)."""
+    n_c, n_u = c.n_series(x), cu.n_series(x)
+    if cu.D is c.D:
+        mp = padd(n_c, -n_u)
+        sc = abs(n_c[0]) + abs(n_u[0])
+    else:
+        d_c, d_u = c.d_series(x), cu.d_series(x)
+        mp = padd(np.convolve(n_c, d_u), -np.convolve(n_u, d_c))
+        sc = abs(n_c[0] * d_u[0]) + abs(n_u[0] * d_c[0])
+    a = [abs(v) for v in mp[:3].tolist()] + [0.0, 0.0]
+    nz = a[0] > MEET_ZERO * sc and a[0] > ROOT_NEAR * a[1] and a[0] > ROOT_NEAR ** 2 * a[2]
+    return mp, nz
+
+
 __all__ = ["Curve", "curve_series", "curve_n_at", "Segment", "CandidateSet", "curve_value",
            "signs", "free_curve", "free_curves", "free_slopes",
            "mvc_candidates", "state_w", "curve_w", "free_events", "curve_events",
-           "follow_events", "meet_polynomial", "free_event_nonzero", "first_significant",
+           "follow_events", "meet_polynomial", "meet_series", "meet_series_nz",
+           "free_event_nonzero",
+           "first_significant",
            "shift"]

@@ -42,7 +42,7 @@ from .arcs import (
     free_event_nonzero,
     free_events,
     free_slopes,
-    meet_polynomial,
+    meet_series_nz,
     mvc_candidates,
     signs,
     state_w,
@@ -271,6 +271,75 @@ def _polish_member_meet(c, cset, x, xn, d):
     return xn if best is None else best
 
 
+#: Relative distance of a joint's acceleration along a followed member of the maximum
+#: velocity curve from its bound, at an event point of the backward pass, below which the
+#: point is polished onto the exact crossing (see :func:`_polish_accel_event`).
+ACC_NEAR = 1e-4
+
+
+def _joint_accels(pc, c, x):
+    """Joint accelerations q_m'' b + q_m' b'/2 along curve c at x (from b = N/D and its
+    slope in their accurate forms), or None where the slope is undefined."""
+    b, sl = curve_value(c, x), _slope(c, x)
+    if sl is None or not math.isfinite(b):
+        return None
+    h = 0.5 * sl / pc.L
+    return [pval(pc.R[m], x) * b + pval(pc.P[m], x) * h for m in pc.act]
+
+
+def _polish_accel_event(pc, A, c, x, xn, d):
+    """The event point xn of the backward pass along a member c of the maximum velocity
+    curve, moved onto the nearby point where a joint's acceleration along c reaches its
+    bound (secant steps on |q_m_ddot| - A_m evaluated from the accurate forms, within 1e-7
+    in x), where it is within ACC_NEAR of the bound there but not to 1e-12.
+
+    The event rows (:func:`.arcs.curve_events`, e.g. V_j^2 cross(m, j) -+ A_m q_j'^3 on a
+    velocity curve) are expanded products: where q_j' is small they cancel (values ~1e-7
+    against coefficients ~1e3), and the root is located only to ~1e-11 in x.  At a tangency
+    of the curve with the acceleration arc of joint m the forward pass then reads the slopes
+    1.4e-8 apart there, the first-order gap of the curvature times the location error, and
+    follows the curve on while it needs up to 1.34 A_m (seen on a Hermite path, V_0 1e3
+    below the other bounds); elsewhere the segment of U ended late, 1.35e-5 over the bound
+    (hence ACC_NEAR = 1e-4)."""
+    acc = _joint_accels(pc, c, xn)
+    if acc is None:
+        return xn
+    best = None
+    for n, m in enumerate(pc.act):
+        g = abs(acc[n]) / A[m] - 1.0
+        if not 1e-12 < abs(g) <= ACC_NEAR:
+            continue
+        sgn = math.copysign(1.0, acc[n])
+        xm, gm = xn, g
+        h = 1e-9 * d
+        for _ in range(4):
+            a2 = _joint_accels(pc, c, xm + h)
+            if a2 is None:
+                break
+            g2 = sgn * a2[n] / A[m] - 1.0
+            if g2 == gm:
+                break
+            step = -gm * h / (g2 - gm)
+            if not math.isfinite(step) or abs(xm + step - xn) > 1e-7:
+                xm = None
+                break
+            xm += step
+            a1 = _joint_accels(pc, c, xm)
+            if a1 is None:
+                xm = None
+                break
+            gm = sgn * a1[n] / A[m] - 1.0
+            h = -step if step != 0.0 else h
+            if abs(gm) <= 1e-13 or step == 0.0:
+                break
+        if xm is None or abs(gm) > 1e-12 or d * (xm - x) <= 0.0 or \
+                not pc.x_lo <= xm <= pc.x_hi:
+            continue
+        if best is None or abs(xm - xn) < abs(best - xn):
+            best = xm
+    return xn if best is None else best
+
+
 def _lowest(curves, x0, d, best=None, ties=False):
     """The curve lying lowest beyond x0 (ties to the later with ``ties``), as (series,
     curve); series are computed only when there is a choice to make."""
@@ -444,19 +513,22 @@ class Solver:
         assert d > 0                          # the forward pass runs under the ceiling
         # where the arc meets each ceiling segment, inside that segment (one batch);
         # segments in increasing x: the first that is met is the earliest
-        mp = stack([meet_polynomial(c, us.curve) for us in segs])
+        # (as Taylor coefficients about x, from the curves' local forms: meet_series)
+        got = [meet_series_nz(c, us.curve, x) for us in segs]
+        mp = stack([g[0] for g in got])
+        nzr = np.array([g[1] for g in got])
         lo_r = np.array([max(us.xa - x, 0.0) for us in segs])
         hi_r = np.array([min(hi, us.xb) - x for us in segs])
         # zeros at the piece end are no meets (at a stop both curves' D vanish there, the
         # meet polynomial with them to the order of the stop; rounding splits such a
         # 4-fold zero into roots ~1e-4 away: a spurious event, seen 4.8e-4 before a
         # pass-through stop): divided out as in earliest_root's far-end deflation
-        mp, sel = _deflate_far_sel(mp, pc.x_hi, mp.size <= SMALL_BATCH)
+        mp, sel = _deflate_far_sel(mp, pc.x_hi - x, mp.size <= SMALL_BATCH)
         tt = np.full(len(segs), math.inf)
         if sel is None:
-            tt = earliest_roots_each(mp, x, lo_r, hi_r)
+            tt = earliest_roots_each(mp, 0.0, lo_r, hi_r, nzr)
         elif sel.any():
-            tt[sel] = earliest_roots_each(mp, x, lo_r[sel], hi_r[sel])
+            tt[sel] = earliest_roots_each(mp, 0.0, lo_r[sel], hi_r[sel], nzr[sel])
         hit = np.nonzero(np.isfinite(tt))[0]
         if hit.size and tt[hit[0]] < t:
             t = _polish_meet(c, segs[hit[0]].curve, x, float(tt[hit[0]]), d)
@@ -493,13 +565,19 @@ class Solver:
             else:
                 t = earliest_root(follow_events(pc, self.A, self.V, c, cset), x, d, span, True)
             t = min(t, span)
-            xn = x + d * t
+            # to the end of a segment of U exactly (x + (xb - x) is xb only to ulp(x): 3.7e-9
+            # from the path end, after a velocity arc from x = -1, that placed the junction
+            # 3e-8 (relative) off the braking arc's start, velocity 4.7e-9 over its bound)
+            xn = c.useg.xb if (useg is not None and c.useg is not None
+                               and t == c.useg.xb - x) else x + d * t
             if abs(xn - xe) <= END_SNAP:
                 xn = xe
             elif xn != xe:
                 xn = _snap_to_zero_velocity(pc, xn)
                 if cset is not None:         # the backward pass
                     xn = _polish_member_meet(c, cset, x, xn, d)
+                    if c.kind in MEMBER_KINDS:
+                        xn = _polish_accel_event(pc, self.A, c, x, xn, d)
             a_, b_ = (x, xn) if d > 0 else (xn, x)
             if b_ > a_:
                 segs.append(Segment(k, a_, b_, c))

@@ -257,22 +257,49 @@ def laurent_value(L) -> float:
     return 0.0
 
 
+#: Distance (in x) within which two curves through a point that cross again are not told
+#: apart: the event points are located to ~1e-12 (simple roots) and to ~1e-8 next to poles
+#: of velocity curves and at tangencies (see :func:`compare`).
+CMP_XRES = 1e-8
+
+
 def compare(La, Lb, d: int) -> int:
-    """-1 if curve a lies below curve b just beyond the point in direction d, 0 if tied."""
+    """-1 if curve a lies below curve b just beyond the point in direction d, 0 if tied.
+
+    The absolute part of the tolerance of the order-p coefficients is CMP_ABS times the
+    largest coefficient of the orders up to p: the higher ones do not set it.  Next to a
+    zero of q_j' (|q_j'| 8e-6 of its maximum, 1e-5 in x from it) a free arc's series has
+    a radius ~1e-5 and its 4th coefficient 4.5e19: with it in the scale, a slope gap of
+    2e4 read as a tie and the third coefficient chose that arc, which rose 35-fold within
+    dx = 1.5e-5 while the ceiling fell (acceleration 4.5e4 times a bound).
+
+    A gap at order p that the order p + 1 overturns within CMP_XRES of the point (the
+    curves cross again there) is below the resolution of the point itself and decides
+    nothing: the next order decides.  At a tangency event next to a pole of a velocity
+    curve the located point leaves a slope gap of 1e-5 (relative) that the curvature
+    overturns within 1.6e-9 in x; taken as the answer, the pass followed the velocity curve
+    where the acceleration arc lies below it (and crossed the maximum velocity curve)."""
     pa, ca = La
     pb, cb = Lb
     p0 = min(pa, pb)
-    sc = max(max(map(abs, ca)), max(map(abs, cb)))
+    sc = 0.0
+    diffs, tols = [], []
     for p in range(p0, p0 + N_LAURENT):
         a = ca[p - pa] if 0 <= p - pa < N_LAURENT else 0.0
         b = cb[p - pb] if 0 <= p - pb < N_LAURENT else 0.0
         sg = 1.0 if (d > 0 or p % 2 == 0) else -1.0
-        diff = (a - b) * sg
-        tol = CMP_REL * (abs(a) + abs(b)) + CMP_ABS * sc
-        if diff < -tol:
-            return -1
-        if diff > tol:
-            return 1
+        diffs.append((a - b) * sg)
+        sc = max(sc, abs(a), abs(b))
+        tols.append(CMP_REL * (abs(a) + abs(b)) + CMP_ABS * sc)
+    for q, (diff, tol) in enumerate(zip(diffs, tols)):
+        if abs(diff) <= tol:
+            continue
+        if q + 1 < len(diffs):
+            nxt = diffs[q + 1]
+            if abs(nxt) > tols[q + 1] and (nxt < 0) != (diff < 0) and \
+                    abs(diff) < CMP_XRES * abs(nxt):
+                continue
+        return -1 if diff < 0 else 1
     return 0
 
 

@@ -492,10 +492,12 @@ def _polish_lists(cands: list, hi_t: float) -> float:
     return best
 
 
-def earliest_roots_each(C: np.ndarray, x0: float, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
+def earliest_roots_each(C: np.ndarray, x0: float, lo: np.ndarray, hi: np.ndarray,
+                        nonzero=None) -> np.ndarray:
     r"""Per row r of ``C``: the smallest :math:`t = x - x_0` in :math:`(0, hi_r]` with
     :math:`t \ge lo_r` at which the row vanishes (``inf`` if none): :func:`earliest_root`
-    (direction +1, no far-end deflation) for many rows with their own intervals at once."""
+    (direction +1, no far-end deflation) for many rows with their own intervals at once
+    (``nonzero`` as there)."""
     m, n = C.shape
     out = np.full(m, math.inf)
     if m == 0 or n < 2:
@@ -503,7 +505,7 @@ def earliest_roots_each(C: np.ndarray, x0: float, lo: np.ndarray, hi: np.ndarray
     C = shift_rows(C, x0)
     i0 = _lead_index(C, SIGN_ZERO)
     for r in np.nonzero(i0)[0]:
-        i0[r] = lead_zeros(C[r], SIGN_ZERO)
+        i0[r] = 0 if nonzero is not None and nonzero[r] else lead_zeros(C[r], SIGN_ZERO)
     keep = np.nonzero(i0 < n - 1)[0]
     C, i0 = C[keep], i0[keep]
     if i0.any():
