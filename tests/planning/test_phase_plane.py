@@ -317,10 +317,15 @@ def test_scale_disparity_verified():
 #: A. a rest end far from its piece's coordinate origin next to a pass-through stop:
 #:    (49, 3), fixed by s6-causes with category C (see SURVEY_C_FIXED).
 SURVEY_A = ()
-#: B. an acceleration bound exceeded (by 1.35e-5 up to 4.5e4 times): fixed by s6-causes
-#:    (see SURVEY_B_FIXED): (32, 6), (69, 6); the bounds of (30, 12), (81, 13), (37, 18)
-#:    hold to 6e-13 now (they are in D).
-SURVEY_B = ()
+#: B. an acceleration bound exceeded: (37, 18) by 1.35e-5 (relative) at the end of a
+#:    segment of U along a velocity curve of joint 0 (V_0 1e-3 below the other bounds),
+#:    joint 1's acceleration event located late by its expanded event row; the polish on the
+#:    accurate form (passes._polish_accel_event) is limited to 1e-10 in x and does not
+#:    reach it.  Blind seeds 90-109 (s6-causes): (105, 20) (velocity 621 % and acceleration
+#:    0.0107 % over), (107, 13) (acceleration 5.5 % over), causes not located.  Fixed by
+#:    s6-causes (see SURVEY_B_FIXED): (32, 6), (69, 6); the bounds of (30, 12), (81, 13)
+#:    hold to 2e-13 now (they are in D).
+SURVEY_B = ((37, 18), (105, 20), (107, 13))
 #: C. "no admissible continuation" (at clamped spline ends and interior stops): fixed by
 #:    s6-causes, see test_survey_fixed.
 SURVEY_C = ()
@@ -332,18 +337,31 @@ SURVEY_C = ()
 #:    intervals (split at the trajectory's breakpoints) leaves at most 3.6e-13 of the bound
 #:    on every problem here (s6-causes, on the flagged intervals; a refined sample of 32001
 #:    points shrinks the GL error only 4x: the pole is not resolved).  A defect of the
-#:    verifier's quadrature on non-polynomial trajectories, not of the phase plane.
+#:    verifier's quadrature on non-polynomial trajectories, not of the phase plane
+#:    ((100, 22), (102, 12), (107, 8), (109, 17): blind seeds 90-109, adaptive quadrature
+#:    on their flagged intervals <= 1.9e-11 of the bound).
 SURVEY_D = ((48, 19), (57, 5), (59, 12), (59, 13), (73, 19), (79, 22), (80, 21), (85, 8),
-            (86, 12), (87, 0), (30, 12), (81, 13), (37, 18))
+            (86, 12), (87, 0), (30, 12), (81, 13), (100, 22), (102, 12), (107, 8),
+            (109, 17))
 #: E. a velocity bound exceeded by 1.2e-9 and 4.7e-9 (relative) next to a stop: fixed by
 #:    s6-causes ((73, 12) with C; (89, 23): the forward pass ended a segment of U at
 #:    x + (x_b - x), x_b only to ulp(x), 3e-8 off the braking arc's start 3.7e-9 from the
-#:    path end; now at x_b exactly).
-SURVEY_E = ()
+#:    path end; now at x_b exactly).  Blind seeds 90-109: (98, 18) (monotone stop, 1.85e-9
+#:    over; main the same), cause not located.
+SURVEY_E = ((98, 18),)
+#: F. positions and derivatives inconsistent (adaptive quadrature: acceleration mismatch
+#:    0.0755 of the bound), T 6.3e-7 below main's: (37, 6), a regression of s6-causes's
+#:    local meet series (meet_series_nz): the forward arc now meets U at the end of a
+#:    segment that ends at a zero of q_4' (its 0/0 point) and follows a 1e-7-long piece of
+#:    that segment of zero duration (b = 0 at its start by the arc's evaluation); cause of
+#:    the zero value not located.
+SURVEY_F = ((37, 6),)
 #: Seeds 70-89 (393 problems, surveyed blind after the s5-survey fixes) added to B-E:
 #: 15 failures (main: 17; (70, 10) and (77, 23), velocity 821 and acceleration 174 times
-#: over next to a reversal and a cusp, are fixed).
-SURVEY_FAILURES = SURVEY_A + SURVEY_B + SURVEY_C + SURVEY_D + SURVEY_E
+#: over next to a reversal and a cusp, are fixed).  Seeds 90-109 (405 problems, blind,
+#: s6-causes): 8 failures at commit 1d5da1e (main: 17); (93, 18) fixed since, the others
+#: added to B, D and E.
+SURVEY_FAILURES = SURVEY_A + SURVEY_B + SURVEY_C + SURVEY_D + SURVEY_E + SURVEY_F
 
 
 #: Category C of the survey (s6-causes): "no admissible continuation".  Monotone stops
@@ -373,7 +391,9 @@ SURVEY_C_FIXED = ((42, 9), (54, 12), (63, 12), (40, 15), (43, 3), (73, 3), (79, 
 #: off by the expanded event row: 1.34 A_4 along a velocity curve); (4) the forward pass's
 #: meets with U from the curves' local forms (the expanded meet polynomial cancelled next
 #: to a zero of q_1': U crossed without an event, b clipped, a jump).  (89, 23): category E.
-SURVEY_B_FIXED = ((32, 6), (69, 6), (89, 23))
+#: (93, 18) (blind seed, 2-DoF cusp stop): ValueError('max() arg is an empty sequence')
+#: from a part of the path on which no joint moves (polynomials.stack of no rows).
+SURVEY_B_FIXED = ((32, 6), (69, 6), (89, 23), (93, 18))
 
 
 @pytest.mark.parametrize("seed,idx", [(42, 11), (34, 6), (60, 14), (61, 23), (33, 2),
@@ -407,6 +427,36 @@ def test_survey_failures(seed, idx):
     assert pb.A is not None
     b = JointBounds(pb.V, pb.A)
     check(phase_plane(pb.path, b), b)
+
+
+@pytest.mark.slow
+def test_survey_d_consistent_by_adaptive_quadrature():
+    # category D's verdict is the verifier's quadrature: on (80, 21) the intervals where
+    # the 5-node Gauss-Legendre mismatch exceeds 1e-6 of a bound (0.004 there) agree with
+    # the positions to 1e-9 under scipy's adaptive quadrature (split at the breakpoints)
+    from scipy.integrate import quad
+    pb = list(random_problems(80, 22))[21]
+    b = JointBounds(pb.V, pb.A)
+    tr = phase_plane(pb.path, b).trajectory()
+    bps = np.asarray(tr.breakpoints)
+    t = np.unique(np.concatenate([np.linspace(0, tr.duration, 2001), bps]))
+    a, c = t[:-1], t[1:]
+    g, w = np.polynomial.legendre.leggauss(5)
+    tq = (0.5 * (a + c))[:, None] + (0.5 * (c - a))[:, None] * g[None]
+    flagged = 0
+    for order, lim in ((1, b.v), (2, b.a)):
+        d = tr(tq.ravel(), order).reshape(a.size, 5, -1)
+        p = tr(t, order - 1)
+        change = p[1:] - p[:-1]
+        gl = np.einsum("ink,n->ik", d, w) * (0.5 * (c - a))[:, None]
+        err = np.abs(change - gl) / ((c - a)[:, None] * lim)
+        for i, j in zip(*np.nonzero(err > 1e-6)):
+            flagged += 1
+            inside = [x for x in bps if a[i] < x < c[i]] or None
+            val = quad(lambda x, o=order, jj=j: tr(np.array([x]), o)[0, jj], a[i], c[i],
+                       points=inside, limit=200, epsabs=0.0, epsrel=1e-13)[0]
+            assert abs(change[i, j] - val) <= 1e-9 * (c[i] - a[i]) * lim[j], (order, j, i)
+    assert flagged >= 2                      # the verdict this test explains is still there
 
 
 # ------------------------------------------------------------------ toppra

@@ -114,7 +114,7 @@ class Curve:
             return d, cross_order(self.fac, x)
         return d, None
 
-    def n_lead(self, x: float):
+    def n_lead(self, x: float, m=None):
         """Taylor coefficients of N about x and the order of N's zero there (None: decided
         by :func:`first_significant`).  A free arc started from rest (N(x0) = w_j = 0) has
         N = 2 sigma A_j (q_j - q_j(x0)), whose zero at x0 is one order above that of q_j':
@@ -123,8 +123,8 @@ class Curve:
         passed one and not the other read as a pole, b = -inf at the rest point)."""
         n = self.n_series(x)
         if x == self.x0 and self.dp is not None and self.kind in ("accel", "decel") \
-                and n[0] == 0.0:
-            return n, 1 + lead_zeros(shift(self.dp, x), SQUARE_ZERO)
+                and n[0] == 0.0:           # (m: q_j''s zero order there, if known)
+            return n, 1 + (lead_zeros(shift(self.dp, x), SQUARE_ZERO) if m is None else m)
         return n, None
 
     def n_series(self, x: float) -> np.ndarray:
@@ -169,7 +169,7 @@ class Curve:
 def curve_series(c: Curve, x0: float):
     """Laurent series of c's b = N/D at x0 (:func:`laurent`) from the anchored N."""
     d, i_d = c.d_lead(x0)
-    n, i_n = c.n_lead(x0)
+    n, i_n = c.n_lead(x0, None if i_d is None or c.dp is None else i_d // 2)
     return laurent_shifted(n, d, i_n=i_n, i_d=i_d)
 
 

@@ -56,6 +56,7 @@ from .polynomials import (
     stack,
 )
 from .roots import SMALL_BATCH, _deflate_far_sel, earliest_root, earliest_roots_each
+from .stops import _zero_speed_at
 
 #: Relative agreement of a candidate's value with the current b to count as passing
 #: through the current point (event points are polished to ~1e-12 relative).
@@ -275,6 +276,11 @@ def _polish_member_meet(c, cset, x, xn, d):
 #: velocity curve from its bound, at an event point of the backward pass, below which the
 #: point is polished onto the exact crossing (see :func:`_polish_accel_event`).
 ACC_NEAR = 1e-4
+#: Largest move of that polish (in x): the event rows' location error (1.3e-11 seen);
+#: next to a pole of a velocity curve a joint's acceleration crosses its bound within
+#: 1e-9 of events of another kind, which a larger move would displace (velocity 320 times
+#: its bound on the scale-disparity problem of the tests).
+ACC_XMAX = 1e-10
 
 
 def _joint_accels(pc, c, x):
@@ -290,8 +296,8 @@ def _joint_accels(pc, c, x):
 def _polish_accel_event(pc, A, c, x, xn, d):
     """The event point xn of the backward pass along a member c of the maximum velocity
     curve, moved onto the nearby point where a joint's acceleration along c reaches its
-    bound (secant steps on |q_m_ddot| - A_m evaluated from the accurate forms, within 1e-7
-    in x), where it is within ACC_NEAR of the bound there but not to 1e-12.
+    bound (secant steps on |q_m_ddot| - A_m evaluated from the accurate forms, within
+    ACC_XMAX in x), where it is within ACC_NEAR of the bound there but not to 1e-12.
 
     The event rows (:func:`.arcs.curve_events`, e.g. V_j^2 cross(m, j) -+ A_m q_j'^3 on a
     velocity curve) are expanded products: where q_j' is small they cancel (values ~1e-7
@@ -320,7 +326,7 @@ def _polish_accel_event(pc, A, c, x, xn, d):
             if g2 == gm:
                 break
             step = -gm * h / (g2 - gm)
-            if not math.isfinite(step) or abs(xm + step - xn) > 1e-7:
+            if not math.isfinite(step) or abs(xm + step - xn) > ACC_XMAX:
                 xm = None
                 break
             xm += step
@@ -522,8 +528,12 @@ class Solver:
         # zeros at the piece end are no meets (at a stop both curves' D vanish there, the
         # meet polynomial with them to the order of the stop; rounding splits such a
         # 4-fold zero into roots ~1e-4 away: a spurious event, seen 4.8e-4 before a
-        # pass-through stop): divided out as in earliest_root's far-end deflation
-        mp, sel = _deflate_far_sel(mp, pc.x_hi - x, mp.size <= SMALL_BATCH)
+        # pass-through stop): divided out as in earliest_root's far-end deflation, where
+        # the piece ends with q' = 0
+        zh = pc.cache.get("zero_hi")
+        if zh is None:
+            zh = pc.cache["zero_hi"] = _zero_speed_at(pc, pc.x_hi)
+        mp, sel = _deflate_far_sel(mp, pc.x_hi - x, mp.size <= SMALL_BATCH) if zh else (mp, None)
         tt = np.full(len(segs), math.inf)
         if sel is None:
             tt = earliest_roots_each(mp, 0.0, lo_r, hi_r, nzr)
@@ -575,9 +585,12 @@ class Solver:
             elif xn != xe:
                 xn = _snap_to_zero_velocity(pc, xn)
                 if cset is not None:         # the backward pass
-                    xn = _polish_member_meet(c, cset, x, xn, d)
-                    if c.kind in MEMBER_KINDS:
-                        xn = _polish_accel_event(pc, self.A, c, x, xn, d)
+                    xm = _polish_member_meet(c, cset, x, xn, d)
+                    # (an event moved onto a meet is a meet: no acceleration polish there;
+                    # next to a pole of a velocity curve that moved a meet 1e-7 away, and
+                    # the forward pass crossed the velocity curve, 320 times its bound)
+                    xn = _polish_accel_event(pc, self.A, c, x, xn, d) if \
+                        xm == xn and c.kind in MEMBER_KINDS else xm
             a_, b_ = (x, xn) if d > 0 else (xn, x)
             if b_ > a_:
                 segs.append(Segment(k, a_, b_, c))

@@ -332,6 +332,8 @@ def side_signs(C: np.ndarray, bound: np.ndarray, x0: float, d: int) -> np.ndarra
 
 def stack(polys) -> np.ndarray:
     """Rows of a batch from coefficient arrays of different lengths (zero-padded)."""
+    if not polys:                             # (a piece on which no joint moves)
+        return np.zeros((0, 1))
     n = max(len(p) for p in polys)
     out = np.zeros((len(polys), n))
     for r, p in enumerate(polys):
