@@ -575,9 +575,8 @@ class Solver:
             else:
                 t = earliest_root(follow_events(pc, self.A, self.V, c, cset), x, d, span, True)
             t = min(t, span)
-            # to the end of a segment of U exactly (x + (xb - x) is xb only to ulp(x): 3.7e-9
-            # from the path end, after a velocity arc from x = -1, that placed the junction
-            # 3e-8 (relative) off the braking arc's start, velocity 4.7e-9 over its bound)
+            # to the end of a segment of U exactly (x + (xb - x) is xb only to ulp(x): a
+            # junction 3e-8 off a braking arc's start, velocity 4.7e-9 over its bound)
             xn = c.useg.xb if (useg is not None and c.useg is not None
                                and t == c.useg.xb - x) else x + d * t
             if abs(xn - xe) <= END_SNAP:
@@ -586,9 +585,7 @@ class Solver:
                 xn = _snap_to_zero_velocity(pc, xn)
                 if cset is not None:         # the backward pass
                     xm = _polish_member_meet(c, cset, x, xn, d)
-                    # (an event moved onto a meet is a meet: no acceleration polish there;
-                    # next to a pole of a velocity curve that moved a meet 1e-7 away, and
-                    # the forward pass crossed the velocity curve, 320 times its bound)
+                    # (an event moved onto a meet is a meet: no acceleration polish there)
                     xn = _polish_accel_event(pc, self.A, c, x, xn, d) if \
                         xm == xn and c.kind in MEMBER_KINDS else xm
             a_, b_ = (x, xn) if d > 0 else (xn, x)
