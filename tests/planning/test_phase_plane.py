@@ -318,40 +318,91 @@ def test_scale_disparity_verified():
 #: by s5-phase with check()'s criterion) on which phase_plane fails, by category (s5-survey;
 #: (60, 14) and (61, 23), the sqrt(2) velocity excess at the end of straight paths, are
 #: fixed: see test_survey_fixed).
-#: A. a rest end far from its piece's coordinate origin next to a pass-through stop (the
-#:    start rest of a piece with a monotone stop at its right end, origin 1): an arc's meet
-#:    with U is located ~3e-8 (relative b) off there, the state reads as below U and the
-#:    next acceleration arc crosses U (velocity 1383 times its bound).  Halving such
-#:    pieces (as s5-survey does next to rest stops, which fixed (33, 2), (54, 20),
-#:    (56, 4), (64, 12)) moves the Taylor residues of the stop's zeros of q' across the
-#:    series' significance threshold (D = q_j'^2 gets a negative leading term, b = -inf at
-#:    the stop): two problems of the 186-problem set then fail; not applied there.
-SURVEY_A = ((49, 3),)
-#: B. an acceleration bound exceeded (by 1.35e-5 relative up to 3.3e9 times), cause not
-#:    located (Hermite and spline paths; (80, 22) a cusp stop).
-SURVEY_B = ((30, 12), (32, 6), (37, 18), (61, 5), (69, 6), (81, 13), (80, 22))
-#: C. "no admissible continuation": at clamped spline ends (q' = 0 at s = 1 on all
-#:    three; the backward pass starts on a pair's acceleration-limit curve, b = 0.0075 on
-#:    (42, 9), and stops 5e-8 in; (79, 17) at its end s = 1.5412 too) and at interior stops
-#:    (cusp, monotone); cause not located.
-SURVEY_C = ((42, 9), (54, 12), (63, 12), (40, 15), (43, 3), (73, 3), (79, 17), (85, 3),
-            (86, 20), (89, 3))
-#: D. verify() finds positions and derivatives inconsistent (mismatch up to a fraction of
-#:    a bound; 9.1e-6 to 2.1e-3), bounds kept; cause not located.
-SURVEY_D = ((38, 11), (46, 11), (48, 19), (57, 5), (59, 12), (59, 13), (73, 19), (79, 22),
-            (80, 21), (85, 8), (86, 12), (87, 0))
-#: E. a velocity bound exceeded by 1.2e-9 and 4.7e-9 (relative) next to a stop (monotone,
-#:    cusp): verify() passes, check()'s 1e-9 sampled test does not; cause not located
-#:    (main: (89, 23) 1.08e4 times over).
-SURVEY_E = ((73, 12), (89, 23))
+#: A. a rest end far from its piece's coordinate origin next to a pass-through stop:
+#:    (49, 3), fixed by s6-causes with category C (see SURVEY_C_FIXED).
+SURVEY_A = ()
+#: B. an acceleration bound exceeded: (37, 18) by 1.35e-5 (relative) at the end of a
+#:    segment of U along a velocity curve of joint 0 (V_0 1e-3 below the other bounds),
+#:    joint 1's acceleration event located late by its expanded event row; the polish on the
+#:    accurate form (passes._polish_accel_event) is limited to 1e-10 in x and does not
+#:    reach it.  Blind seeds 90-109 (s6-causes): (105, 20) (velocity 621 % and acceleration
+#:    0.0107 % over), (107, 13) (acceleration 5.5 % over), causes not located.  Fixed by
+#:    s6-causes (see SURVEY_B_FIXED): (32, 6), (69, 6); the bounds of (30, 12), (81, 13)
+#:    hold to 2e-13 now (they are in D).
+SURVEY_B = ((37, 18), (105, 20), (107, 13))
+#: C. "no admissible continuation" (at clamped spline ends and interior stops): fixed by
+#:    s6-causes, see test_survey_fixed.
+SURVEY_C = ()
+#: D. verify() reports positions and derivatives inconsistent (mismatch 9e-6 to 6e-3 of a
+#:    bound) where they are consistent: its 5-node Gauss-Legendre integral over a sample
+#:    interval is exact for polynomials, and q_m_dot = q_m' V_j/|q_j'| on a velocity arc of
+#:    a joint with V_j 1e3 below the others is rational with a pole 1e-3 (in x) beyond the
+#:    interval, whose length is 10 times that.  scipy's adaptive quadrature on the same
+#:    intervals (split at the trajectory's breakpoints) leaves at most 3.6e-13 of the bound
+#:    on every problem here (s6-causes, on the flagged intervals; a refined sample of 32001
+#:    points shrinks the GL error only 4x: the pole is not resolved).  A defect of the
+#:    verifier's quadrature on non-polynomial trajectories, not of the phase plane
+#:    ((100, 22), (102, 12), (107, 8), (109, 17): blind seeds 90-109, adaptive quadrature
+#:    on their flagged intervals <= 1.9e-11 of the bound).
+SURVEY_D = ((48, 19), (57, 5), (59, 12), (59, 13), (73, 19), (79, 22), (80, 21), (85, 8),
+            (86, 12), (87, 0), (30, 12), (81, 13), (100, 22), (102, 12), (107, 8),
+            (109, 17))
+#: E. a velocity bound exceeded by 1.2e-9 and 4.7e-9 (relative) next to a stop: fixed by
+#:    s6-causes ((73, 12) with C; (89, 23): the forward pass ended a segment of U at
+#:    x + (x_b - x), x_b only to ulp(x), 3e-8 off the braking arc's start 3.7e-9 from the
+#:    path end; now at x_b exactly).  Blind seeds 90-109: (98, 18) (monotone stop, 1.85e-9
+#:    over; main the same), cause not located.
+SURVEY_E = ((98, 18),)
+#: F. positions and derivatives inconsistent (adaptive quadrature: acceleration mismatch
+#:    0.0755 of the bound), T 6.3e-7 below main's: (37, 6), a regression of s6-causes's
+#:    local meet series (meet_series_nz): the forward arc now meets U at the end of a
+#:    segment that ends at a zero of q_4' (its 0/0 point) and follows a 1e-7-long piece of
+#:    that segment of zero duration (b = 0 at its start by the arc's evaluation); cause of
+#:    the zero value not located.
+SURVEY_F = ((37, 6),)
 #: Seeds 70-89 (393 problems, surveyed blind after the s5-survey fixes) added to B-E:
 #: 15 failures (main: 17; (70, 10) and (77, 23), velocity 821 and acceleration 174 times
-#: over next to a reversal and a cusp, are fixed).
-SURVEY_FAILURES = SURVEY_A + SURVEY_B + SURVEY_C + SURVEY_D + SURVEY_E
+#: over next to a reversal and a cusp, are fixed).  Seeds 90-109 (405 problems, blind,
+#: s6-causes): 8 failures at commit 1d5da1e (main: 17); (93, 18) fixed since, the others
+#: added to B, D and E.
+SURVEY_FAILURES = SURVEY_A + SURVEY_B + SURVEY_C + SURVEY_D + SURVEY_E + SURVEY_F
+
+
+#: Category C of the survey (s6-causes): "no admissible continuation".  Monotone stops
+#: (43, 3), (73, 3), (85, 3), (86, 20), (89, 3): the zero of D = q_j'^2 decided on D's own
+#: coefficients read a point 3e-4 before the stop (|q_j'| 1e-7 of its maximum) as the stop
+#: (b = inf); with that fixed, the meet polynomial's 4-fold zero at the stop split into a
+#: spurious event 4.8e-4 before it (a 5e-10 s arc, positions and velocities inconsistent
+#: over it).  Clamped spline ends (42, 9), (54, 12), (63, 12), (79, 17): a pair's cross
+#: term, cancelling 1e4 times, kept a rounding residue of q' at the rest end at 2e-13 of
+#: its largest coefficient, read as no zero: b = 0 there (a pole).  Cusp (40, 15).  The
+#: same fixes: (49, 3) (category A), (61, 5), (80, 22) (B), (38, 11) (D).  (46, 11) (D,
+#: 1-DoF Hermite path): q' at a reversal 3.3e-13 against q'' L = 0.01 (the rounding of
+#: the stop's location), taken for the side sign there: b < 0 at the rest point and a
+#: zero-duration arc over ds = 1.2e-5 (fixed by exact zeros of q' at stops, Piece(stop=));
+#: with it (73, 12) (E: velocity 1.2e-9 over its bound next to a monotone stop, now 2e-10).
+SURVEY_C_FIXED = ((42, 9), (54, 12), (63, 12), (40, 15), (43, 3), (73, 3), (79, 17),
+                  (85, 3), (86, 20), (89, 3), (49, 3), (61, 5), (80, 22), (38, 11), (46, 11),
+                  (73, 12))
+
+
+#: Category B (s6-causes): (32, 6), (69, 6) and the bounds of (30, 12), (81, 13) (now D):
+#: (1) the Laurent comparison's absolute tolerance set by the largest coefficient of all
+#: orders (4.5e19 next to a zero of q_0') tied a slope gap of 2e4 (acceleration 4.5e4 times
+#: a bound); (2) a gap that the next order overturns within CMP_XRES = 1e-8 in x decides
+#: nothing (a tangency next to a pole of a velocity curve); (3) acceleration events on a
+#: member of the maximum velocity curve polished on the accurate form (located 1.3e-11
+#: off by the expanded event row: 1.34 A_4 along a velocity curve); (4) the forward pass's
+#: meets with U from the curves' local forms (the expanded meet polynomial cancelled next
+#: to a zero of q_1': U crossed without an event, b clipped, a jump).  (89, 23): category E.
+#: (93, 18) (blind seed, 2-DoF cusp stop): ValueError('max() arg is an empty sequence')
+#: from a part of the path on which no joint moves (polynomials.stack of no rows).
+SURVEY_B_FIXED = ((32, 6), (69, 6), (89, 23), (93, 18))
 
 
 @pytest.mark.parametrize("seed,idx", [(42, 11), (34, 6), (60, 14), (61, 23), (33, 2),
-                                      (54, 20), (56, 4), (64, 12), (102, 2)],
+                                      (54, 20), (56, 4), (64, 12), (102, 2)]
+                         + list(SURVEY_C_FIXED) + list(SURVEY_B_FIXED),
                          ids=lambda v: str(v))
 def test_survey_fixed(seed, idx):
     # (42, 11): 6-DoF cusp stop, velocity 219 times its bound on main before s5-phase;
@@ -365,7 +416,10 @@ def test_survey_fixed(seed, idx):
     # (102, 2) (T 7.3e-6 low, velocity 124 times its bound on main): both ends at an origin
     pb = list(random_problems(seed, idx + 1))[idx]
     b = JointBounds(pb.V, pb.A)
-    check(phase_plane(pb.path, b), b)
+    r = phase_plane(pb.path, b)
+    check(r, b)
+    if pb.exact is not None:                 # straight paths, monotone stops: closed form
+        assert abs(r.T - pb.exact) <= REL * pb.exact, (r.T, pb.exact)
 
 
 @pytest.mark.slow
@@ -377,6 +431,36 @@ def test_survey_failures(seed, idx):
     assert pb.A is not None
     b = JointBounds(pb.V, pb.A)
     check(phase_plane(pb.path, b), b)
+
+
+@pytest.mark.slow
+def test_survey_d_consistent_by_adaptive_quadrature():
+    # category D's verdict is the verifier's quadrature: on (80, 21) the intervals where
+    # the 5-node Gauss-Legendre mismatch exceeds 1e-6 of a bound (0.004 there) agree with
+    # the positions to 1e-9 under scipy's adaptive quadrature (split at the breakpoints)
+    from scipy.integrate import quad
+    pb = list(random_problems(80, 22))[21]
+    b = JointBounds(pb.V, pb.A)
+    tr = phase_plane(pb.path, b).trajectory()
+    bps = np.asarray(tr.breakpoints)
+    t = np.unique(np.concatenate([np.linspace(0, tr.duration, 2001), bps]))
+    a, c = t[:-1], t[1:]
+    g, w = np.polynomial.legendre.leggauss(5)
+    tq = (0.5 * (a + c))[:, None] + (0.5 * (c - a))[:, None] * g[None]
+    flagged = 0
+    for order, lim in ((1, b.v), (2, b.a)):
+        d = tr(tq.ravel(), order).reshape(a.size, 5, -1)
+        p = tr(t, order - 1)
+        change = p[1:] - p[:-1]
+        gl = np.einsum("ink,n->ik", d, w) * (0.5 * (c - a))[:, None]
+        err = np.abs(change - gl) / ((c - a)[:, None] * lim)
+        for i, j in zip(*np.nonzero(err > 1e-6)):
+            flagged += 1
+            inside = [x for x in bps if a[i] < x < c[i]] or None
+            val = quad(lambda x, o=order, jj=j: tr(np.array([x]), o)[0, jj], a[i], c[i],
+                       points=inside, limit=200, epsabs=0.0, epsrel=1e-13)[0]
+            assert abs(change[i, j] - val) <= 1e-9 * (c[i] - a[i]) * lim[j], (order, j, i)
+    assert flagged >= 2                      # the verdict this test explains is still there
 
 
 # ------------------------------------------------------------------ toppra
