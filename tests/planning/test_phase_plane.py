@@ -344,9 +344,12 @@ SURVEY_C = ()
 #:    verifier's quadrature on non-polynomial trajectories, not of the phase plane
 #:    ((100, 22), (102, 12), (107, 8), (109, 17): blind seeds 90-109, adaptive quadrature
 #:    on their flagged intervals <= 1.9e-11 of the bound).
-SURVEY_D = ((48, 19), (57, 5), (59, 12), (59, 13), (73, 19), (79, 22), (80, 21), (85, 8),
-            (86, 12), (87, 0), (30, 12), (81, 13), (100, 22), (102, 12), (107, 8),
-            (109, 17))
+#:    Fixed in verify (session 6): the failing intervals are refined by composite rules
+#:    (verify._refined_mismatch), and every D problem passes check() (SURVEY_D_FIXED).
+SURVEY_D = ()
+SURVEY_D_FIXED = ((48, 19), (57, 5), (59, 12), (59, 13), (73, 19), (79, 22), (80, 21),
+                  (85, 8), (86, 12), (87, 0), (30, 12), (81, 13), (100, 22), (102, 12),
+                  (107, 8), (109, 17))
 #: E. a velocity bound exceeded by 1.2e-9 and 4.7e-9 (relative) next to a stop: fixed by
 #:    s6-causes ((73, 12) with C; (89, 23): the forward pass ended a segment of U at
 #:    x + (x_b - x), x_b only to ulp(x), 3e-8 off the braking arc's start 3.7e-9 from the
@@ -400,9 +403,17 @@ SURVEY_C_FIXED = ((42, 9), (54, 12), (63, 12), (40, 15), (43, 3), (73, 3), (79, 
 SURVEY_B_FIXED = ((32, 6), (69, 6), (89, 23), (93, 18))
 
 
+#: Problems outside SURVEY_FAILURES that failed check() on main before session 6's fixes
+#: (found by s6-check's survey): (37, 8), (39, 19), (44, 12) acceleration up to 1.6e11 %
+#: over next to cusp stops, (40, 0) 6.4e-9 over; (41, 16), (43, 8), (67, 4) no admissible
+#: continuation.  All pass check() with s6-causes's fixes.
+SURVEY_NEW_FIXED = ((37, 8), (39, 19), (44, 12), (40, 0), (41, 16), (43, 8), (67, 4))
+
+
 @pytest.mark.parametrize("seed,idx", [(42, 11), (34, 6), (60, 14), (61, 23), (33, 2),
                                       (54, 20), (56, 4), (64, 12), (102, 2)]
-                         + list(SURVEY_C_FIXED) + list(SURVEY_B_FIXED),
+                         + list(SURVEY_C_FIXED) + list(SURVEY_B_FIXED)
+                         + list(SURVEY_D_FIXED) + list(SURVEY_NEW_FIXED),
                          ids=lambda v: str(v))
 def test_survey_fixed(seed, idx):
     # (42, 11): 6-DoF cusp stop, velocity 219 times its bound on main before s5-phase;
@@ -586,7 +597,7 @@ def test_stress_random_problems(block):
 #: cancellation, a joint's acceleration event was missed: 220 % over the bound), 1196
 #: (clamped spline: a cross term 1e-6 from its double zero at the stop read as zero, the
 #: wrong side sign made a ceiling negative: "no admissible continuation").
-STRESS_REGRESSIONS = (1110, 1184, 1196)
+STRESS_REGRESSIONS = (1110, 1184, 1196, 1022)
 
 
 #: blocks of 20 seeded problems in the slow stress set (CI time); the session that wrote it
@@ -594,12 +605,10 @@ STRESS_REGRESSIONS = (1110, 1184, 1196)
 STRESS_BLOCKS = int(os.environ.get("STRESS_BLOCKS", "2"))
 
 
-#: Seeds of the slow stress set with a known defect (s6-check: found by the self-check,
-#: which rejects them; verify()'s 1e-6 tolerance had passed them): 1022 (spline), joint
-#: 1's velocity 5.8e-7 (relative) over its bound at s = 5.07628, where an acceleration
-#: arc of joint 0 is split in two and meets joint 1's velocity curve (sdot 1.20724333
-#: against the ceiling's 1.20724263): cause in the passes not located.
-STRESS_KNOWN = (1022,)
+#: Seeds of the slow stress set with a known defect: none (1022, joint 1's velocity 5.8e-7
+#: over its bound at s = 5.07628, found by s6-check's self-check, is fixed by s6-causes and
+#: is a regression test: STRESS_REGRESSIONS).
+STRESS_KNOWN = ()
 
 
 @pytest.mark.slow
@@ -609,14 +618,6 @@ def test_stress_random_problems_slow(block):
     for seed in range(1000 + 20 * block, 1000 + 20 * block + 20):
         if seed not in STRESS_KNOWN:
             _stress_check(seed, with_oracle=seed % 4 == 0)
-
-
-@pytest.mark.slow
-@pytest.mark.xfail(strict=True, raises=SolverFailedError,
-                   reason="known defect: see STRESS_KNOWN (the self-check rejects it)")
-@pytest.mark.parametrize("seed", STRESS_KNOWN)
-def test_stress_known_defects(seed):
-    _stress_check(seed, with_oracle=False)
 
 
 @pytest.mark.parametrize("seed", STRESS_REGRESSIONS)
@@ -854,14 +855,11 @@ def test_self_check_failure_raises_with_the_result(monkeypatch):
     assert phase_plane(p, b, check=False).status == Status.OPTIMAL
 
 
-#: Problems outside SURVEY_FAILURES that fail check() on this branch (new since that
-#: survey; s6-check): (37, 8), (39, 19), (44, 12) acceleration up to 1.6e11 % over next to
-#: cusp stops, (40, 0) 6.4e-9 over; (41, 16), (43, 8), (67, 4) no admissible continuation.
-SURVEY_NEW = ((37, 8), (39, 19), (44, 12), (40, 0), (41, 16), (43, 8), (67, 4))
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("seed,idx", SURVEY_FAILURES + SURVEY_NEW, ids=lambda v: str(v))
+@pytest.mark.parametrize("seed,idx", SURVEY_FAILURES + SURVEY_NEW_FIXED,
+                         ids=lambda v: str(v))
 def test_survey_failures_never_optimal_with_a_bound_exceeded(seed, idx):
     # the self-check's guarantee on the known failures: a profile that exceeds a bound is
     # not returned as optimal (a failure raises, the rejected result attached); profiles
