@@ -53,11 +53,10 @@ a piece with rests at both ends -- the path's start or end, or a rest stop: reve
 cusp -- is halved): a braking arc over dx ~ 1e-9 next to x = 1 is placed only to
 ulp(1)/dx relative in b, and a meet with U far from the origin was located 3e-8 off.
 Ties with the ceiling are accepted within the value's x-resolution (|b'| times a few
-ulp(x)) as well as within 1e-8 relative.  Known defect: next to a pass-through stop,
-halving (or any change of the piece length) moves the Taylor residues of the zeros of q'
-across the significance threshold of the series (D = q_j'^2 can get a negative leading
-term), so a path end next to a pass-through stop keeps the old coordinate (strict xfail
-``test_survey_failures``, category A).
+ulp(x)) as well as within 1e-8 relative.  The order of a zero of D = q_j'^2 (and of a
+pair's cross term) is decided on its factors, not on D's expanded coefficients, and q' is
+exactly zero at stops and rest points, so that halving a piece next to a pass-through
+stop cannot turn a Taylor residue into a leading term (the former category A).
 
 Breakpoints where :math:`q'` jumps: ``corner="continuous"`` keeps :math:`\dot s`
 continuous and feasible on both sides (the impulsive acceleration at the jump is
