@@ -120,27 +120,45 @@ def test_failed_solve_returns_no_number(exam_warm):
     assert r.message == "Maximum_Iterations_Exceeded"
 
 
-def test_failed_first_attempt_retried_from_quintic(monkeypatch, exam_warm):
+def test_failed_attempts_retried_monotone_then_from_quintic(monkeypatch, exam_warm):
     import dataclasses
 
     import planning.references.jerk.solve as sv
 
     calls, solve = [], sv._solve
 
-    def first_fails(*args):
-        r = solve(*args)
-        calls.append(r.details["warm"])
-        if len(calls) == 1:
-            return dataclasses.replace(r, status=Status.FAILED, T=None, trajectory=None,
-                                       message="forced")
-        return r
+    def failing(k):
+        def run(*args):
+            r = solve(*args)
+            calls.append((r.details["warm"], (args[4] or {}).get("ipopt.mu_strategy")))
+            if len(calls) <= k:
+                return dataclasses.replace(r, status=Status.FAILED, T=None, trajectory=None,
+                                           message=f"forced {len(calls)}")
+            return r
+        return run
 
-    monkeypatch.setattr(sv, "_solve", first_fails)
+    # the first attempt fails: the same warm start with the monotone barrier update
+    monkeypatch.setattr(sv, "_solve", failing(1))
     r = fixed_path_jerk(EXAM, B_EXAM, n=20, warm=exam_warm)
-    assert len(calls) == 2 and "quintic" in calls[1] and "quintic" not in calls[0]
-    assert r.details["first_attempt"]["message"] == "forced"
+    assert [c[1] for c in calls] == [None, "monotone"]
+    assert "quintic" not in calls[1][0]
+    assert r.details["first_attempt"]["message"] == "forced 1"
+    assert [f["message"] for f in r.details["failed_attempts"]] == ["forced 1"]
+    _verified(r, EXAM, B_EXAM)
+    # both fail: the quintic law, with the caller's options
+    calls.clear()
+    monkeypatch.setattr(sv, "_solve", failing(2))
+    r = fixed_path_jerk(EXAM, B_EXAM, n=20, warm=exam_warm)
+    assert len(calls) == 3 and "quintic" in calls[2][0] and calls[2][1] is None
+    assert [f["message"] for f in r.details["failed_attempts"]] == ["forced 1", "forced 2"]
     _verified(r, EXAM, B_EXAM)
     assert r.details["T_va"] == exam_warm.T_va
+    # all three fail: status failed, no number
+    calls.clear()
+    monkeypatch.setattr(sv, "_solve", failing(3))
+    r = fixed_path_jerk(EXAM, B_EXAM, n=20, warm=exam_warm)
+    assert len(calls) == 3 and r.status == Status.FAILED and r.T is None
+    assert len(r.details["failed_attempts"]) == 3
     calls.clear()
     r = fixed_path_jerk(EXAM, B_EXAM, n=20, warm=exam_warm, retry=False)
     assert len(calls) == 1 and r.status == Status.FAILED and r.T is None

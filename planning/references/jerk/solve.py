@@ -202,9 +202,11 @@ def fixed_path_jerk(path, bounds: JointBounds, *, n: int | None = None, warm=Non
         Grid refinement around the warm start's switches (default :data:`REFINE`;
         0: uniform in time within each piece).
     retry : bool
-        If IPOPT fails (not infeasible) from a V+A or previous-result warm start,
-        solve once more from the quintic law (feasible, slower); the first
-        attempt is kept in ``details["first_attempt"]``.
+        If IPOPT fails (not infeasible), solve again from the same warm start with
+        IPOPT's monotone barrier update, and if that fails too (and the warm start
+        was not the quintic law) from the quintic law (feasible, slower); the failed
+        attempts are kept in ``details["failed_attempts"]`` (the first also in
+        ``details["first_attempt"]``).
 
     Returns
     -------
@@ -212,7 +214,8 @@ def fixed_path_jerk(path, bounds: JointBounds, *, n: int | None = None, warm=Non
         ``method="fixed-path-jerk"``; ``trajectory`` a :class:`JerkTrajectory`;
         ``details``: ``n``, ``n_per_piece``, ``T_va`` (lower bound), ``T_upper``
         (quintic law), ``check`` (dense check: peak/bound - 1 per order),
-        ``build_time_s``, ``warm``, ``objective_unverified``, ``first_attempt``
+        ``build_time_s``, ``warm``, ``objective_unverified``, ``first_attempt``,
+        ``failed_attempts``
         (only after a retry: its warm start, message and iterations).
 
     Raises
@@ -222,15 +225,34 @@ def fixed_path_jerk(path, bounds: JointBounds, *, n: int | None = None, warm=Non
         without acceleration or jerk (the message names ``bounds``).
     """
     res = _solve(path, bounds, n, warm, ipopt, nsub, jerk_order, refine)
-    if res.status != Status.FAILED or not retry or "quintic" in res.details.get("warm", ""):
+    if res.status != Status.FAILED or not retry:
         return res
-    again = _solve(path, bounds, n, WarmStart(res.details.get("T_va"), None,
-                                              f"retry after {res.message}"),
-                   ipopt, nsub, jerk_order, refine)
-    again.details["first_attempt"] = {"warm": res.details.get("warm"),
-                                      "message": res.message, "iterations": res.iterations}
-    return replace(again, solve_time_s=res.solve_time_s + again.solve_time_s,
-                   iterations=(res.iterations or 0) + (again.iterations or 0))
+    failed = [res]
+    # the same warm start with IPOPT's monotone barrier update: the adaptive update's
+    # iteration counts are erratic on this degenerate NLP (a 7e-12 change of the warm
+    # start took a 3-joint waypoint path from 198 iterations to no convergence in 500;
+    # monotone: 59)
+    if (ipopt or {}).get("ipopt.mu_strategy") != "monotone":
+        res = _solve(path, bounds, n, warm, {**(ipopt or {}), "ipopt.mu_strategy": "monotone"},
+                     nsub, jerk_order, refine)
+        if res.status == Status.FAILED:
+            failed.append(res)
+    if res.status == Status.FAILED and "quintic" not in failed[0].details.get("warm", ""):
+        res = _solve(path, bounds, n, WarmStart(failed[0].details.get("T_va"), None,
+                                                f"retry after {failed[0].message}"),
+                     ipopt, nsub, jerk_order, refine)
+        if res.status == Status.FAILED:
+            failed.append(res)
+    details = dict(res.details)
+    details["first_attempt"] = {"warm": failed[0].details.get("warm"),
+                                "message": failed[0].message,
+                                "iterations": failed[0].iterations}
+    details["failed_attempts"] = [{"warm": f.details.get("warm"), "message": f.message,
+                                   "iterations": f.iterations} for f in failed]
+    tried = failed + ([] if any(res is f for f in failed) else [res])
+    return replace(res, details=details,
+                   solve_time_s=sum(f.solve_time_s for f in tried),
+                   iterations=sum(f.iterations or 0 for f in tried))
 
 
 def _solve(path, bounds, n, warm, ipopt, nsub, jerk_order, refine) -> MinTimeResult:
