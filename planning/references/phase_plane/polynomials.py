@@ -330,11 +330,12 @@ def side_signs(C: np.ndarray, bound: np.ndarray, x0: float, d: int) -> np.ndarra
     return np.array(out)
 
 
-def stack(polys) -> np.ndarray:
-    """Rows of a batch from coefficient arrays of different lengths (zero-padded)."""
+def stack(polys, width: int | None = None) -> np.ndarray:
+    """Rows of a batch from coefficient arrays of different lengths (zero-padded to the
+    longest, or to ``width``)."""
     if not polys:                             # (a piece on which no joint moves)
-        return np.zeros((0, 1))
-    n = max(len(p) for p in polys)
+        return np.zeros((0, width or 1))
+    n = width or max(len(p) for p in polys)
     out = np.zeros((len(polys), n))
     for r, p in enumerate(polys):
         out[r, :len(p)] = p

@@ -53,6 +53,8 @@ import math
 
 import numpy as np
 
+from .polynomials import stack
+
 #: Unit roundoff of double precision.
 EPS = float(np.finfo(float).eps)
 #: Relative error (of the sum of absolute coefficients) assumed for every input
@@ -139,14 +141,6 @@ def _horner(C: np.ndarray, x: np.ndarray) -> np.ndarray:
     return v
 
 
-def _pad(rows, n=None) -> np.ndarray:
-    n = n or max(len(r) for r in rows)
-    M = np.zeros((len(rows), n))
-    for r, c in enumerate(rows):
-        M[r, :len(c)] = c
-    return M
-
-
 def _pieces(arcs):
     """Per distinct piece: Q, P, R coefficient stacks (piece, joint, power) and the sums
     of absolute coefficients (coarse magnitudes on |x| <= 1); each arc's piece index."""
@@ -158,7 +152,7 @@ def _pieces(arcs):
             pcs.append(a.pc)
         idx.append(k)
     n = max(len(q) for pc in pcs for q in pc.Q)
-    st = [np.array([_pad(getattr(pc, f), n) for pc in pcs]) for f in ("Q", "P", "R")]
+    st = [np.array([stack(getattr(pc, f), n) for pc in pcs]) for f in ("Q", "P", "R")]
     return st, [np.abs(M).sum(axis=2) for M in st], np.array(idx)
 
 
@@ -204,7 +198,7 @@ def find_defects(result, max_report: int = 4) -> list[str]:
             eN[k] = IN_REL * (A[i] * MP[pidx[k], j] + A[j] * MP[pidx[k], i])
             eD[k] = IN_REL * (MR[pidx[k], i] * MP[pidx[k], j] + MR[pidx[k], j] * MP[pidx[k], i])
     xanc = np.repeat([a.x_anc for a in arcs], K)
-    N = _Val(_horner(_pad([a.nl for a in arcs])[np.repeat(np.arange(na), K)], X - xanc),
+    N = _Val(_horner(stack([a.nl for a in arcs])[np.repeat(np.arange(na), K)], X - xanc),
              np.repeat(eN, K))
     r_all = np.arange(na * K)
     jr = np.repeat(jnt, K)
@@ -215,9 +209,9 @@ def find_defects(result, max_report: int = 4) -> list[str]:
     if mvc:
         rm = np.repeat(np.arange(na), K)
         deg = np.repeat([max(len(a.N), len(a.D)) for a in arcs], K)
-        Dm = _Val(_horner(_pad([a.D for a in arcs])[rm], X), np.repeat(eD, K))
-        Nx = _Val(_horner(_pad([a.nlx for a in arcs])[rm], X - xanc), np.repeat(eN, K) * deg)
-        Dx = _Val(_horner(_pad([a.Dx for a in arcs])[rm], X), np.repeat(eD, K) * deg)
+        Dm = _Val(_horner(stack([a.D for a in arcs])[rm], X), np.repeat(eD, K))
+        Nx = _Val(_horner(stack([a.nlx for a in arcs])[rm], X - xanc), np.repeat(eN, K) * deg)
+        Dx = _Val(_horner(stack([a.Dx for a in arcs])[rm], X), np.repeat(eD, K) * deg)
         D = _where(is_mvc, Dm, D)
     # ---- b >= 0
     z = _Val(np.zeros(na * K), np.zeros(na * K))
