@@ -41,6 +41,7 @@ from .polynomials import (
     ROOT_NEAR,
     SQUARE_ZERO,
     amax,
+    conv,
     cross_order,
     first_significant,
     laurent_shifted,
@@ -101,7 +102,7 @@ class Curve:
         """Taylor coefficients of D about x."""
         if self.dp is not None:
             p = shift(self.dp, x)
-            return np.convolve(p, p)
+            return conv(p, p)
         return shift(self.D, x)
 
     def d_lead(self, x: float):
@@ -388,7 +389,7 @@ def curve_w(pc: Piece, c: Curve, x: float) -> np.ndarray:
     d, i_d = c.d_lead(x)
     for j in pc.act:
         Dj, o_j = square_series(shift(pc.P[j], x))
-        num = np.convolve(Dj, n)
+        num = conv(Dj, n)
         L = laurent_shifted(num, d, i_n=o_j + i_n if i_n < len(n) else len(num), i_d=i_d)
         w[j] = laurent_value(L) if L is not None else math.inf
     return w
@@ -408,7 +409,7 @@ def _free_event_parts(pc: Piece, A, V, i: int, sigma: float):
         if m == i:
             continue
         X = pc.cross(m, i)                    # q_m'' q_i' - q_i'' q_m'
-        base = sigma * A[i] * np.convolve(pc.P[m], Pi2)
+        base = sigma * A[i] * conv(pc.P[m], Pi2)
         am = A[m] * Pi3
         rb += [padd(base, -am), padd(base, am)]
         rm += [X, X]
@@ -495,13 +496,13 @@ def curve_events(pc: Piece, A, V, c: Curve) -> np.ndarray:
     else:
         N, D = c.N, c.D
         Nx, Dx = N[1:] * _EXP[1:len(N)], D[1:] * _EXP[1:len(D)]
-        W = padd(np.convolve(Nx, D) if len(N) > 1 else np.zeros(1),
-                 -np.convolve(N, Dx) if len(D) > 1 else np.zeros(1)) / pc.L
-        D2 = np.convolve(D, D)
-        ND = np.convolve(N, D)
+        W = padd(conv(Nx, D) if len(N) > 1 else np.zeros(1),
+                 -conv(N, Dx) if len(D) > 1 else np.zeros(1)) / pc.L
+        D2 = conv(D, D)
+        ND = conv(N, D)
         d2max = amax(D2)
         for m in pc.act:
-            base = padd(np.convolve(pc.P[m], W), 2.0 * np.convolve(pc.R[m], ND))
+            base = padd(conv(pc.P[m], W), 2.0 * conv(pc.R[m], ND))
             sc = amax(base) + 2 * A[m] * d2max
             for sgn in (1.0, -1.0):
                 e = padd(base, -sgn * 2.0 * A[m] * D2)
@@ -553,7 +554,7 @@ def meet_polynomial(c: Curve, cu: Curve) -> np.ndarray:
     """N_c D_u - N_u D_c (or N_c - N_u for a shared D): zero where the curves meet."""
     if cu.D is c.D:
         return padd(c.N, -cu.N)
-    return padd(np.convolve(c.N, cu.D), -np.convolve(cu.N, c.D))
+    return padd(conv(c.N, cu.D), -conv(cu.N, c.D))
 
 
 def meet_series(c: Curve, cu: Curve, x: float) -> np.ndarray:
@@ -584,7 +585,7 @@ def meet_series_nz(c: Curve, cu: Curve, x: float):
         sc = abs(n_c[0]) + abs(n_u[0])
     else:
         d_c, d_u = c.d_series(x), cu.d_series(x)
-        mp = padd(np.convolve(n_c, d_u), -np.convolve(n_u, d_c))
+        mp = padd(conv(n_c, d_u), -conv(n_u, d_c))
         sc = abs(n_c[0] * d_u[0]) + abs(n_u[0] * d_c[0])
     a = [abs(v) for v in mp[:3].tolist()] + [0.0, 0.0]
     nz = a[0] > MEET_ZERO * sc and a[0] > ROOT_NEAR * a[1] and a[0] > ROOT_NEAR ** 2 * a[2]

@@ -17,6 +17,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numpy._core.multiarray import correlate as _correlate
 
 #: Largest polynomial length handled by the binomial table (degree 63: products of
 #: four cubic factors have degree 12, so this is never reached in practice).
@@ -98,6 +99,14 @@ def psub(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return padd(a, -b)
 
 
+def conv(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """``conv(a, b)`` of two non-empty 1-D float arrays: the same call of numpy's
+    correlate, without np.convolve's argument conversion and checks (~1.2 us a call)."""
+    if len(b) > len(a):
+        a, b = b, a
+    return _correlate(a, b[::-1], "full")
+
+
 def pder(a: np.ndarray) -> np.ndarray:
     """Derivative (in x) of a coefficient array."""
     if len(a) == 1:
@@ -114,7 +123,7 @@ def amax(a: np.ndarray) -> float:
 def pval(a: np.ndarray, x: float) -> float:
     """Value at a scalar ``x`` (Horner in Python floats: faster than numpy for n <= 13)."""
     r = 0.0
-    for c in a[::-1].tolist():
+    for c in reversed(a.tolist()):
         r = r * x + c
     return r
 
@@ -181,7 +190,7 @@ def square_series(p: np.ndarray):
     :math:`|q_j'|` is 1e-7 of its maximum next to a double zero (a pass-through stop, 3e-4
     away) read as a zero of D: b = N/D there is finite, and the pass took it for infinite
     (b = inf away from the stop: no admissible continuation)."""
-    return np.convolve(p, p), 2 * lead_zeros(p, SQUARE_ZERO)
+    return conv(p, p), 2 * lead_zeros(p, SQUARE_ZERO)
 
 
 #: A Taylor coefficient of D counts as zero only well below this fraction (relative):
@@ -206,9 +215,9 @@ def cross_order(fac, x: float) -> int:
         c = shift(a, x)
         c[:first_significant(c)] = 0.0
         f.append(c)
-    D = padd(np.convolve(f[0], f[1]), -np.convolve(f[2], f[3]))
-    M = padd(np.convolve(shift(np.abs(ri), ax), shift(np.abs(pj), ax)),
-             np.convolve(shift(np.abs(rj), ax), shift(np.abs(pi_), ax)))
+    D = padd(conv(f[0], f[1]), -conv(f[2], f[3]))
+    M = padd(conv(shift(np.abs(ri), ax), shift(np.abs(pj), ax)),
+             conv(shift(np.abs(rj), ax), shift(np.abs(pi_), ax)))
     for k, (dk, mk) in enumerate(zip(D.tolist(), M.tolist())):
         if abs(dk) > TAYLOR_ZERO * mk:
             return k

@@ -13,6 +13,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numpy._core._multiarray_umath import c_einsum
 from numpy.linalg import _umath_linalg
 
 from .polynomials import _EXP, IMAG_TOL, SIGN_ZERO, T_MIN, lead_zeros, shift_rows
@@ -58,8 +59,8 @@ def _newton(Cr: np.ndarray, t: np.ndarray, steps: int = 2) -> np.ndarray:
                     r.append(p)
                 rows.append(r)
             pw = np.array(rows)
-            f = np.einsum("ij,ij->i", Cr, pw).tolist()
-            g = np.einsum("ij,ij->i", dC, pw[:, :tp - 1]).tolist()
+            f = c_einsum("ij,ij->i", Cr, pw).tolist()
+            g = c_einsum("ij,ij->i", dC, pw[:, :tp - 1]).tolist()
             new = []
             for tk, fk, gk in zip(tl, f, g):
                 step = fk / gk if gk != 0 else 0.0
@@ -68,8 +69,8 @@ def _newton(Cr: np.ndarray, t: np.ndarray, steps: int = 2) -> np.ndarray:
         return np.array(tl)
     for _ in range(steps):
         pw = np.vander(t, tp, increasing=True)
-        f = np.einsum("ij,ij->i", Cr, pw)
-        g = np.einsum("ij,ij->i", dC, pw[:, :tp - 1])
+        f = c_einsum("ij,ij->i", Cr, pw)
+        g = c_einsum("ij,ij->i", dC, pw[:, :tp - 1])
         with np.errstate(all="ignore"):
             step = np.where(g != 0, f / g, 0.0)
         t = t - np.where(np.abs(step) <= 1e-3 * (1 + np.abs(t)), step, 0.0)

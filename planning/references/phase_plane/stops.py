@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .polynomials import _POW2, amax, pder, pval, shift, stack
+from .polynomials import _POW2, amax, conv, pder, pval, shift, stack
 
 #: A joint moves on a piece if some non-constant coefficient exceeds this fraction of
 #: its largest coefficient (rounding of a constant joint in shifted pieces is ~1e-16).
@@ -81,7 +81,7 @@ class Piece:
         if stop:
             self._exact_stop()
         self.R = [pder(p) / L for p in self.P]
-        self.D = [np.convolve(p, p) for p in self.P]
+        self.D = [conv(p, p) for p in self.P]
         self.A, self.V = A, V
         self.vfin = [j for j in self.act if np.isfinite(V[j])]
         self.pairs = []
@@ -148,7 +148,7 @@ class Piece:
         key = ("cross", i, j)
         c = self.cache.get(key)
         if c is None:
-            a, b = np.convolve(self.R[i], self.P[j]), np.convolve(self.R[j], self.P[i])
+            a, b = conv(self.R[i], self.P[j]), conv(self.R[j], self.P[i])
             n = max(len(a), len(b))
             c = np.zeros(n)
             c[:len(a)] += a
@@ -161,7 +161,7 @@ class Piece:
         key = ("p3", j)
         c = self.cache.get(key)
         if c is None:
-            c = self.cache[key] = np.convolve(self.D[j], self.P[j])
+            c = self.cache[key] = conv(self.D[j], self.P[j])
         return c
 
 
