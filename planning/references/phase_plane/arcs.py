@@ -69,11 +69,15 @@ class Curve:
     """A rational curve b = N/D on one piece, with what it is (kind, joint, sign, pair)."""
 
     __slots__ = ("N", "D", "kind", "joint", "sigma", "pair", "useg", "cst", "key", "x0",
-                 "nloc", "dp", "_dmax", "_dpx", "_dx", "_nlx", "fac")
+                 "nloc", "dp", "_dmax", "_dpx", "_dx", "_nlx", "fac", "memo")
 
     def __init__(self, N, D, kind, joint=-1, sigma=0.0, pair=None, useg=None, cst=0.0,
-                 key=None, x0=None, nloc=None, dp=None, dmax=None, dpx=None, fac=None):
+                 key=None, x0=None, nloc=None, dp=None, dmax=None, dpx=None, fac=None,
+                 memo=None):
         self.N, self.D, self.kind, self.joint, self.sigma = N, D, kind, joint, sigma
+        #: series already computed, by point: {x: Laurent series}, {("d", x): d_lead}
+        #: (the curve's coefficients never change; shared by copies of the same curve)
+        self.memo = {} if memo is None else memo
         # derived coefficients, computed once when first needed (see dmax(), slope parts)
         self._dmax, self._dpx, self._dx, self._nlx = dmax, dpx, None, None
         self.pair, self.useg, self.cst, self.key = pair, useg, cst, key
@@ -108,12 +112,16 @@ class Curve:
     def d_lead(self, x: float):
         """Taylor coefficients of D about x and the order of D's zero there (None: decided
         by :func:`first_significant`; from q_j' where D = q_j'^2, see square_series)."""
-        if self.dp is not None:
-            return square_series(shift(self.dp, x))
-        d = shift(self.D, x)
-        if self.fac is not None and abs(d[0]) <= CROSS_NEAR * amax(d):
-            return d, cross_order(self.fac, x)
-        return d, None
+        got = self.memo.get(("d", x))
+        if got is None:
+            if self.dp is not None:
+                got = square_series(shift(self.dp, x))
+            else:
+                d = shift(self.D, x)
+                got = (d, cross_order(self.fac, x)) if self.fac is not None and \
+                    abs(d[0]) <= CROSS_NEAR * amax(d) else (d, None)
+            self.memo[("d", x)] = got
+        return got
 
     def n_lead(self, x: float, m=None):
         """Taylor coefficients of N about x and the order of N's zero there (None: decided
@@ -168,10 +176,14 @@ class Curve:
 
 
 def curve_series(c: Curve, x0: float):
-    """Laurent series of c's b = N/D at x0 (:func:`laurent`) from the anchored N."""
-    d, i_d = c.d_lead(x0)
-    n, i_n = c.n_lead(x0, None if i_d is None or c.dp is None else i_d // 2)
-    return laurent_shifted(n, d, i_n=i_n, i_d=i_d)
+    """Laurent series of c's b = N/D at x0 (:func:`laurent`) from the anchored N (computed
+    once per point: the passes compare the same curves at an event point repeatedly)."""
+    L = c.memo.get(x0, False)
+    if L is False:
+        d, i_d = c.d_lead(x0)
+        n, i_n = c.n_lead(x0, None if i_d is None or c.dp is None else i_d // 2)
+        L = c.memo[x0] = laurent_shifted(n, d, i_n=i_n, i_d=i_d)
+    return L
 
 
 def curve_n_at(c: Curve, x0: float) -> tuple[float, float]:

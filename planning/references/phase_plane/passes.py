@@ -631,7 +631,7 @@ def _find_u(useg, k, x):
         return None
     c = best.curve
     return Curve(c.N, c.D, c.kind, c.joint, c.sigma, c.pair, best, c.cst, x0=c.x0,
-                 nloc=c.nloc, dp=c.dp, dmax=c._dmax, dpx=c._dpx, fac=c.fac)
+                 nloc=c.nloc, dp=c.dp, dmax=c._dmax, dpx=c._dpx, fac=c.fac, memo=c.memo)
 
 
 def solve_segments(pieces, btype, A, V):
