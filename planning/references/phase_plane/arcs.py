@@ -36,7 +36,7 @@ import math
 import numpy as np
 
 from .polynomials import (
-    _EXP,
+    _EXPF,
     CROSS_NEAR,
     ROOT_NEAR,
     SQUARE_ZERO,
@@ -157,12 +157,12 @@ class Curve:
             if len(self.dp) <= 1:
                 return 0.0
             if self._dpx is None:
-                self._dpx = self.dp[1:] * _EXP[1:len(self.dp)]
+                self._dpx = self.dp[1:] * _EXPF[1:len(self.dp)]
             return 2.0 * pval(self.dp, x) * pval(self._dpx, x)
         if len(self.D) <= 1:
             return 0.0
         if self._dx is None:
-            self._dx = self.D[1:] * _EXP[1:len(self.D)]
+            self._dx = self.D[1:] * _EXPF[1:len(self.D)]
         return pval(self._dx, x)
 
     def nx_at(self, x: float) -> float:
@@ -171,7 +171,7 @@ class Curve:
         if len(nl) <= 1:
             return 0.0
         if self._nlx is None:
-            self._nlx = nl[1:] * _EXP[1:len(nl)]
+            self._nlx = nl[1:] * _EXPF[1:len(nl)]
         return pval(self._nlx, x - self.x0)
 
 
@@ -236,7 +236,7 @@ class CandidateSet:
         if not self.n:
             return []
         n, m = self.Nm.shape[1], self.Dm.shape[1]
-        pw = x ** _EXP[:max(n, m)]
+        pw = x ** _EXPF[:max(n, m)]
         dv = (self.Dm @ pw[:m]).tolist()
         nv = (self.Nm @ pw[:n]).tolist()
         sc = self._dlim
@@ -271,7 +271,7 @@ def free_curve(pc: Piece, A, x0: float, w, d: int, sp: float, j: int) -> Curve:
     if fd is None:
         P = pc.P[j]
         fd = pc.cache[("fd", j)] = (amax(pc.D[j]),
-                                    P[1:] * _EXP[1:len(P)] if len(P) > 1 else None)
+                                    P[1:] * _EXPF[1:len(P)] if len(P) > 1 else None)
     q0 = pval(pc.Q[j], x0)
     cst = w[j] - 2.0 * sig * A[j] * q0
     N = N0.copy()
@@ -298,7 +298,7 @@ def free_slopes(pc: Piece, A, x0: float, b0: float, d: int, sg):
     is a 0/0 limit: to be matched through its series)."""
     Pm, dPm, Dmax, nP = pc.free_base()
     na = len(pc.act)
-    pw = x0 ** _EXP[:nP]
+    pw = x0 ** _EXPF[:nP]
     P_ = (Pm @ pw).tolist()
     dP_ = (dPm @ pw[:dPm.shape[1]]).tolist()
     Dl = pc.cache.get("Dmax_list")
@@ -507,7 +507,7 @@ def curve_events(pc: Piece, A, V, c: Curve) -> np.ndarray:
             out += [padd(base, -A[m] * Pj3), padd(base, A[m] * Pj3)]
     else:
         N, D = c.N, c.D
-        Nx, Dx = N[1:] * _EXP[1:len(N)], D[1:] * _EXP[1:len(D)]
+        Nx, Dx = N[1:] * _EXPF[1:len(N)], D[1:] * _EXPF[1:len(D)]
         W = padd(conv(Nx, D) if len(N) > 1 else np.zeros(1),
                  -conv(N, Dx) if len(D) > 1 else np.zeros(1)) / pc.L
         D2 = conv(D, D)

@@ -48,7 +48,7 @@ from .arcs import (
     state_w,
 )
 from .polynomials import (
-    _EXP,
+    _EXPF,
     amax,
     compare,
     laurent_value,
@@ -132,7 +132,7 @@ def _snap_to_zero_velocity(pc, x):
     pmax = pc.cache.get("pmax")
     if pmax is None:
         pmax = pc.cache["pmax"] = [SNAP_REL * v for v in np.abs(Pm).max(axis=1).tolist()]
-    if not any(abs(v) <= t for v, t in zip((Pm @ (x ** _EXP[:nP])).tolist(), pmax)):
+    if not any(abs(v) <= t for v, t in zip((Pm @ (x ** _EXPF[:nP])).tolist(), pmax)):
         return x                              # no joint near a zero of q_j' (one product)
     for j in pc.act:
         P = pc.P[j]
@@ -142,7 +142,7 @@ def _snap_to_zero_velocity(pc, x):
         v = pval(P, x)
         if abs(v) > SNAP_REL * sc:
             continue
-        dP = P[1:] * _EXP[1:len(P)]
+        dP = P[1:] * _EXPF[1:len(P)]
         xs = x
         for _ in range(3):
             dv = pval(dP, xs)

@@ -27,6 +27,9 @@ for _m in range(NB):
     for _k in range(_m + 1):
         _BIN[_k, _m] = math.comb(_m, _k)
 _EXP = np.arange(NB)
+#: The same exponents as floats, for products and powers: float64 operands skip numpy's
+#: int-to-float cast (~0.8 us a call on these small arrays; the same values).
+_EXPF = _EXP.astype(float)
 _POW2 = 2.0 ** _EXP
 #: Relative size under which a Taylor coefficient counts as an exact zero: products
 #: of cubics evaluated in double precision carry ~1e-15 relative round-off; 1e-13
@@ -64,7 +67,7 @@ def _shift_matrix(x0: float, n: int) -> np.ndarray:
             _SHIFT_CACHE.clear()
         pw = _SHIFT_POW.get(n)
         if pw is None:
-            pw = _SHIFT_POW[n] = np.maximum(_EXP[None, :n] - _EXP[:n, None], 0)
+            pw = _SHIFT_POW[n] = np.maximum(_EXPF[None, :n] - _EXPF[:n, None], 0.0)
         M = _SHIFT_CACHE[key] = _BIN[:n, :n] * (x0 ** pw)
     return M
 
@@ -111,7 +114,7 @@ def pder(a: np.ndarray) -> np.ndarray:
     """Derivative (in x) of a coefficient array."""
     if len(a) == 1:
         return np.zeros(1)
-    return a[1:] * _EXP[1:len(a)]
+    return a[1:] * _EXPF[1:len(a)]
 
 
 def amax(a: np.ndarray) -> float:
@@ -328,7 +331,7 @@ def side_sign(P: np.ndarray, x0: float, d: int) -> float:
 
 def side_signs(C: np.ndarray, bound: np.ndarray, x0: float, d: int) -> np.ndarray:
     """:func:`side_sign` of every row of ``C``; ``bound`` = ``|C| @ 2**k`` (precomputed)."""
-    v = (C @ (x0 ** _EXP[:C.shape[1]])).tolist()
+    v = (C @ (x0 ** _EXPF[:C.shape[1]])).tolist()
     bl = bound.tolist() if isinstance(bound, np.ndarray) else bound
     out = []
     for r, vr in enumerate(v):                # np.sign and the near test, in plain floats

@@ -16,7 +16,7 @@ import numpy as np
 from numpy._core._multiarray_umath import c_einsum
 from numpy.linalg import _umath_linalg
 
-from .polynomials import _EXP, IMAG_TOL, SIGN_ZERO, T_MIN, lead_zeros, shift_rows
+from .polynomials import _EXP, _EXPF, IMAG_TOL, SIGN_ZERO, T_MIN, lead_zeros, shift_rows
 
 
 def _lead_index(C: np.ndarray, tol: float) -> np.ndarray:
@@ -44,7 +44,7 @@ def _roots_rows(C: np.ndarray) -> np.ndarray:
 def _newton(Cr: np.ndarray, t: np.ndarray, steps: int = 2) -> np.ndarray:
     """Polish roots ``t`` of rows ``Cr`` by Newton steps (limited to small corrections)."""
     tp = Cr.shape[1]
-    dC = Cr[:, 1:] * _EXP[1:tp]
+    dC = Cr[:, 1:] * _EXPF[1:tp]
     if Cr.shape[0] <= 8:
         # the same operations with the per-root scalars as plain floats: powers by the
         # running product (as np.vander), the sums by the same einsum
@@ -262,7 +262,7 @@ def _no_root_screen(C: np.ndarray, span: float) -> np.ndarray:
     on that interval has the same strict sign (exact and conservative; the convex hull
     property of the Bernstein form)."""
     n = C.shape[1]
-    B = (C * span ** _EXP[:n]) @ _bernstein_matrix(n)
+    B = (C * span ** _EXPF[:n]) @ _bernstein_matrix(n)
     mn, mx = B.min(axis=1), B.max(axis=1)
     tol = 1e-14 * np.maximum(mx, -mn)        # = 1e-14 max|B|
     return (mn > tol) | (mx < -tol)
@@ -346,7 +346,7 @@ def earliest_root(C: np.ndarray, x0: float, d: int, span: float,
         return _earliest_small(C.tolist(), n, d, span,
                                None if nonzero is None else nonzero.tolist())
     if d < 0:
-        C = C * (-1.0) ** _EXP[:n]
+        C = C * (-1.0) ** _EXPF[:n]
     i0 = _lead_index(C, SIGN_ZERO)
     for r in np.nonzero(i0)[0]:               # small, but not a zero at the point
         i0[r] = 0 if nonzero is not None and nonzero[r] else lead_zeros(C[r], SIGN_ZERO)
@@ -392,7 +392,7 @@ def _earliest_small(rows: list, n: int, d: int, span: float, nonzero=None) -> fl
     if not out:
         return math.inf
     hi_t = span * (1 + 1e-12) + 1e-14
-    B = ((np.array(out) * hi_t ** _EXP[:n]) @ _bernstein_matrix(n)).tolist()
+    B = ((np.array(out) * hi_t ** _EXPF[:n]) @ _bernstein_matrix(n)).tolist()
     live = []
     for r, b in zip(out, B):                  # the Bernstein screen (_no_root_screen)
         mn, mx = min(b), max(b)
@@ -513,7 +513,7 @@ def earliest_roots_each(C: np.ndarray, x0: float, lo: np.ndarray, hi: np.ndarray
         C = _drop_leading(C, i0)
     hi_t = hi[keep] * (1 + 1e-12) + 1e-14
     lo_t = lo[keep] - 1e-12
-    B = (C * hi_t[:, None] ** _EXP[:n]) @ _bernstein_matrix(n)
+    B = (C * hi_t[:, None] ** _EXPF[:n]) @ _bernstein_matrix(n)
     tol = 1e-14 * np.abs(B).max(axis=1)
     scr = np.all(B > tol[:, None], axis=1) | np.all(B < -tol[:, None], axis=1)
     if scr.all():
