@@ -25,6 +25,7 @@ from __future__ import annotations
 import numpy as np
 
 from .polynomials import _POW2, amax, conv, pder, pval, shift, stack
+from .roots import _eigvals
 
 #: A joint moves on a piece if some non-constant coefficient exceeds this fraction of
 #: its largest coefficient (rounding of a constant joint in shifted pieces is ~1e-16).
@@ -231,13 +232,32 @@ def _trimmed_len(a: np.ndarray) -> int:
     return n
 
 
+def _roots_desc(p: np.ndarray) -> np.ndarray:
+    """``np.roots(p)`` of descending coefficients with ``p[0] != 0``: the same companion
+    matrix and LAPACK eigenvalues (roots._eigvals, which falls back to np.linalg.eigvals
+    and its errors on non-finite input), without the ~60 us of per-call checks."""
+    v = p.tolist()
+    tz = 0
+    while v[len(v) - 1 - tz] == 0:            # trailing zeros: roots at 0
+        tz += 1
+    n = len(v) - tz
+    if n <= 1:
+        return np.zeros(tz, complex)
+    comp = np.zeros((1, n - 1, n - 1))
+    comp[0, 0, :] = -p[1:n] / p[0]
+    for k in range(n - 2):
+        comp[0, k + 1, k] = 1.0
+    w = _eigvals(comp)[0]
+    return np.concatenate([w, np.zeros(tz, complex)]) if tz else w
+
+
 def interior_stops(pc: Piece) -> list[float]:
     """Local coordinates of the interior stop points of a piece."""
     j0 = max(pc.act, key=lambda j: _trimmed_len(pc.P[j]))
     pj = pc.P[j0][:_trimmed_len(pc.P[j0])]
     if len(pj) <= 1:
         return []
-    rts = sorted(r.real for r in np.roots(pj[::-1])
+    rts = sorted(r.real for r in _roots_desc(pj[::-1])
                  if abs(r.imag) < ROOT_CLUSTER
                  and pc.x_lo - ROOT_CLUSTER < r.real < pc.x_hi + ROOT_CLUSTER)
     clusters = []
