@@ -370,7 +370,7 @@ def mvc_candidates(pc: Piece, A, V, sg) -> CandidateSet:
     vj, Nv, Dv, M1, M2, DEN, pi, pj = _mvc_base(pc, A, V)
     na = len(pc.act)
     sd = sg[na:na + len(pi)]
-    keep = np.nonzero(sd != 0.0)[0]
+    keep = (sd != 0.0).nonzero()[0]
     si, sj = sg[pi[keep]], sg[pj[keep]]
     Nm = np.concatenate([Nv, sj[:, None] * M1[keep] + si[:, None] * M2[keep]])
     Dm = np.concatenate([Dv, sd[keep, None] * DEN[keep]])

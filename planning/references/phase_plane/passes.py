@@ -398,7 +398,7 @@ class Solver:
         is_set = isinstance(ceil, CandidateSet)
         if not math.isfinite(b0):
             curves = ceil.curves if is_set else ceil
-            jd = int(np.argmax(w))
+            jd = int(w.argmax())
             for c in curves:
                 L = curve_series(c, x0)
                 if L is None or laurent_value(L) != math.inf:
@@ -539,7 +539,7 @@ class Solver:
             tt = earliest_roots_each(mp, 0.0, lo_r, hi_r, nzr)
         elif sel.any():
             tt[sel] = earliest_roots_each(mp, 0.0, lo_r[sel], hi_r[sel], nzr[sel])
-        hit = np.nonzero(np.isfinite(tt))[0]
+        hit = np.isfinite(tt).nonzero()[0]
         if hit.size and tt[hit[0]] < t:
             t = _polish_meet(c, segs[hit[0]].curve, x, float(tt[hit[0]]), d)
         return t

@@ -22,7 +22,7 @@ from .polynomials import _EXP, _EXPF, IMAG_TOL, SIGN_ZERO, T_MIN, lead_zeros, sh
 def _lead_index(C: np.ndarray, tol: float) -> np.ndarray:
     A_ = np.abs(C)
     mx = A_.max(axis=1)
-    idx = np.argmax(A_ > tol * mx[:, None], axis=1)
+    idx = (A_ > tol * mx[:, None]).argmax(axis=1)
     idx[mx == 0.0] = C.shape[1]             # no significant coefficient (tol < 1)
     return idx
 
@@ -123,11 +123,11 @@ def _real_roots(C: np.ndarray, off: float, hi_t: float, index: bool = False,
     dropped; a genuine root at exactly 0 was divided out before)."""
     A_ = np.abs(C)
     sig = A_ > 1e-14 * A_.max(axis=1, keepdims=True)
-    top = C.shape[1] - np.argmax(sig[:, ::-1], axis=1)
+    top = C.shape[1] - sig[:, ::-1].argmax(axis=1)
     keep = top >= 2
     if not keep.any():
         return None
-    kept = np.nonzero(keep)[0]
+    kept = keep.nonzero()[0]
     if kept.size < C.shape[0]:
         C, top = C[keep], top[keep]
     n = max(int(top.max()), width)           # width: that of a larger batch (same padding)
@@ -161,7 +161,7 @@ def _real_roots(C: np.ndarray, off: float, hi_t: float, index: bool = False,
     # non-finite imaginary parts)
     ok = (np.abs(im) <= IMAG_TOL * (1 + np.abs(re))) & ((re != 0) | (im != 0)) \
         & (re_o > T_MIN - 1e-6) & (re_o <= hi_t + 1e-6)
-    rows, cols = np.nonzero(ok)
+    rows, cols = ok.nonzero()
     if not rows.size:
         return None
     if index:
@@ -216,7 +216,7 @@ def _first_root_batch(C: np.ndarray, off: float, hi_t: float) -> float:
         return math.inf if got is None else _polish_min([got], off, hi_t)
     A_ = np.abs(C)
     sig = A_ > 1e-14 * A_.max(axis=1, keepdims=True)
-    n = int((C.shape[1] - np.argmax(sig[:, ::-1], axis=1)).max())
+    n = int((C.shape[1] - sig[:, ::-1].argmax(axis=1)).max())
     C = C[:, :n]                              # the width one call would use (padding D)
     done = np.zeros(m, bool)
     cands = []
@@ -225,7 +225,7 @@ def _first_root_batch(C: np.ndarray, off: float, hi_t: float) -> float:
         live = ~done
         if frac < 1.0:
             live &= ~_no_root_screen(C, h)
-        idx = np.nonzero(live)[0]
+        idx = live.nonzero()[0]
         if idx.size:
             if idx.size <= STAGE_ROWS:
                 cands += _cands_small(C[idx].tolist(), hi_t, width=n)
@@ -348,7 +348,7 @@ def earliest_root(C: np.ndarray, x0: float, d: int, span: float,
     if d < 0:
         C = C * (-1.0) ** _EXPF[:n]
     i0 = _lead_index(C, SIGN_ZERO)
-    for r in np.nonzero(i0)[0]:               # small, but not a zero at the point
+    for r in i0.nonzero()[0]:                 # small, but not a zero at the point
         i0[r] = 0 if nonzero is not None and nonzero[r] else lead_zeros(C[r], SIGN_ZERO)
     keep = i0 < n - 1
     C, i0 = C[keep], i0[keep]
@@ -505,9 +505,9 @@ def earliest_roots_each(C: np.ndarray, x0: float, lo: np.ndarray, hi: np.ndarray
         return out
     C = shift_rows(C, x0)
     i0 = _lead_index(C, SIGN_ZERO)
-    for r in np.nonzero(i0)[0]:
+    for r in i0.nonzero()[0]:
         i0[r] = 0 if nonzero is not None and nonzero[r] else lead_zeros(C[r], SIGN_ZERO)
-    keep = np.nonzero(i0 < n - 1)[0]
+    keep = (i0 < n - 1).nonzero()[0]
     C, i0 = C[keep], i0[keep]
     if i0.any():
         C = _drop_leading(C, i0)
@@ -518,7 +518,7 @@ def earliest_roots_each(C: np.ndarray, x0: float, lo: np.ndarray, hi: np.ndarray
     scr = np.all(B > tol[:, None], axis=1) | np.all(B < -tol[:, None], axis=1)
     if scr.all():
         return out
-    live = np.nonzero(~scr)[0]
+    live = (~scr).nonzero()[0]
     got = _real_roots(C[live], 0.0, float(hi_t[live].max()), index=True)
     if got is None:
         return out
