@@ -137,7 +137,8 @@ def _real_roots(C: np.ndarray, off: float, hi_t: float, index: bool = False,
     if D == 1:
         r = (-Ct[:, 0] / Ct[:, 1])[:, None].astype(complex)
     elif deg.min() == D:                      # one degree: the plain companion matrices
-        comp = np.broadcast_to(_subdiagonal(D), (m, D, D)).copy()
+        comp = np.empty((m, D, D))
+        comp[...] = _subdiagonal(D)           # (np.broadcast_to(...).copy(): ~8 us more)
         comp[:, 0, :] = -Ct[:, -2::-1] / Ct[:, -1:]
         r = _eigvals(comp)
     else:
