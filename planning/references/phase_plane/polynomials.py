@@ -90,6 +90,8 @@ def shift_rows(C: np.ndarray, x0: float) -> np.ndarray:
 
 def padd(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Sum of two coefficient arrays of any lengths."""
+    if len(a) == len(b):
+        return a + b                          # (the same sums, one call)
     if len(a) < len(b):
         a, b = b, a
     r = a.copy()
@@ -348,6 +350,8 @@ def stack(polys, width: int | None = None) -> np.ndarray:
     if not polys:                             # (a piece on which no joint moves)
         return np.zeros((0, width or 1))
     n = width or max(len(p) for p in polys)
+    if all(len(p) == n for p in polys):
+        return np.array(polys, dtype=float)
     out = np.zeros((len(polys), n))
     for r, p in enumerate(polys):
         out[r, :len(p)] = p
