@@ -208,12 +208,13 @@ class CandidateSet:
     __slots__ = ("Nm", "Dm", "Dscale", "events", "kinds", "joints", "pairs", "dps", "_curves",
                  "n", "_dlim", "facs")
 
-    def __init__(self, Nm, Dm, kinds, joints, pairs, dps, facs=None):
+    def __init__(self, Nm, Dm, kinds, joints, pairs, dps, facs=None, dscale=None):
         self.Nm, self.Dm = Nm, Dm
         self.kinds, self.joints, self.pairs, self.dps = kinds, joints, pairs, dps
         self.facs = facs if facs is not None else [None] * len(kinds)
         self.n = len(kinds)
-        self.Dscale = np.abs(Dm).max(axis=1) if self.n else np.zeros(0)
+        self.Dscale = dscale if dscale is not None else \
+            (np.abs(Dm).max(axis=1) if self.n else np.zeros(0))
         self._curves = [None] * self.n
         self._dlim = None
         self.events = {}
@@ -356,7 +357,12 @@ def _mvc_base(pc: Piece, A, V):
         DEN[n, :len(den)] = den
     pi = np.array([pos[i] for (i, _, _) in pc.pairs], int)
     pj = np.array([pos[j] for (_, j, _) in pc.pairs], int)
-    got = pc.cache["mvc_base"] = (vj, Nv, Dv, M1, M2, DEN, pi, pj)
+    # the sign-independent parts of what each candidate set holds: pairs, the cross-term
+    # factors, max |D| of each row (the signs are +-1: |s D| = |D|), q_j' of the rows
+    rest = ([(i, j) for (i, j, _) in pc.pairs],
+            [(pc.R[i], pc.P[j], pc.R[j], pc.P[i]) for (i, j, _) in pc.pairs],
+            np.abs(Dv).max(axis=1), np.abs(DEN).max(axis=1), [pc.P[j] for j in vj])
+    got = pc.cache["mvc_base"] = (vj, Nv, Dv, M1, M2, DEN, pi, pj, rest)
     return got
 
 
@@ -367,20 +373,33 @@ def mvc_candidates(pc: Piece, A, V, sg) -> CandidateSet:
     cs = pc.cache.get(key)
     if cs is not None:
         return cs
-    vj, Nv, Dv, M1, M2, DEN, pi, pj = _mvc_base(pc, A, V)
+    vj, Nv, Dv, M1, M2, DEN, pi, pj, (prs, fac0, dsv, dsp, dpv) = _mvc_base(pc, A, V)
     na = len(pc.act)
     sd = sg[na:na + len(pi)]
-    keep = (sd != 0.0).nonzero()[0]
-    si, sj = sg[pi[keep]], sg[pj[keep]]
-    Nm = np.concatenate([Nv, sj[:, None] * M1[keep] + si[:, None] * M2[keep]])
-    Dm = np.concatenate([Dv, sd[keep, None] * DEN[keep]])
-    kinds = ["velocity"] * len(vj) + ["mvc"] * len(keep)
-    joints = list(vj) + [-1] * len(keep)
-    pairs = [None] * len(vj) + [pc.pairs[n][:2] for n in keep]
-    dps = [pc.P[j] for j in vj] + [None] * len(keep)
-    facs = [None] * len(vj) + [(pc.R[i], pc.P[j], pc.R[j], pc.P[i], float(sd[n]))
-                               for n in keep for (i, j, _) in (pc.pairs[n],)]
-    cs = pc.cache[key] = CandidateSet(Nm, Dm, kinds, joints, pairs, dps, facs)
+    sdl = sd.tolist()
+    kl = [n for n, v in enumerate(sdl) if v != 0.0]
+    if len(kl) == len(sdl):                  # every pair (the same rows, no gathers)
+        si, sj = sg[pi], sg[pj]
+        Np = sj[:, None] * M1 + si[:, None] * M2
+        Dp = sd[:, None] * DEN
+        dk = dsp
+    else:
+        keep = np.array(kl, int)
+        si, sj = sg[pi[keep]], sg[pj[keep]]
+        Np = sj[:, None] * M1[keep] + si[:, None] * M2[keep]
+        Dp = sd[keep, None] * DEN[keep]
+        dk = dsp[keep]
+    Nm = np.concatenate([Nv, Np])
+    Dm = np.concatenate([Dv, Dp])
+    nk = len(kl)
+    kinds = ["velocity"] * len(vj) + ["mvc"] * nk
+    joints = list(vj) + [-1] * nk
+    pairs = [None] * len(vj) + [prs[n] for n in kl]
+    dps = dpv + [None] * nk
+    facs = [None] * len(vj) + [fac0[n] + (sdl[n],) for n in kl]
+    # max |D| per row: from the cached row maxima where every sign is +-1 (else computed)
+    dsc = np.concatenate([dsv, dk]) if all(sdl[n] in (1.0, -1.0) for n in kl) else None
+    cs = pc.cache[key] = CandidateSet(Nm, Dm, kinds, joints, pairs, dps, facs, dsc)
     return cs
 
 
