@@ -414,11 +414,12 @@ def _first_root_small(rows: list, n: int, hi_t: float) -> float:
     return _polish_lists(_cands_small(rows, hi_t), hi_t)
 
 
-def _cands_small(rows: list, hi_t: float, width: int = 0) -> list:
+def _cands_small(rows: list, hi_t: float, width: int = 0, index: bool = False) -> list:
     """:func:`_real_roots` (offset 0) on a few rows given as lists: ``[(row, root), ...]``
-    (``width``: the row width of the batch the rows belong to, as there)."""
-    kept, tops = [], []
-    for r in rows:
+    (``width``: the row width of the batch the rows belong to, as there; with ``index``
+    ``[(row, root, index of the row in rows), ...]``)."""
+    kept, tops, ks = [], [], []
+    for k, r in enumerate(rows):
         thr = 1e-14 * max(map(abs, r))
         top = len(r)
         for j in range(len(r) - 1, -1, -1):
@@ -428,6 +429,7 @@ def _cands_small(rows: list, hi_t: float, width: int = 0) -> list:
         if top >= 2:
             kept.append(r)
             tops.append(top)
+            ks.append(k)
     if not kept:
         return []
     n_ = max(max(tops), width)
@@ -435,10 +437,10 @@ def _cands_small(rows: list, hi_t: float, width: int = 0) -> list:
     Ct = [r[:n_] for r in kept]
     cands = []
     if D == 1:
-        for c in Ct:
+        for c, k in zip(Ct, ks):
             re = -c[0] / c[1]
             if (re != 0) and re > T_MIN - 1e-6 and re <= hi_t + 1e-6:
-                cands.append((c, re))
+                cands.append((c, re, k) if index else (c, re))
         return cands
     firsts, subs = [], []
     same = min(tops) == n_
@@ -453,12 +455,12 @@ def _cands_small(rows: list, hi_t: float, width: int = 0) -> list:
     comps = np.array(subs)                    # the subdiagonal ones (first rows zero)
     comps[:, 0, :] = firsts
     ev = _eigvals(comps).tolist()
-    for c, zs in zip(Ct, ev):
+    for c, zs, k in zip(Ct, ev, ks):
         for z in zs:
             re, im = z.real, z.imag
             if abs(im) <= IMAG_TOL * (1 + abs(re)) and (re != 0 or im != 0) \
                     and re > T_MIN - 1e-6 and re <= hi_t + 1e-6:
-                cands.append((c, re))
+                cands.append((c, re, k) if index else (c, re))
     return cands
 
 
@@ -505,6 +507,9 @@ def earliest_roots_each(C: np.ndarray, x0: float, lo: np.ndarray, hi: np.ndarray
     if m == 0 or n < 2:
         return out
     C = shift_rows(C, x0)
+    if m <= STAGE_ROWS:                       # a few rows: the plain-float route
+        return _roots_each_small(C.tolist(), n, lo.tolist(), hi.tolist(),
+                                 None if nonzero is None else list(nonzero))
     i0 = _lead_index(C, SIGN_ZERO)
     for r in i0.nonzero()[0]:
         i0[r] = 0 if nonzero is not None and nonzero[r] else lead_zeros(C[r], SIGN_ZERO)
@@ -532,3 +537,51 @@ def earliest_roots_each(C: np.ndarray, x0: float, lo: np.ndarray, hi: np.ndarray
     out[keep] = np.minimum(best, hi[keep])
     out[keep[~np.isfinite(best)]] = math.inf
     return out
+
+
+def _roots_each_small(rows: list, n: int, lo: list, hi: list, nonzero=None) -> np.ndarray:
+    """:func:`earliest_roots_each` after the shift for a few rows given as lists: the same
+    arithmetic in plain floats (the Bernstein product, the eigenvalues and Newton's sums
+    stay the same numpy calls on the same arrays), so the same result."""
+    out = [math.inf] * len(rows)
+    kr, kc, khi, klo = [], [], [], []
+    for k, r in enumerate(rows):              # divide out the zeros at the current point
+        ac = [abs(v) for v in r]
+        mx = max(ac)
+        i0 = n
+        if mx != 0.0:
+            t = SIGN_ZERO * mx
+            i0 = 0
+            while not ac[i0] > t:
+                i0 += 1
+        if i0:
+            i0 = 0 if nonzero is not None and nonzero[k] else lead_zeros(r, SIGN_ZERO)
+        if i0 >= n - 1:
+            continue
+        kr.append(k)
+        kc.append(r[i0:] + [0.0] * i0 if i0 else r)
+        khi.append(hi[k] * (1 + 1e-12) + 1e-14)
+        klo.append(lo[k] - 1e-12)
+    if not kc:
+        return np.array(out)
+    B = ((np.array(kc) * np.array(khi)[:, None] ** _EXPF[:n]) @ _bernstein_matrix(n)).tolist()
+    live = []
+    for q, b in enumerate(B):                 # the Bernstein screen, per row's interval
+        tol = 1e-14 * max(map(abs, b))
+        if not (all(v > tol for v in b) or all(v < -tol for v in b)):
+            live.append(q)
+    if not live:
+        return np.array(out)
+    cands = _cands_small([kc[q] for q in live], max(khi[q] for q in live), index=True)
+    if not cands:
+        return np.array(out)
+    tt = _newton(np.array([c for c, _, _ in cands]), np.array([t for _, t, _ in cands]))
+    best = [math.inf] * len(kc)
+    for (_, _, li), v in zip(cands, tt.tolist()):
+        q = live[li]
+        if v > T_MIN and v <= khi[q] and v >= klo[q] and v < best[q]:
+            best[q] = v
+    for q, k in enumerate(kr):
+        if best[q] < math.inf:
+            out[k] = min(best[q], hi[k])
+    return np.array(out)
