@@ -53,6 +53,15 @@ def _with_cpu(benchmark, f, *args, **kwargs):
 # alternating calls in one process, CPU medians of 50 on the loaded machine, exam 18.40 ->
 # 18.86 ms, 7-DoF cubic 44.75 -> 46.14, 7-DoF spline 117.9 -> 119.9, UR5 phase_plane
 # 100.2 -> 103.1 (paired ratios 1.029, 1.022, 1.030, 1.020).
+# Round 4 (s7-speed): numpy wrappers bypassed (convolve, einsum, argmax, nonzero, np.roots,
+# int exponent casts), series memoised per curve and point, candidate sets built from
+# per-piece parts, the ceiling-meet search in plain floats; bit-identical on 186 problems
+# (T, switching points, sampled q, q', q'', b, t(s)).  Paired alternating calls in one
+# process, CPU medians of 50 (load 7-9 on 2 cores), main 2f73d0b -> s7-speed: exam 14.96 ->
+# 13.05 ms, 7-DoF cubic 35.7 -> 31.5, 7-DoF spline 84.3 -> 73.7, UR5 phase_plane 64.2 -> 56.8
+# (paired ratios 0.875, 0.896, 0.884, 0.874).  The targets (5 / 20 ms) are not met: the
+# time is spread over ~10^4 Python-level operations per solve (no function above 6 % own
+# time); LAPACK's eigenvalues are 7-8 % of it, the event root searches 30-40 %.
 def test_bench_phase_plane_exam_cubic(benchmark):
     # the exam's 2-DoF cubic: target < 5 ms
     path = cubic_hermite_path([np.pi / 2, np.pi], [0, 0], [-2.5, 2.5], [-0.3, -0.1])
