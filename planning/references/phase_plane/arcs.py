@@ -36,11 +36,12 @@ import math
 import numpy as np
 
 from .polynomials import (
-    _EXP,
+    _EXPF,
     CROSS_NEAR,
     ROOT_NEAR,
     SQUARE_ZERO,
     amax,
+    conv,
     cross_order,
     first_significant,
     laurent_shifted,
@@ -68,11 +69,15 @@ class Curve:
     """A rational curve b = N/D on one piece, with what it is (kind, joint, sign, pair)."""
 
     __slots__ = ("N", "D", "kind", "joint", "sigma", "pair", "useg", "cst", "key", "x0",
-                 "nloc", "dp", "_dmax", "_dpx", "_dx", "_nlx", "fac")
+                 "nloc", "dp", "_dmax", "_dpx", "_dx", "_nlx", "fac", "memo")
 
     def __init__(self, N, D, kind, joint=-1, sigma=0.0, pair=None, useg=None, cst=0.0,
-                 key=None, x0=None, nloc=None, dp=None, dmax=None, dpx=None, fac=None):
+                 key=None, x0=None, nloc=None, dp=None, dmax=None, dpx=None, fac=None,
+                 memo=None):
         self.N, self.D, self.kind, self.joint, self.sigma = N, D, kind, joint, sigma
+        #: series already computed, by point: {x: Laurent series}, {("d", x): d_lead}
+        #: (the curve's coefficients never change; shared by copies of the same curve)
+        self.memo = {} if memo is None else memo
         # derived coefficients, computed once when first needed (see dmax(), slope parts)
         self._dmax, self._dpx, self._dx, self._nlx = dmax, dpx, None, None
         self.pair, self.useg, self.cst, self.key = pair, useg, cst, key
@@ -101,18 +106,22 @@ class Curve:
         """Taylor coefficients of D about x."""
         if self.dp is not None:
             p = shift(self.dp, x)
-            return np.convolve(p, p)
+            return conv(p, p)
         return shift(self.D, x)
 
     def d_lead(self, x: float):
         """Taylor coefficients of D about x and the order of D's zero there (None: decided
         by :func:`first_significant`; from q_j' where D = q_j'^2, see square_series)."""
-        if self.dp is not None:
-            return square_series(shift(self.dp, x))
-        d = shift(self.D, x)
-        if self.fac is not None and abs(d[0]) <= CROSS_NEAR * amax(d):
-            return d, cross_order(self.fac, x)
-        return d, None
+        got = self.memo.get(("d", x))
+        if got is None:
+            if self.dp is not None:
+                got = square_series(shift(self.dp, x))
+            else:
+                d = shift(self.D, x)
+                got = (d, cross_order(self.fac, x)) if self.fac is not None and \
+                    abs(d[0]) <= CROSS_NEAR * amax(d) else (d, None)
+            self.memo[("d", x)] = got
+        return got
 
     def n_lead(self, x: float, m=None):
         """Taylor coefficients of N about x and the order of N's zero there (None: decided
@@ -148,12 +157,12 @@ class Curve:
             if len(self.dp) <= 1:
                 return 0.0
             if self._dpx is None:
-                self._dpx = self.dp[1:] * _EXP[1:len(self.dp)]
+                self._dpx = self.dp[1:] * _EXPF[1:len(self.dp)]
             return 2.0 * pval(self.dp, x) * pval(self._dpx, x)
         if len(self.D) <= 1:
             return 0.0
         if self._dx is None:
-            self._dx = self.D[1:] * _EXP[1:len(self.D)]
+            self._dx = self.D[1:] * _EXPF[1:len(self.D)]
         return pval(self._dx, x)
 
     def nx_at(self, x: float) -> float:
@@ -162,15 +171,19 @@ class Curve:
         if len(nl) <= 1:
             return 0.0
         if self._nlx is None:
-            self._nlx = nl[1:] * _EXP[1:len(nl)]
+            self._nlx = nl[1:] * _EXPF[1:len(nl)]
         return pval(self._nlx, x - self.x0)
 
 
 def curve_series(c: Curve, x0: float):
-    """Laurent series of c's b = N/D at x0 (:func:`laurent`) from the anchored N."""
-    d, i_d = c.d_lead(x0)
-    n, i_n = c.n_lead(x0, None if i_d is None or c.dp is None else i_d // 2)
-    return laurent_shifted(n, d, i_n=i_n, i_d=i_d)
+    """Laurent series of c's b = N/D at x0 (:func:`laurent`) from the anchored N (computed
+    once per point: the passes compare the same curves at an event point repeatedly)."""
+    L = c.memo.get(x0, False)
+    if L is False:
+        d, i_d = c.d_lead(x0)
+        n, i_n = c.n_lead(x0, None if i_d is None or c.dp is None else i_d // 2)
+        L = c.memo[x0] = laurent_shifted(n, d, i_n=i_n, i_d=i_d)
+    return L
 
 
 def curve_n_at(c: Curve, x0: float) -> tuple[float, float]:
@@ -195,12 +208,13 @@ class CandidateSet:
     __slots__ = ("Nm", "Dm", "Dscale", "events", "kinds", "joints", "pairs", "dps", "_curves",
                  "n", "_dlim", "facs")
 
-    def __init__(self, Nm, Dm, kinds, joints, pairs, dps, facs=None):
+    def __init__(self, Nm, Dm, kinds, joints, pairs, dps, facs=None, dscale=None):
         self.Nm, self.Dm = Nm, Dm
         self.kinds, self.joints, self.pairs, self.dps = kinds, joints, pairs, dps
         self.facs = facs if facs is not None else [None] * len(kinds)
         self.n = len(kinds)
-        self.Dscale = np.abs(Dm).max(axis=1) if self.n else np.zeros(0)
+        self.Dscale = dscale if dscale is not None else \
+            (np.abs(Dm).max(axis=1) if self.n else np.zeros(0))
         self._curves = [None] * self.n
         self._dlim = None
         self.events = {}
@@ -223,7 +237,7 @@ class CandidateSet:
         if not self.n:
             return []
         n, m = self.Nm.shape[1], self.Dm.shape[1]
-        pw = x ** _EXP[:max(n, m)]
+        pw = x ** _EXPF[:max(n, m)]
         dv = (self.Dm @ pw[:m]).tolist()
         nv = (self.Nm @ pw[:n]).tolist()
         sc = self._dlim
@@ -258,7 +272,7 @@ def free_curve(pc: Piece, A, x0: float, w, d: int, sp: float, j: int) -> Curve:
     if fd is None:
         P = pc.P[j]
         fd = pc.cache[("fd", j)] = (amax(pc.D[j]),
-                                    P[1:] * _EXP[1:len(P)] if len(P) > 1 else None)
+                                    P[1:] * _EXPF[1:len(P)] if len(P) > 1 else None)
     q0 = pval(pc.Q[j], x0)
     cst = w[j] - 2.0 * sig * A[j] * q0
     N = N0.copy()
@@ -285,7 +299,7 @@ def free_slopes(pc: Piece, A, x0: float, b0: float, d: int, sg):
     is a 0/0 limit: to be matched through its series)."""
     Pm, dPm, Dmax, nP = pc.free_base()
     na = len(pc.act)
-    pw = x0 ** _EXP[:nP]
+    pw = x0 ** _EXPF[:nP]
     P_ = (Pm @ pw).tolist()
     dP_ = (dPm @ pw[:dPm.shape[1]]).tolist()
     Dl = pc.cache.get("Dmax_list")
@@ -343,7 +357,12 @@ def _mvc_base(pc: Piece, A, V):
         DEN[n, :len(den)] = den
     pi = np.array([pos[i] for (i, _, _) in pc.pairs], int)
     pj = np.array([pos[j] for (_, j, _) in pc.pairs], int)
-    got = pc.cache["mvc_base"] = (vj, Nv, Dv, M1, M2, DEN, pi, pj)
+    # the sign-independent parts of what each candidate set holds: pairs, the cross-term
+    # factors, max |D| of each row (the signs are +-1: |s D| = |D|), q_j' of the rows
+    rest = ([(i, j) for (i, j, _) in pc.pairs],
+            [(pc.R[i], pc.P[j], pc.R[j], pc.P[i]) for (i, j, _) in pc.pairs],
+            np.abs(Dv).max(axis=1), np.abs(DEN).max(axis=1), [pc.P[j] for j in vj])
+    got = pc.cache["mvc_base"] = (vj, Nv, Dv, M1, M2, DEN, pi, pj, rest)
     return got
 
 
@@ -354,20 +373,33 @@ def mvc_candidates(pc: Piece, A, V, sg) -> CandidateSet:
     cs = pc.cache.get(key)
     if cs is not None:
         return cs
-    vj, Nv, Dv, M1, M2, DEN, pi, pj = _mvc_base(pc, A, V)
+    vj, Nv, Dv, M1, M2, DEN, pi, pj, (prs, fac0, dsv, dsp, dpv) = _mvc_base(pc, A, V)
     na = len(pc.act)
     sd = sg[na:na + len(pi)]
-    keep = np.nonzero(sd != 0.0)[0]
-    si, sj = sg[pi[keep]], sg[pj[keep]]
-    Nm = np.concatenate([Nv, sj[:, None] * M1[keep] + si[:, None] * M2[keep]])
-    Dm = np.concatenate([Dv, sd[keep, None] * DEN[keep]])
-    kinds = ["velocity"] * len(vj) + ["mvc"] * len(keep)
-    joints = list(vj) + [-1] * len(keep)
-    pairs = [None] * len(vj) + [pc.pairs[n][:2] for n in keep]
-    dps = [pc.P[j] for j in vj] + [None] * len(keep)
-    facs = [None] * len(vj) + [(pc.R[i], pc.P[j], pc.R[j], pc.P[i], float(sd[n]))
-                               for n in keep for (i, j, _) in (pc.pairs[n],)]
-    cs = pc.cache[key] = CandidateSet(Nm, Dm, kinds, joints, pairs, dps, facs)
+    sdl = sd.tolist()
+    kl = [n for n, v in enumerate(sdl) if v != 0.0]
+    if len(kl) == len(sdl):                  # every pair (the same rows, no gathers)
+        si, sj = sg[pi], sg[pj]
+        Np = sj[:, None] * M1 + si[:, None] * M2
+        Dp = sd[:, None] * DEN
+        dk = dsp
+    else:
+        keep = np.array(kl, int)
+        si, sj = sg[pi[keep]], sg[pj[keep]]
+        Np = sj[:, None] * M1[keep] + si[:, None] * M2[keep]
+        Dp = sd[keep, None] * DEN[keep]
+        dk = dsp[keep]
+    Nm = np.concatenate([Nv, Np])
+    Dm = np.concatenate([Dv, Dp])
+    nk = len(kl)
+    kinds = ["velocity"] * len(vj) + ["mvc"] * nk
+    joints = list(vj) + [-1] * nk
+    pairs = [None] * len(vj) + [prs[n] for n in kl]
+    dps = dpv + [None] * nk
+    facs = [None] * len(vj) + [fac0[n] + (sdl[n],) for n in kl]
+    # max |D| per row: from the cached row maxima where every sign is +-1 (else computed)
+    dsc = np.concatenate([dsv, dk]) if all(sdl[n] in (1.0, -1.0) for n in kl) else None
+    cs = pc.cache[key] = CandidateSet(Nm, Dm, kinds, joints, pairs, dps, facs, dsc)
     return cs
 
 
@@ -388,7 +420,7 @@ def curve_w(pc: Piece, c: Curve, x: float) -> np.ndarray:
     d, i_d = c.d_lead(x)
     for j in pc.act:
         Dj, o_j = square_series(shift(pc.P[j], x))
-        num = np.convolve(Dj, n)
+        num = conv(Dj, n)
         L = laurent_shifted(num, d, i_n=o_j + i_n if i_n < len(n) else len(num), i_d=i_d)
         w[j] = laurent_value(L) if L is not None else math.inf
     return w
@@ -408,7 +440,7 @@ def _free_event_parts(pc: Piece, A, V, i: int, sigma: float):
         if m == i:
             continue
         X = pc.cross(m, i)                    # q_m'' q_i' - q_i'' q_m'
-        base = sigma * A[i] * np.convolve(pc.P[m], Pi2)
+        base = sigma * A[i] * conv(pc.P[m], Pi2)
         am = A[m] * Pi3
         rb += [padd(base, -am), padd(base, am)]
         rm += [X, X]
@@ -494,14 +526,14 @@ def curve_events(pc: Piece, A, V, c: Curve) -> np.ndarray:
             out += [padd(base, -A[m] * Pj3), padd(base, A[m] * Pj3)]
     else:
         N, D = c.N, c.D
-        Nx, Dx = N[1:] * _EXP[1:len(N)], D[1:] * _EXP[1:len(D)]
-        W = padd(np.convolve(Nx, D) if len(N) > 1 else np.zeros(1),
-                 -np.convolve(N, Dx) if len(D) > 1 else np.zeros(1)) / pc.L
-        D2 = np.convolve(D, D)
-        ND = np.convolve(N, D)
+        Nx, Dx = N[1:] * _EXPF[1:len(N)], D[1:] * _EXPF[1:len(D)]
+        W = padd(conv(Nx, D) if len(N) > 1 else np.zeros(1),
+                 -conv(N, Dx) if len(D) > 1 else np.zeros(1)) / pc.L
+        D2 = conv(D, D)
+        ND = conv(N, D)
         d2max = amax(D2)
         for m in pc.act:
-            base = padd(np.convolve(pc.P[m], W), 2.0 * np.convolve(pc.R[m], ND))
+            base = padd(conv(pc.P[m], W), 2.0 * conv(pc.R[m], ND))
             sc = amax(base) + 2 * A[m] * d2max
             for sgn in (1.0, -1.0):
                 e = padd(base, -sgn * 2.0 * A[m] * D2)
@@ -553,7 +585,7 @@ def meet_polynomial(c: Curve, cu: Curve) -> np.ndarray:
     """N_c D_u - N_u D_c (or N_c - N_u for a shared D): zero where the curves meet."""
     if cu.D is c.D:
         return padd(c.N, -cu.N)
-    return padd(np.convolve(c.N, cu.D), -np.convolve(cu.N, c.D))
+    return padd(conv(c.N, cu.D), -conv(cu.N, c.D))
 
 
 def meet_series(c: Curve, cu: Curve, x: float) -> np.ndarray:
@@ -584,7 +616,7 @@ def meet_series_nz(c: Curve, cu: Curve, x: float):
         sc = abs(n_c[0]) + abs(n_u[0])
     else:
         d_c, d_u = c.d_series(x), cu.d_series(x)
-        mp = padd(np.convolve(n_c, d_u), -np.convolve(n_u, d_c))
+        mp = padd(conv(n_c, d_u), -conv(n_u, d_c))
         sc = abs(n_c[0] * d_u[0]) + abs(n_u[0] * d_c[0])
     a = [abs(v) for v in mp[:3].tolist()] + [0.0, 0.0]
     nz = a[0] > MEET_ZERO * sc and a[0] > ROOT_NEAR * a[1] and a[0] > ROOT_NEAR ** 2 * a[2]

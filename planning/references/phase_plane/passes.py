@@ -48,7 +48,7 @@ from .arcs import (
     state_w,
 )
 from .polynomials import (
-    _EXP,
+    _EXPF,
     amax,
     compare,
     laurent_value,
@@ -132,7 +132,7 @@ def _snap_to_zero_velocity(pc, x):
     pmax = pc.cache.get("pmax")
     if pmax is None:
         pmax = pc.cache["pmax"] = [SNAP_REL * v for v in np.abs(Pm).max(axis=1).tolist()]
-    if not any(abs(v) <= t for v, t in zip((Pm @ (x ** _EXP[:nP])).tolist(), pmax)):
+    if not any(abs(v) <= t for v, t in zip((Pm @ (x ** _EXPF[:nP])).tolist(), pmax)):
         return x                              # no joint near a zero of q_j' (one product)
     for j in pc.act:
         P = pc.P[j]
@@ -142,7 +142,7 @@ def _snap_to_zero_velocity(pc, x):
         v = pval(P, x)
         if abs(v) > SNAP_REL * sc:
             continue
-        dP = P[1:] * _EXP[1:len(P)]
+        dP = P[1:] * _EXPF[1:len(P)]
         xs = x
         for _ in range(3):
             dv = pval(dP, xs)
@@ -398,7 +398,7 @@ class Solver:
         is_set = isinstance(ceil, CandidateSet)
         if not math.isfinite(b0):
             curves = ceil.curves if is_set else ceil
-            jd = int(np.argmax(w))
+            jd = int(w.argmax())
             for c in curves:
                 L = curve_series(c, x0)
                 if L is None or laurent_value(L) != math.inf:
@@ -539,7 +539,7 @@ class Solver:
             tt = earliest_roots_each(mp, 0.0, lo_r, hi_r, nzr)
         elif sel.any():
             tt[sel] = earliest_roots_each(mp, 0.0, lo_r[sel], hi_r[sel], nzr[sel])
-        hit = np.nonzero(np.isfinite(tt))[0]
+        hit = np.isfinite(tt).nonzero()[0]
         if hit.size and tt[hit[0]] < t:
             t = _polish_meet(c, segs[hit[0]].curve, x, float(tt[hit[0]]), d)
         return t
@@ -631,7 +631,7 @@ def _find_u(useg, k, x):
         return None
     c = best.curve
     return Curve(c.N, c.D, c.kind, c.joint, c.sigma, c.pair, best, c.cst, x0=c.x0,
-                 nloc=c.nloc, dp=c.dp, dmax=c._dmax, dpx=c._dpx, fac=c.fac)
+                 nloc=c.nloc, dp=c.dp, dmax=c._dmax, dpx=c._dpx, fac=c.fac, memo=c.memo)
 
 
 def solve_segments(pieces, btype, A, V):

@@ -17,6 +17,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numpy._core.multiarray import correlate as _correlate
 
 #: Largest polynomial length handled by the binomial table (degree 63: products of
 #: four cubic factors have degree 12, so this is never reached in practice).
@@ -26,6 +27,9 @@ for _m in range(NB):
     for _k in range(_m + 1):
         _BIN[_k, _m] = math.comb(_m, _k)
 _EXP = np.arange(NB)
+#: The same exponents as floats, for products and powers: float64 operands skip numpy's
+#: int-to-float cast (~0.8 us a call on these small arrays; the same values).
+_EXPF = _EXP.astype(float)
 _POW2 = 2.0 ** _EXP
 #: Relative size under which a Taylor coefficient counts as an exact zero: products
 #: of cubics evaluated in double precision carry ~1e-15 relative round-off; 1e-13
@@ -63,7 +67,7 @@ def _shift_matrix(x0: float, n: int) -> np.ndarray:
             _SHIFT_CACHE.clear()
         pw = _SHIFT_POW.get(n)
         if pw is None:
-            pw = _SHIFT_POW[n] = np.maximum(_EXP[None, :n] - _EXP[:n, None], 0)
+            pw = _SHIFT_POW[n] = np.maximum(_EXPF[None, :n] - _EXPF[:n, None], 0.0)
         M = _SHIFT_CACHE[key] = _BIN[:n, :n] * (x0 ** pw)
     return M
 
@@ -86,6 +90,8 @@ def shift_rows(C: np.ndarray, x0: float) -> np.ndarray:
 
 def padd(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Sum of two coefficient arrays of any lengths."""
+    if len(a) == len(b):
+        return a + b                          # (the same sums, one call)
     if len(a) < len(b):
         a, b = b, a
     r = a.copy()
@@ -98,11 +104,19 @@ def psub(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return padd(a, -b)
 
 
+def conv(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """``conv(a, b)`` of two non-empty 1-D float arrays: the same call of numpy's
+    correlate, without np.convolve's argument conversion and checks (~1.2 us a call)."""
+    if len(b) > len(a):
+        a, b = b, a
+    return _correlate(a, b[::-1], "full")
+
+
 def pder(a: np.ndarray) -> np.ndarray:
     """Derivative (in x) of a coefficient array."""
     if len(a) == 1:
         return np.zeros(1)
-    return a[1:] * _EXP[1:len(a)]
+    return a[1:] * _EXPF[1:len(a)]
 
 
 def amax(a: np.ndarray) -> float:
@@ -114,7 +128,7 @@ def amax(a: np.ndarray) -> float:
 def pval(a: np.ndarray, x: float) -> float:
     """Value at a scalar ``x`` (Horner in Python floats: faster than numpy for n <= 13)."""
     r = 0.0
-    for c in a[::-1].tolist():
+    for c in reversed(a.tolist()):
         r = r * x + c
     return r
 
@@ -181,7 +195,7 @@ def square_series(p: np.ndarray):
     :math:`|q_j'|` is 1e-7 of its maximum next to a double zero (a pass-through stop, 3e-4
     away) read as a zero of D: b = N/D there is finite, and the pass took it for infinite
     (b = inf away from the stop: no admissible continuation)."""
-    return np.convolve(p, p), 2 * lead_zeros(p, SQUARE_ZERO)
+    return conv(p, p), 2 * lead_zeros(p, SQUARE_ZERO)
 
 
 #: A Taylor coefficient of D counts as zero only well below this fraction (relative):
@@ -206,9 +220,9 @@ def cross_order(fac, x: float) -> int:
         c = shift(a, x)
         c[:first_significant(c)] = 0.0
         f.append(c)
-    D = padd(np.convolve(f[0], f[1]), -np.convolve(f[2], f[3]))
-    M = padd(np.convolve(shift(np.abs(ri), ax), shift(np.abs(pj), ax)),
-             np.convolve(shift(np.abs(rj), ax), shift(np.abs(pi_), ax)))
+    D = padd(conv(f[0], f[1]), -conv(f[2], f[3]))
+    M = padd(conv(shift(np.abs(ri), ax), shift(np.abs(pj), ax)),
+             conv(shift(np.abs(rj), ax), shift(np.abs(pi_), ax)))
     for k, (dk, mk) in enumerate(zip(D.tolist(), M.tolist())):
         if abs(dk) > TAYLOR_ZERO * mk:
             return k
@@ -319,7 +333,7 @@ def side_sign(P: np.ndarray, x0: float, d: int) -> float:
 
 def side_signs(C: np.ndarray, bound: np.ndarray, x0: float, d: int) -> np.ndarray:
     """:func:`side_sign` of every row of ``C``; ``bound`` = ``|C| @ 2**k`` (precomputed)."""
-    v = (C @ (x0 ** _EXP[:C.shape[1]])).tolist()
+    v = (C @ (x0 ** _EXPF[:C.shape[1]])).tolist()
     bl = bound.tolist() if isinstance(bound, np.ndarray) else bound
     out = []
     for r, vr in enumerate(v):                # np.sign and the near test, in plain floats
@@ -336,6 +350,8 @@ def stack(polys, width: int | None = None) -> np.ndarray:
     if not polys:                             # (a piece on which no joint moves)
         return np.zeros((0, width or 1))
     n = width or max(len(p) for p in polys)
+    if all(len(p) == n for p in polys):
+        return np.array(polys, dtype=float)
     out = np.zeros((len(polys), n))
     for r, p in enumerate(polys):
         out[r, :len(p)] = p

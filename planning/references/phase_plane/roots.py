@@ -13,15 +13,16 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numpy._core._multiarray_umath import c_einsum
 from numpy.linalg import _umath_linalg
 
-from .polynomials import _EXP, IMAG_TOL, SIGN_ZERO, T_MIN, lead_zeros, shift_rows
+from .polynomials import _EXP, _EXPF, IMAG_TOL, SIGN_ZERO, T_MIN, lead_zeros, shift_rows
 
 
 def _lead_index(C: np.ndarray, tol: float) -> np.ndarray:
     A_ = np.abs(C)
     mx = A_.max(axis=1)
-    idx = np.argmax(A_ > tol * mx[:, None], axis=1)
+    idx = (A_ > tol * mx[:, None]).argmax(axis=1)
     idx[mx == 0.0] = C.shape[1]             # no significant coefficient (tol < 1)
     return idx
 
@@ -43,7 +44,7 @@ def _roots_rows(C: np.ndarray) -> np.ndarray:
 def _newton(Cr: np.ndarray, t: np.ndarray, steps: int = 2) -> np.ndarray:
     """Polish roots ``t`` of rows ``Cr`` by Newton steps (limited to small corrections)."""
     tp = Cr.shape[1]
-    dC = Cr[:, 1:] * _EXP[1:tp]
+    dC = Cr[:, 1:] * _EXPF[1:tp]
     if Cr.shape[0] <= 8:
         # the same operations with the per-root scalars as plain floats: powers by the
         # running product (as np.vander), the sums by the same einsum
@@ -58,8 +59,8 @@ def _newton(Cr: np.ndarray, t: np.ndarray, steps: int = 2) -> np.ndarray:
                     r.append(p)
                 rows.append(r)
             pw = np.array(rows)
-            f = np.einsum("ij,ij->i", Cr, pw).tolist()
-            g = np.einsum("ij,ij->i", dC, pw[:, :tp - 1]).tolist()
+            f = c_einsum("ij,ij->i", Cr, pw).tolist()
+            g = c_einsum("ij,ij->i", dC, pw[:, :tp - 1]).tolist()
             new = []
             for tk, fk, gk in zip(tl, f, g):
                 step = fk / gk if gk != 0 else 0.0
@@ -68,8 +69,8 @@ def _newton(Cr: np.ndarray, t: np.ndarray, steps: int = 2) -> np.ndarray:
         return np.array(tl)
     for _ in range(steps):
         pw = np.vander(t, tp, increasing=True)
-        f = np.einsum("ij,ij->i", Cr, pw)
-        g = np.einsum("ij,ij->i", dC, pw[:, :tp - 1])
+        f = c_einsum("ij,ij->i", Cr, pw)
+        g = c_einsum("ij,ij->i", dC, pw[:, :tp - 1])
         with np.errstate(all="ignore"):
             step = np.where(g != 0, f / g, 0.0)
         t = t - np.where(np.abs(step) <= 1e-3 * (1 + np.abs(t)), step, 0.0)
@@ -122,11 +123,11 @@ def _real_roots(C: np.ndarray, off: float, hi_t: float, index: bool = False,
     dropped; a genuine root at exactly 0 was divided out before)."""
     A_ = np.abs(C)
     sig = A_ > 1e-14 * A_.max(axis=1, keepdims=True)
-    top = C.shape[1] - np.argmax(sig[:, ::-1], axis=1)
+    top = C.shape[1] - sig[:, ::-1].argmax(axis=1)
     keep = top >= 2
     if not keep.any():
         return None
-    kept = np.nonzero(keep)[0]
+    kept = keep.nonzero()[0]
     if kept.size < C.shape[0]:
         C, top = C[keep], top[keep]
     n = max(int(top.max()), width)           # width: that of a larger batch (same padding)
@@ -136,7 +137,8 @@ def _real_roots(C: np.ndarray, off: float, hi_t: float, index: bool = False,
     if D == 1:
         r = (-Ct[:, 0] / Ct[:, 1])[:, None].astype(complex)
     elif deg.min() == D:                      # one degree: the plain companion matrices
-        comp = np.broadcast_to(_subdiagonal(D), (m, D, D)).copy()
+        comp = np.empty((m, D, D))
+        comp[...] = _subdiagonal(D)           # (np.broadcast_to(...).copy(): ~8 us more)
         comp[:, 0, :] = -Ct[:, -2::-1] / Ct[:, -1:]
         r = _eigvals(comp)
     else:
@@ -160,7 +162,7 @@ def _real_roots(C: np.ndarray, off: float, hi_t: float, index: bool = False,
     # non-finite imaginary parts)
     ok = (np.abs(im) <= IMAG_TOL * (1 + np.abs(re))) & ((re != 0) | (im != 0)) \
         & (re_o > T_MIN - 1e-6) & (re_o <= hi_t + 1e-6)
-    rows, cols = np.nonzero(ok)
+    rows, cols = ok.nonzero()
     if not rows.size:
         return None
     if index:
@@ -215,7 +217,7 @@ def _first_root_batch(C: np.ndarray, off: float, hi_t: float) -> float:
         return math.inf if got is None else _polish_min([got], off, hi_t)
     A_ = np.abs(C)
     sig = A_ > 1e-14 * A_.max(axis=1, keepdims=True)
-    n = int((C.shape[1] - np.argmax(sig[:, ::-1], axis=1)).max())
+    n = int((C.shape[1] - sig[:, ::-1].argmax(axis=1)).max())
     C = C[:, :n]                              # the width one call would use (padding D)
     done = np.zeros(m, bool)
     cands = []
@@ -224,7 +226,7 @@ def _first_root_batch(C: np.ndarray, off: float, hi_t: float) -> float:
         live = ~done
         if frac < 1.0:
             live &= ~_no_root_screen(C, h)
-        idx = np.nonzero(live)[0]
+        idx = live.nonzero()[0]
         if idx.size:
             if idx.size <= STAGE_ROWS:
                 cands += _cands_small(C[idx].tolist(), hi_t, width=n)
@@ -261,7 +263,7 @@ def _no_root_screen(C: np.ndarray, span: float) -> np.ndarray:
     on that interval has the same strict sign (exact and conservative; the convex hull
     property of the Bernstein form)."""
     n = C.shape[1]
-    B = (C * span ** _EXP[:n]) @ _bernstein_matrix(n)
+    B = (C * span ** _EXPF[:n]) @ _bernstein_matrix(n)
     mn, mx = B.min(axis=1), B.max(axis=1)
     tol = 1e-14 * np.maximum(mx, -mn)        # = 1e-14 max|B|
     return (mn > tol) | (mx < -tol)
@@ -345,9 +347,9 @@ def earliest_root(C: np.ndarray, x0: float, d: int, span: float,
         return _earliest_small(C.tolist(), n, d, span,
                                None if nonzero is None else nonzero.tolist())
     if d < 0:
-        C = C * (-1.0) ** _EXP[:n]
+        C = C * (-1.0) ** _EXPF[:n]
     i0 = _lead_index(C, SIGN_ZERO)
-    for r in np.nonzero(i0)[0]:               # small, but not a zero at the point
+    for r in i0.nonzero()[0]:                 # small, but not a zero at the point
         i0[r] = 0 if nonzero is not None and nonzero[r] else lead_zeros(C[r], SIGN_ZERO)
     keep = i0 < n - 1
     C, i0 = C[keep], i0[keep]
@@ -391,7 +393,7 @@ def _earliest_small(rows: list, n: int, d: int, span: float, nonzero=None) -> fl
     if not out:
         return math.inf
     hi_t = span * (1 + 1e-12) + 1e-14
-    B = ((np.array(out) * hi_t ** _EXP[:n]) @ _bernstein_matrix(n)).tolist()
+    B = ((np.array(out) * hi_t ** _EXPF[:n]) @ _bernstein_matrix(n)).tolist()
     live = []
     for r, b in zip(out, B):                  # the Bernstein screen (_no_root_screen)
         mn, mx = min(b), max(b)
@@ -412,11 +414,12 @@ def _first_root_small(rows: list, n: int, hi_t: float) -> float:
     return _polish_lists(_cands_small(rows, hi_t), hi_t)
 
 
-def _cands_small(rows: list, hi_t: float, width: int = 0) -> list:
+def _cands_small(rows: list, hi_t: float, width: int = 0, index: bool = False) -> list:
     """:func:`_real_roots` (offset 0) on a few rows given as lists: ``[(row, root), ...]``
-    (``width``: the row width of the batch the rows belong to, as there)."""
-    kept, tops = [], []
-    for r in rows:
+    (``width``: the row width of the batch the rows belong to, as there; with ``index``
+    ``[(row, root, index of the row in rows), ...]``)."""
+    kept, tops, ks = [], [], []
+    for k, r in enumerate(rows):
         thr = 1e-14 * max(map(abs, r))
         top = len(r)
         for j in range(len(r) - 1, -1, -1):
@@ -426,6 +429,7 @@ def _cands_small(rows: list, hi_t: float, width: int = 0) -> list:
         if top >= 2:
             kept.append(r)
             tops.append(top)
+            ks.append(k)
     if not kept:
         return []
     n_ = max(max(tops), width)
@@ -433,10 +437,10 @@ def _cands_small(rows: list, hi_t: float, width: int = 0) -> list:
     Ct = [r[:n_] for r in kept]
     cands = []
     if D == 1:
-        for c in Ct:
+        for c, k in zip(Ct, ks):
             re = -c[0] / c[1]
             if (re != 0) and re > T_MIN - 1e-6 and re <= hi_t + 1e-6:
-                cands.append((c, re))
+                cands.append((c, re, k) if index else (c, re))
         return cands
     firsts, subs = [], []
     same = min(tops) == n_
@@ -451,12 +455,12 @@ def _cands_small(rows: list, hi_t: float, width: int = 0) -> list:
     comps = np.array(subs)                    # the subdiagonal ones (first rows zero)
     comps[:, 0, :] = firsts
     ev = _eigvals(comps).tolist()
-    for c, zs in zip(Ct, ev):
+    for c, zs, k in zip(Ct, ev, ks):
         for z in zs:
             re, im = z.real, z.imag
             if abs(im) <= IMAG_TOL * (1 + abs(re)) and (re != 0 or im != 0) \
                     and re > T_MIN - 1e-6 and re <= hi_t + 1e-6:
-                cands.append((c, re))
+                cands.append((c, re, k) if index else (c, re))
     return cands
 
 
@@ -503,21 +507,24 @@ def earliest_roots_each(C: np.ndarray, x0: float, lo: np.ndarray, hi: np.ndarray
     if m == 0 or n < 2:
         return out
     C = shift_rows(C, x0)
+    if m <= STAGE_ROWS:                       # a few rows: the plain-float route
+        return _roots_each_small(C.tolist(), n, lo.tolist(), hi.tolist(),
+                                 None if nonzero is None else list(nonzero))
     i0 = _lead_index(C, SIGN_ZERO)
-    for r in np.nonzero(i0)[0]:
+    for r in i0.nonzero()[0]:
         i0[r] = 0 if nonzero is not None and nonzero[r] else lead_zeros(C[r], SIGN_ZERO)
-    keep = np.nonzero(i0 < n - 1)[0]
+    keep = (i0 < n - 1).nonzero()[0]
     C, i0 = C[keep], i0[keep]
     if i0.any():
         C = _drop_leading(C, i0)
     hi_t = hi[keep] * (1 + 1e-12) + 1e-14
     lo_t = lo[keep] - 1e-12
-    B = (C * hi_t[:, None] ** _EXP[:n]) @ _bernstein_matrix(n)
+    B = (C * hi_t[:, None] ** _EXPF[:n]) @ _bernstein_matrix(n)
     tol = 1e-14 * np.abs(B).max(axis=1)
     scr = np.all(B > tol[:, None], axis=1) | np.all(B < -tol[:, None], axis=1)
     if scr.all():
         return out
-    live = np.nonzero(~scr)[0]
+    live = (~scr).nonzero()[0]
     got = _real_roots(C[live], 0.0, float(hi_t[live].max()), index=True)
     if got is None:
         return out
@@ -530,3 +537,51 @@ def earliest_roots_each(C: np.ndarray, x0: float, lo: np.ndarray, hi: np.ndarray
     out[keep] = np.minimum(best, hi[keep])
     out[keep[~np.isfinite(best)]] = math.inf
     return out
+
+
+def _roots_each_small(rows: list, n: int, lo: list, hi: list, nonzero=None) -> np.ndarray:
+    """:func:`earliest_roots_each` after the shift for a few rows given as lists: the same
+    arithmetic in plain floats (the Bernstein product, the eigenvalues and Newton's sums
+    stay the same numpy calls on the same arrays), so the same result."""
+    out = [math.inf] * len(rows)
+    kr, kc, khi, klo = [], [], [], []
+    for k, r in enumerate(rows):              # divide out the zeros at the current point
+        ac = [abs(v) for v in r]
+        mx = max(ac)
+        i0 = n
+        if mx != 0.0:
+            t = SIGN_ZERO * mx
+            i0 = 0
+            while not ac[i0] > t:
+                i0 += 1
+        if i0:
+            i0 = 0 if nonzero is not None and nonzero[k] else lead_zeros(r, SIGN_ZERO)
+        if i0 >= n - 1:
+            continue
+        kr.append(k)
+        kc.append(r[i0:] + [0.0] * i0 if i0 else r)
+        khi.append(hi[k] * (1 + 1e-12) + 1e-14)
+        klo.append(lo[k] - 1e-12)
+    if not kc:
+        return np.array(out)
+    B = ((np.array(kc) * np.array(khi)[:, None] ** _EXPF[:n]) @ _bernstein_matrix(n)).tolist()
+    live = []
+    for q, b in enumerate(B):                 # the Bernstein screen, per row's interval
+        tol = 1e-14 * max(map(abs, b))
+        if not (all(v > tol for v in b) or all(v < -tol for v in b)):
+            live.append(q)
+    if not live:
+        return np.array(out)
+    cands = _cands_small([kc[q] for q in live], max(khi[q] for q in live), index=True)
+    if not cands:
+        return np.array(out)
+    tt = _newton(np.array([c for c, _, _ in cands]), np.array([t for _, t, _ in cands]))
+    best = [math.inf] * len(kc)
+    for (_, _, li), v in zip(cands, tt.tolist()):
+        q = live[li]
+        if v > T_MIN and v <= khi[q] and v >= klo[q] and v < best[q]:
+            best[q] = v
+    for q, k in enumerate(kr):
+        if best[q] < math.inf:
+            out[k] = min(best[q], hi[k])
+    return np.array(out)
