@@ -43,8 +43,9 @@ P_JERK = "fixed-path V+A+J (converged estimate)"
 
 
 #: Grids of the converged estimate: Richardson on the grids refined around the V+A
-#: switches (``refine`` = :data:`JERK_CONVERGENCE_REFINE`), N = 50, 100, 200 (about 26 s
-#: CPU): 1.7404060 s on the exam path, 6.7e-5 (relative) below the asymptotic estimate
+#: switches (``refine`` = :data:`JERK_CONVERGENCE_REFINE`), N = 50, 100, 200 (30 s CPU,
+#: 78 + 116 + 126 IPOPT iterations; with the adaptive barrier update 52 s, 54 + 357 + 112):
+#: 1.7404053 s on the exam path, 6.6e-5 (relative) below the asymptotic estimate
 #: 1.7405231 of the refined N = 100, 200, 400 (order 2.0), which two routes agree on to
 #: 3e-7 (the uniform N = 200, 400, 800: 1.7405225).  The refined 100/200/400 triple costs
 #: about 77 s CPU (168 IPOPT iterations at N = 400) in every comparison run; the uniform

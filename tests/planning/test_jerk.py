@@ -120,7 +120,7 @@ def test_failed_solve_returns_no_number(exam_warm):
     assert r.message == "Maximum_Iterations_Exceeded"
 
 
-def test_failed_attempts_retried_monotone_then_from_quintic(monkeypatch, exam_warm):
+def test_failed_attempts_retried_other_barrier_then_from_quintic(monkeypatch, exam_warm):
     import dataclasses
 
     import planning.references.jerk.solve as sv
@@ -137,13 +137,20 @@ def test_failed_attempts_retried_monotone_then_from_quintic(monkeypatch, exam_wa
             return r
         return run
 
-    # the first attempt fails: the same warm start with the monotone barrier update
+    # the first attempt fails: the same warm start with the other barrier update
+    # (the default is monotone: the retry is adaptive, and monotone after adaptive)
+    assert sv.IPOPT_DEFAULTS["ipopt.mu_strategy"] == "monotone"
     monkeypatch.setattr(sv, "_solve", failing(1))
     r = fixed_path_jerk(EXAM, B_EXAM, n=20, warm=exam_warm)
-    assert [c[1] for c in calls] == [None, "monotone"]
+    assert [c[1] for c in calls] == [None, "adaptive"]
     assert "quintic" not in calls[1][0]
     assert r.details["first_attempt"]["message"] == "forced 1"
     assert [f["message"] for f in r.details["failed_attempts"]] == ["forced 1"]
+    _verified(r, EXAM, B_EXAM)
+    calls.clear()
+    r = fixed_path_jerk(EXAM, B_EXAM, n=20, warm=exam_warm,
+                        ipopt={"ipopt.mu_strategy": "adaptive"})
+    assert [c[1] for c in calls] == ["adaptive", "monotone"]
     _verified(r, EXAM, B_EXAM)
     # both fail: the quintic law, with the caller's options
     calls.clear()
@@ -262,7 +269,9 @@ def test_ur5_answer_independent_of_warm_start():
                    "58 / 66 before the session-5 phase-plane fixes, 64 / 54 after them (the "
                    "warm start differs at the 1e-16 level); from the quintic start 75 / 500 "
                    "(the refined solve fails); the warm start's slowdown factor 1.05-1.3 alone "
-                   "gave 46-188 / 84-415")
+                   "gave 46-188 / 84-415.  With the monotone barrier update (the default since "
+                   "session 7): 63 / 116 from the V+A start, 104 / 145 from the quintic law "
+                   "(adaptive, same session: 59 / 357)")
 def test_refined_grid_iterations_like_uniform(exam_warm):
     for warm in (exam_warm, WarmStart(exam_warm.T_va, None)):     # V+A, quintic law
         uni = fixed_path_jerk(EXAM, B_EXAM, warm=warm)

@@ -71,8 +71,15 @@ METHOD = "fixed-path-jerk"
 DEFAULT_N = 100
 #: Largest relative bound excess of the dense check for an OPTIMAL status.
 CHECK_TOL = 1e-6
+#: The barrier parameter is updated monotonically (Fiacco-McCormick): IPOPT's adaptive
+#: update has erratic iteration counts on this degenerate NLP (UR5 problem at the default
+#: N: 487 iterations adaptive, 128 monotone; the jerk-bounds sweep's worst point 271 / 189;
+#: a 3-joint waypoint path at N = 40 no convergence in 500 / 59; the exam path 59 / 63).
 IPOPT_DEFAULTS = {"ipopt.tol": 1e-9, "ipopt.constr_viol_tol": 1e-10, "ipopt.max_iter": 500,
-                  "ipopt.mu_strategy": "adaptive", "ipopt.bound_relax_factor": 1e-10}
+                  "ipopt.mu_strategy": "monotone", "ipopt.bound_relax_factor": 1e-10}
+#: IPOPT options of the retry from the same warm start, by the first attempt's barrier update.
+RETRY_OPTIONS = {"adaptive": {"ipopt.mu_strategy": "monotone"},
+                 "monotone": {"ipopt.mu_strategy": "adaptive"}}
 
 
 @dataclass(frozen=True)
@@ -203,7 +210,8 @@ def fixed_path_jerk(path, bounds: JointBounds, *, n: int | None = None, warm=Non
         0: uniform in time within each piece).
     retry : bool
         If IPOPT fails (not infeasible), solve again from the same warm start with
-        IPOPT's monotone barrier update, and if that fails too (and the warm start
+        the other barrier update (:data:`RETRY_OPTIONS`: adaptive after monotone),
+        and if that fails too (and the warm start
         was not the quintic law) from the quintic law (feasible, slower); the failed
         attempts are kept in ``details["failed_attempts"]`` (the first also in
         ``details["first_attempt"]``).
@@ -228,15 +236,13 @@ def fixed_path_jerk(path, bounds: JointBounds, *, n: int | None = None, warm=Non
     if res.status != Status.FAILED or not retry:
         return res
     failed = [res]
-    # the same warm start with IPOPT's monotone barrier update: the adaptive update's
-    # iteration counts are erratic on this degenerate NLP (a 7e-12 change of the warm
-    # start took a 3-joint waypoint path from 198 iterations to no convergence in 500;
-    # monotone: 59)
-    if (ipopt or {}).get("ipopt.mu_strategy") != "monotone":
-        res = _solve(path, bounds, n, warm, {**(ipopt or {}), "ipopt.mu_strategy": "monotone"},
-                     nsub, jerk_order, refine)
-        if res.status == Status.FAILED:
-            failed.append(res)
+    # the same warm start with IPOPT's other barrier update: the iteration counts are
+    # erratic on this degenerate NLP, and one update may fail where the other converges
+    first = {**IPOPT_DEFAULTS, **(ipopt or {})}.get("ipopt.mu_strategy")
+    other = RETRY_OPTIONS.get(first, RETRY_OPTIONS["adaptive"])
+    res = _solve(path, bounds, n, warm, {**(ipopt or {}), **other}, nsub, jerk_order, refine)
+    if res.status == Status.FAILED:
+        failed.append(res)
     if res.status == Status.FAILED and "quintic" not in failed[0].details.get("warm", ""):
         res = _solve(path, bounds, n, WarmStart(failed[0].details.get("T_va"), None,
                                                 f"retry after {failed[0].message}"),
