@@ -75,7 +75,7 @@ CHECK_TOL = 1e-6
 #: update has erratic iteration counts on this degenerate NLP (UR5 problem at the default
 #: N: 487 iterations adaptive, 128 monotone; the jerk-bounds sweep's worst point 271 / 189,
 #: its 8 points 1013 / 868; a 3-joint waypoint path at N = 40 no convergence in 500 / 59;
-#: the exam path 59 / 63).  Monotone is not better everywhere: exam path at N = 20 72 / 147,
+#: the 2R benchmark path 59 / 63).  Monotone is not better everywhere: 2R path, N = 20: 72 / 147,
 #: UR5 at J = 215, N = 50, from the quintic law 56 / 206.
 IPOPT_DEFAULTS = {"ipopt.tol": 1e-9, "ipopt.constr_viol_tol": 1e-10, "ipopt.max_iter": 500,
                   "ipopt.mu_strategy": "monotone", "ipopt.bound_relax_factor": 1e-10}
