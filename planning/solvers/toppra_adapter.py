@@ -86,6 +86,34 @@ X_CAP = 1e8
 SWITCH_TO_ENDS = 1e-7
 
 
+#: An acceleration row whose bound, after the row is scaled to a unit normal, exceeds this
+#: can never bind (toppra's seidel LP keeps :math:`|u|, x \le 10^8`): it is dropped.
+ROW_DROP = 1.5e8
+
+
+def unit_rows(a: np.ndarray, b: np.ndarray):
+    r"""toppra's canonical form of the rows :math:`|a u + b x| \le 1` (per stage and
+    column), each scaled to a unit normal :math:`\|(a, b)\| = 1` with bound
+    :math:`1/\|(a, b)\|` (carried in ``c``; ``F`` the identity, ``h`` 0).
+
+    toppra's seidel LP (``cy_seidel_solverwrapper``) is not scale-invariant: it walks along
+    the first violated row with the unnormalised tangent :math:`(-b, a)` and fails (NaN:
+    "not controllable") when the walk reaches its internal bound ``INF`` = 1e10 before
+    the variable bounds (1e8); parallel rows are told apart by an absolute 1e-10.  With
+    bounds 1e3 apart a row's norm was ~5e-4 (random_problems(7, 30) s7_28, a joint with
+    :math:`q' \approx 0` there): 1e8 / 5e-4 > 1e10.  With unit normals that walk is a
+    distance (<= 3e8); a row too far away to bind (``ROW_DROP``) is replaced by
+    :math:`0 \le 1`.  The feasible set is unchanged."""
+    A = np.concatenate([a, -a], axis=1)
+    B = np.concatenate([b, -b], axis=1)
+    nrm = np.hypot(A, B)
+    keep = nrm * ROW_DROP > 1.0
+    s = np.where(keep, 1.0 / np.where(keep, nrm, 1.0), 0.0)
+    A, B = A * s, B * s
+    c = np.where(keep, -s, -1.0)
+    return A, B, c, np.eye(A.shape[1]), np.zeros(A.shape[1]), None, None
+
+
 def _toppra():
     try:
         import toppra
@@ -186,14 +214,7 @@ def _classes():
                 a[k, :d] = m1 + dl[k] * m2
                 b[k, :d] = m2
                 a[k, d:], b[k, d:] = a[k, :d], b[k, :d]
-            # rows of O(1): toppra's seidel LP returns NaN when a joint's rows are tiny
-            # (a joint whose bound is 1e3x the others' never binds), so each column is
-            # divided by its largest coefficient and its bound scaled alike
-            m = np.maximum(np.max(np.abs(a), axis=0), np.max(np.abs(b), axis=0))
-            m = np.where(m > 0, m, 1.0)
-            a, b = a / m, b / m
-            F = np.vstack([np.eye(2 * d), -np.eye(2 * d)])
-            return a, b, np.zeros_like(a), F, np.concatenate([1 / m, 1 / m]), None, None
+            return unit_rows(a, b)
 
     class CapConstraint(LinearConstraint):
         r""":math:`0 \le x_k \le` ``caps[k]`` at the gridpoints (given numbers)."""
@@ -222,6 +243,12 @@ _CLASSES: dict = {}
 MAX_REPAIRS = 16
 #: Default grid intervals with acceleration bounds (adaptive grid).
 N_ACC = 2500
+
+
+#: Why a failed toppra solve is FAILED, never INFEASIBLE: its "not controllable" is a
+#: numerical failure of its LPs on these problems.
+NOT_INFEASIBLE = ("a rest-to-rest problem with positive bounds is always feasible (slowly "
+                  "enough), so this is a numerical failure, not infeasibility")
 
 
 def toppra_path(path, lam: float = 1.0):
@@ -325,7 +352,10 @@ def toppra_min_time(path, bounds: JointBounds, *, n: int | None = None,
         ``repair_cost`` (T / T_raw - 1), ``overshoot_raw`` (largest peak/bound - 1
         between gridpoints before repair), ``stop_points`` (monotone stops
         reparametrised, in s), ``s_of_u`` (map back to the path parameter),
-        ``time_scale``, ``note`` (callable paths).
+        ``time_scale``, ``note`` (callable paths), ``fallback`` (why the adaptive grid
+        was replaced by the Chebyshev grid of ``n``, if it was).  FAILED (T None) when
+        toppra returns no parametrization on either grid or the repair does not
+        converge; never INFEASIBLE (``NOT_INFEASIBLE``).
     """
     path = check_inputs(path, bounds, "toppra")
     _classes()
@@ -379,8 +409,14 @@ def toppra_min_time(path, bounds: JointBounds, *, n: int | None = None,
         except Exception as exc:  # noqa: BLE001 - toppra raises assorted errors
             return fail(Status.FAILED, f"toppra raised {type(exc).__name__}: {exc}")
         if sd is None or not np.all(np.isfinite(sd)) or np.any((sd[1:] + sd[:-1]) <= 0):
-            return fail(Status.INFEASIBLE if "Uncontrollable" in code else Status.FAILED,
-                        f"toppra returned no parametrization ({code})")
+            if raw is None and grid == "adaptive":    # another grid, before giving up
+                r = toppra_min_time(path, bounds, n=n, grid="chebyshev", method=method,
+                                    extrapolate=extrapolate, repair=repair,
+                                    max_repairs=max_repairs, arc=arc, acc_at=acc_at)
+                r.details["fallback"] = f"the adaptive grid's solve failed ({code})"
+                return r
+            return fail(Status.FAILED, f"toppra returned no parametrization ({code}); "
+                        + NOT_INFEASIBLE)
         sdot = np.maximum(np.asarray(sd, float), 0.0) / lam
         traj = ProfileTrajectory(P, g, sdot)
         rv, ra = interval_ratios(P, g, sdot, bounds)
@@ -539,8 +575,8 @@ def toppra_min_time_velocity(path, bounds: JointBounds, *, n: int = 400,
         return fail(Status.FAILED, f"toppra raised {type(exc).__name__}: {exc}")
     code = str(getattr(inst.problem_data, "return_code", ""))
     if sd is None or not np.all(np.isfinite(sd)) or np.any((sd[1:] + sd[:-1]) <= 0):
-        return fail(Status.INFEASIBLE if "Uncontrollable" in code else Status.FAILED,
-                    f"toppra returned no parametrization ({code})")
+        return fail(Status.FAILED, f"toppra returned no parametrization ({code}); "
+                    + NOT_INFEASIBLE)
     # toppra's x = sd^2 may exceed a cap by its LP's rounding: clip to the caps
     sdot = np.minimum(np.maximum(np.asarray(sd, float), 0.0) / lam, np.sqrt(caps))
     traj = caps_profile(path, P, g, sdot)

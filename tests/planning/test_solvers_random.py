@@ -267,15 +267,57 @@ def test_casadi_default_on_a_straight_path_verified(seed, name):
     assert verify(r.trajectory, b).feasible
 
 
-@pytest.mark.xfail(strict=True, reason="toppra's default on a 2-DoF Hermite path with bounds 1e3 "
-                   "apart (blind set random_problems(7, 30) s7_28): the adaptive grid's coarse "
-                   "solve fails, the fallback Chebyshev grid of 2500 is 'not controllable' "
-                   "(toppra's LP) and the status says INFEASIBLE on a feasible problem "
-                   "(n=400 solves it); "
-                   "the same on the main branch")
+@pytest.mark.slow
 def test_toppra_default_on_a_hermite_path_with_a_bound_ratio():
+    # blind set random_problems(7, 30) s7_28 (bounds 1e3 apart): the default was INFEASIBLE
+    # (strict xfail until session 7): toppra's seidel LP walked along a row of norm 5e-4
+    # (joint 2's q' ~ 0 near u = 0.967) past its internal bound 1e10 and returned NaN
+    # ("not controllable") on the coarse grid of 253 and the Chebyshev grid of 2500;
+    # with unit-normal rows (toppra_adapter.unit_rows): +5.7e-5, verified
     pb = next(p for p in random_problems(7, 30) if p.name == "s7_28_hermite_dof2")
     b = _bounds(pb)
-    assert toppra_min_time(pb.path, b, n=400).ok                  # feasible
     r = toppra_min_time(pb.path, b)
-    assert r.ok, r.message                                        # the defect
+    assert r.ok and r.details["grid"] == "adaptive", r.message
+    assert "fallback" not in r.details and verify(r.trajectory, b).feasible
+    ref = _reference(pb)
+    assert ref * (1 - 1e-6) <= r.T <= ref * (1 + 1e-3), r.T / ref - 1
+    c = toppra_min_time(pb.path, b, n=2500, grid="chebyshev")
+    assert c.ok and verify(c.trajectory, b).feasible, c.message
+
+
+def test_toppra_unit_rows_same_feasible_set():
+    from planning.solvers.toppra_adapter import unit_rows
+    rng = np.random.default_rng(0)
+    a = rng.normal(size=(50, 4)) * 10.0 ** rng.uniform(-12, 3, (50, 4))
+    b = rng.normal(size=(50, 4)) * 10.0 ** rng.uniform(-12, 3, (50, 4))
+    A, B, c, F, h, _, _ = unit_rows(a, b)
+    assert np.allclose(F, np.eye(8)) and not np.any(h)
+    nrm = np.hypot(A, B)
+    assert np.all((np.abs(nrm - 1) < 1e-12) | ((nrm == 0) & (c == -1)))
+    u = rng.uniform(-1e3, 1e3, (2000, 1, 1))
+    x = rng.uniform(0, 1e3, (2000, 1, 1))
+    old = np.abs(a * u + b * x) <= 1.0                          # |a u + b x| <= 1
+    R = A * u + B * x + c
+    new = (R[..., :4] <= 0) & (R[..., 4:] <= 0)
+    assert 0 < np.mean(old) < 1 and np.array_equal(old, new)
+    # a dropped row cannot bind within toppra's variable bounds (|u|, x <= 1e8)
+    gone = nrm[:, :4] == 0
+    assert np.any(gone) and np.all(np.hypot(a, b)[gone] * np.sqrt(2) * 1e8 < 1.0)
+
+
+def test_toppra_failed_solve_is_failed_never_infeasible(monkeypatch):
+    import planning.solvers.toppra_adapter as ta
+    b = JointBounds((2.0, 3.0), (10.0, 10.0))
+    real, calls = ta._solve_once, []
+
+    def fails_once(*args, **kwargs):              # the adaptive grid's main solve fails
+        calls.append(1)
+        return (None, "FailUncontrollable") if len(calls) == 2 else real(*args, **kwargs)
+
+    monkeypatch.setattr(ta, "_solve_once", fails_once)
+    r = toppra_min_time(EXAM, b)
+    assert r.ok and r.details["grid"] == "chebyshev" and "fallback" in r.details
+    assert verify(r.trajectory, b).feasible and abs(r.T / T_EXAM - 1) < 1e-3
+    monkeypatch.setattr(ta, "_solve_once", lambda *a, **k: (None, "FailUncontrollable"))
+    r = toppra_min_time(EXAM, b)
+    assert r.status is Status.FAILED and r.T is None and "always feasible" in r.message
