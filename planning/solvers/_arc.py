@@ -31,7 +31,8 @@ map is a valid reparametrisation: the motion is the same path).  The map's nodes
 bisected until :math:`w\,dv/d\sigma` is within ``ARC_FIT`` of 1 (monotone) on every
 interval; every node is a breakpoint of Q (its third derivative jumps there).
 
-Used (by :func:`arc_path`) on paths with monotone stop points and no reversal, V+A:
+Used (by :func:`arc_path`) on paths with monotone stop points and no reversal, V+A
+(on paths with reversals when a trial solve shows it pays, see there):
 there the stop window's edges made b ~ 1/q'^2 stiff.  Measured (toppra n=400, casadi
 n=200, repaired): s5_25 (2-DoF) toppra +1.1 % -> +3.9e-5, casadi +2.2 % -> +2.9e-5;
 s5_26 (1-DoF) toppra +3.4 % -> +6.0e-5, casadi +1.8 % -> +4.0e-5; toppra's default
@@ -204,24 +205,54 @@ class ArcPath:
         return out.reshape(shape + (self.dof,))
 
 
-def arc_path(P, bounds):
-    r"""``P`` in the weighted arc length (:class:`ArcPath`), weights :math:`1/A_i` (0 for
-    an infinite :math:`A_i`), on a path with monotone stop points (``P.stops``) and no
-    reversal; ``P`` itself otherwise, without a finite acceleration bound, or if the
-    map does not fit.
+#: Intervals of the trial solves that decide the map on a path with reversals (arc_path).
+ARC_TRIAL_N = 100
+#: On a path with reversals the map is used when it shortens the trial solve's T by more
+#: than this (relative): elsewhere the path's own parameter is as good and cheaper.
+ARC_GAIN = 1e-2
 
-    Reversals are left out: there the weighted tangent turns round inside a zone of
-    width about :math:`\delta^2` in :math:`\sigma` where :math:`d^2q/d\sigma^2` is large;
-    measured (toppra n=400, casadi n=200, with the zone graded geometrically): toppra
-    "not controllable" on the reversals s3_2, s3_4 and the 1-DoF Hermite s5_15, casadi's
-    repair not converging on s3_2 and s3_4 and s5_15 +0.7 % but unverified (2e-5 over
-    the bound in the zone)."""
+
+def arc_path(P, bounds, arc=True):
+    r"""``P`` in the weighted arc length (:class:`ArcPath`), weights :math:`1/A_i` (0 for
+    an infinite :math:`A_i`), or ``P`` itself: without a finite acceleration bound, on a
+    path without stop points, if the map does not fit, or (below) on a path with
+    reversals where the map does not pay.
+
+    * Monotone stop points (``P.stops``) and no reversal: the map (measured in the module
+      docstring).
+    * Reversals (the motion stops and turns; ``arc=True``): decided by trial.  Near a
+      reversal :math:`b = \dot u^2` is smooth in the path's own parameter
+      (:math:`b \to \min_i A_i/|q_i''|`) but not in the regularised arc length (the
+      tangent turns round in a zone of width about :math:`\delta^2`), while after a knot
+      where :math:`q''` jumps next to a small :math:`|q'|` only the map keeps b smooth.
+      Both parametrisations are solved by toppra (repaired, Chebyshev grid of
+      ``ARC_TRIAL_N``); the map is kept if its T is shorter by more than ``ARC_GAIN``.
+      Measured on the reversal paths of random_problems(3, 8) and (5, 30) (toppra n=400 /
+      default): the 1-DoF C^1 Hermite s5_15 +30 % / +22 % without the map, +1.3 % /
+      +0.12 % with it; on the cusps and reversals the map moves the default's 2e-6 ..
+      3e-4 either way (both verified) and costs up to 2x the CPU time.  (It once failed
+      there, "not controllable": toppra's LP scaling, fixed by
+      :func:`~planning.solvers.toppra_adapter.unit_rows`; and an overshoot between two
+      samples in the zone, fixed in :func:`~planning.solvers._common.interval_ratios`.)
+    * ``arc="always"``: the map whenever there are stop points (the trial's second
+      solve); ``arc=False`` is handled by the callers (no map)."""
     a = np.asarray(bounds.a, float)
     fin = np.isfinite(a)
-    if not np.any(fin) or not P.stops:
+    if not np.any(fin):
         return P
     from ._grids import reversal_points_u
-    if reversal_points_u(P):
+    rev = reversal_points_u(P)
+    if not P.stops and not rev:
         return P
     Q = ArcPath(P, np.where(fin, 1.0 / np.where(fin, a, 1.0), 0.0))
-    return Q if Q.ok else P
+    if not Q.ok:
+        return P
+    if not rev or arc == "always":
+        return Q
+    from .toppra_adapter import toppra_min_time
+    plain = toppra_min_time(P.path, bounds, n=ARC_TRIAL_N, grid="chebyshev", arc=False)
+    mapped = toppra_min_time(P.path, bounds, n=ARC_TRIAL_N, grid="chebyshev",
+                             arc="always")
+    if mapped.ok and (not plain.ok or mapped.T < plain.T * (1.0 - ARC_GAIN)):
+        return Q
+    return P

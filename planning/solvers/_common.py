@@ -347,19 +347,28 @@ def time_scale(P: SolverPath, bounds: JointBounds, u: np.ndarray) -> float:
 
 
 # ----------------------------------------------------------------- overshoot
-def _peak(R: np.ndarray) -> np.ndarray:
-    r"""Largest value along axis 1 of samples ``R`` (intervals, samples, joints), refined
-    by the vertex of the parabola through the best sample and its neighbours."""
-    m = R.shape[1]
-    j = np.clip(np.argmax(R, axis=1), 1, m - 2)                     # (n, dof)
-    take = np.take_along_axis
-    y0, y1, y2 = (take(R, (j + d)[:, None, :], axis=1)[:, 0, :] for d in (-1, 0, 1))
+def _vertices(R: np.ndarray) -> np.ndarray:
+    r"""At every interior sample of ``R`` (intervals, samples, joints) that is a local
+    maximum, the vertex of the parabola through it and its two neighbours (``-inf``
+    elsewhere)."""
+    y0, y1, y2 = R[:, :-2], R[:, 1:-1], R[:, 2:]
     den = y0 - 2 * y1 + y2
     with np.errstate(divide="ignore", invalid="ignore"):
         vert = y1 - 0.125 * (y2 - y0) ** 2 / den
         off = 0.5 * (y0 - y2) / den                  # vertex offset, in samples
-    vert = np.where((den < 0) & np.isfinite(vert) & (np.abs(off) <= 1.0), vert, -np.inf)
-    return np.max(np.maximum(np.max(R, axis=1), vert), axis=1)
+    ok = (den < 0) & np.isfinite(vert) & (np.abs(off) <= 1.0) & (y1 >= y0) & (y1 >= y2)
+    out = np.full(R.shape, -np.inf)
+    out[:, 1:-1] = np.where(ok, vert, -np.inf)
+    return out
+
+
+def _peak(R: np.ndarray) -> np.ndarray:
+    r"""Largest value along axis 1 of samples ``R`` (intervals, samples, joints), refined
+    by the vertex of the parabola through each local maximum and its neighbours (every
+    one, not only the largest sample's: measured, an interval of s5_19 in the arc-length
+    map had its largest sample at an end, 0.9999976, and an interior bump to 1.000018
+    between two samples)."""
+    return np.max(np.maximum(np.max(R, axis=1), np.max(_vertices(R), axis=1)), axis=1)
 
 
 def _profile_ratios(P, u, b, bounds, k, tt, kind):
@@ -402,8 +411,8 @@ def interval_ratios(P, u: np.ndarray, sdot: np.ndarray, bounds: JointBounds,
         if near.size:
             tt = np.broadcast_to(t, (near.size, samples))
             Rn = R[near]
-            for _ in range(zooms):
-                flat = np.max(Rn, axis=2)
+            for _ in range(zooms):          # into the best sample or local vertex
+                flat = np.max(np.maximum(Rn, _vertices(Rn)), axis=2)
                 j = np.argmax(flat, axis=1)
                 rows = np.arange(near.size)
                 lo = tt[rows, np.maximum(j - 1, 0)]
@@ -488,7 +497,7 @@ def worst_rows(P, u: np.ndarray, sdot: np.ndarray, bounds: JointBounds, idx: np.
         return np.where(np.isfinite(bounds.a), r, 0.0), d1, d2
 
     R, _, _ = ratios(np.broadcast_to(t, (idx.size, samples)))
-    flat = R.reshape(idx.size, -1)
+    flat = np.maximum(R, _vertices(R)).reshape(idx.size, -1)   # the best local peak
     j = np.argmax(flat, axis=1)
     js, ji = np.divmod(j, P.dof)
     rows = np.arange(idx.size)

@@ -148,7 +148,7 @@ def fixed_path_min_time(path, bounds: JointBounds, *, n: int | None = None,
                         grid: str | None = None,
                         acc_at: str = "midpoint", ipopt: dict | None = None,
                         repair: bool = True, max_repairs: int = 6,
-                        refine: bool = False, arc: bool = True) -> MinTimeResult:
+                        refine: bool = False, arc: bool | str = True) -> MinTimeResult:
     r"""Verscheure et al.'s fixed-path minimum-time problem, solved by IPOPT.
 
     Minimise :math:`\sum_k 2\Delta w_k / (\sqrt{b_k} + \sqrt{b_{k+1}})` subject to
@@ -199,12 +199,15 @@ def fixed_path_min_time(path, bounds: JointBounds, *, n: int | None = None,
         Hermite problem s5_15 (C^1, q'' jumps 20x at a breakpoint): the raw casadi
         optimum goes from +24 % to +1e-4, but neither the repaired output nor toppra
         improves yet (+27 to +33 %), and on a 2R cubic benchmark path it only adds nodes.
-    arc : bool
+    arc : bool or "always"
         With acceleration bounds, on a path with monotone stop points and no reversal:
         solve on the path in its weighted joint-space arc length
         (:func:`~planning.solvers._arc.arc_path`; default).  Next to a stop window
         :math:`b \sim \dot q^2/q'^2` is stiff and a feasible linear b loses first order
-        there (s5_26: +3.4 % without, +6e-5 with, toppra n=400).  ``False``: the old path.
+        there (s5_26: +3.4 % without, +6e-5 with, toppra n=400).  On a path with
+        reversals the map is used if a trial solve shows that it pays (the 1-DoF C^1
+        Hermite s5_15: +30 % without, +1.3 % with, toppra n=400).  ``"always"``: the map
+        on every path with stop points; ``False``: the path's own parameter.
 
     Returns
     -------
@@ -221,9 +224,9 @@ def fixed_path_min_time(path, bounds: JointBounds, *, n: int | None = None,
     acc = bounds.has_acceleration
     name = "casadi-fixed-path-vel-acc" if acc else "casadi-fixed-path-velocity"
     t0 = time.perf_counter()
-    P = solver_path(path)
+    P = P0 = solver_path(path)
     if acc and arc:        # b smooth next to monotone stop windows (_arc)
-        P = arc_path(P, bounds)
+        P = arc_path(P, bounds, arc)
     default_n = n is None         # the default output: adaptive grid (V+A)
     n = (N_ACC if acc else 400) if n is None else int(n)
     # as in toppra: monotone stops keep the Chebyshev grid (q'' singular in their window)
@@ -236,7 +239,7 @@ def fixed_path_min_time(path, bounds: JointBounds, *, n: int | None = None,
                                     "indicator is the acceleration rows' variation)")
         coarse = fixed_path_min_time(path, bounds, n=max(ADAPT_MIN, int(ADAPT_COARSE * n)),
                                      grid="chebyshev", acc_at="ends", ipopt=ipopt,
-                                     repair=False)
+                                     repair=False, arc="always" if P is not P0 else False)
         if coarse.ok:
             u = mixed_grid(P, coarse.details["gridpoints"], coarse.details["sdot"], bounds, n)
             if WARM_FROM_COARSE:

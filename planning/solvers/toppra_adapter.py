@@ -290,7 +290,8 @@ def toppra_min_time(path, bounds: JointBounds, *, n: int | None = None,
                     grid: str | None = None, method: str | None = None,
                     extrapolate: bool = False, repair: bool = True,
                     max_repairs: int = MAX_REPAIRS,
-                    refine: bool = False, arc: bool = True, acc_at: str = "ends") -> MinTimeResult:
+                    refine: bool = False, arc: bool | str = True,
+                    acc_at: str = "ends") -> MinTimeResult:
     r"""Minimum-time rest-to-rest parametrization of ``path`` by TOPP-RA.
 
     Parameters
@@ -336,12 +337,15 @@ def toppra_min_time(path, bounds: JointBounds, *, n: int | None = None,
         Hermite problem s5_15 (C^1, q'' jumps 20x at a breakpoint): the raw casadi
         optimum goes from +24 % to +1e-4, but neither the repaired output nor toppra
         improves yet (+27 to +33 %), and on a 2R cubic benchmark path it only adds nodes.
-    arc : bool
+    arc : bool or "always"
         With acceleration bounds, on a path with monotone stop points and no reversal:
         solve on the path in its weighted joint-space arc length
         (:func:`~planning.solvers._arc.arc_path`; default).  Next to a stop window
         :math:`b \sim \dot q^2/q'^2` is stiff and a feasible linear b loses first order
-        there (s5_26: +3.4 % without, +6e-5 with, toppra n=400).  ``False``: the old path.
+        there (s5_26: +3.4 % without, +6e-5 with, toppra n=400).  On a path with
+        reversals the map is used if a trial solve shows that it pays (the 1-DoF C^1
+        Hermite s5_15: +30 % without, +1.3 % with, toppra n=400).  ``"always"``: the map
+        on every path with stop points; ``False``: the path's own parameter.
 
     Returns
     -------
@@ -366,7 +370,7 @@ def toppra_min_time(path, bounds: JointBounds, *, n: int | None = None,
     t0 = time.perf_counter()
     P = solver_path(path)
     if acc and arc:        # b smooth next to monotone stop windows (_arc)
-        P = arc_path(P, bounds)
+        P = arc_path(P, bounds, arc)
     # the adaptive indicator assumes a smooth optimum; in a monotone stop's window q'' is
     # singular and refining there makes the profile slower (s5_25: +1.1 % on the Chebyshev
     # grid of 400, +10.9 % adaptive), so paths with such stops keep the Chebyshev grid

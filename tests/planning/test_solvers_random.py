@@ -22,22 +22,16 @@ EXAM = cubic_hermite_path([math.pi / 2, math.pi], [0, 0], [-2.5, 2.5], [-0.3, -0
 T_EXAM = 1.620280260446
 #: Stated accuracy (relative, from above) of the default settings (toppra n=400, casadi
 #: n=200, repaired), per method.  Where it comes from: measured on seeds 3 and 5 the worst
-#: errors are the 1-DoF C^1 Hermite s5_15 (+30 %, both, KNOWN) and then under 2e-3 (the
-#: monotone stops s5_25/s5_26, +2.2 % / +3.4 % before the arc-length map of
-#: planning.solvers._arc, are now <= 6e-5: test_monotone_stops_in_arc_length);
-#: 2 % is the target for the rest (first order in h where ``u''`` is stiff).
+#: errors are the 1-DoF C^1 Hermite s5_15 (+1.3 % toppra, +0.79 % casadi; +30 % both
+#: before session 7, KNOWN: now the arc-length map on paths with reversals, chosen by
+#: trial, planning.solvers._arc.arc_path) and then under 3.3e-3 (the monotone stops
+#: s5_25/s5_26, +2.2 % / +3.4 % before the arc-length map, are now <= 6e-5:
+#: test_monotone_stops_in_arc_length); 2 % is the target (first order in h where ``u''``
+#: is stiff).
 TOL = {"toppra": 2e-2, "casadi": 2e-2}
-#: Known misses of TOL (measured, not yet fixed): expected to fail, with the reason.
-_S515 = ("b ~ qdot^2/q'^2 changes by ~100x within a few intervals after the knots where q' "
-         "~ -1 and q'' jumps 20x; a linear b that keeps the bound at every point of an "
-         "interval has b_k+1/b_k >= 1 - 2h|q''/q'| (first order, compounding; the raw "
-         "midpoint optimum near the exact T exceeds the bound 375x between its gridpoints). "
-         "The arc-length map (_arc) fixes it (casadi +0.7 %) but is off on paths with "
-         "reversals: toppra 'not controllable' there")
-KNOWN = {
-    ("s5_15_hermite_dof1", "toppra"): "+30 %: " + _S515,
-    ("s5_15_hermite_dof1", "casadi"): "+30 % after repair (raw +24 %): " + _S515,
-}
+#: Known misses of TOL (measured, not yet fixed): expected to fail, with the reason.  Empty
+#: since session 7 (s5_15, both solvers, +30 %: fixed by the map on reversal paths).
+KNOWN: dict = {}
 
 
 def _bounds(pb):
@@ -173,6 +167,25 @@ def test_ruckig_ratio_to_va_optimum():
     assert r.T / T_EXAM < 1.56                    # was 1.6 with path-wide maxima
 
 
+S515 = next(p for p in SLOW if p.name == "s5_15_hermite_dof1")
+
+
+@pytest.mark.parametrize("solver", ["toppra", "casadi"])
+def test_reversal_path_in_arc_length_by_trial(solver):
+    # s5_15: 1-DoF C^1 Hermite with 5 reversals, q'' jumps 20x at a knot where |q'| is
+    # small: +30 % (both, n=400/200) on the path's own parameter; the trial solves of
+    # arc_path choose the arc-length map: toppra +1.3 %, casadi +0.79 % (verified)
+    from planning.solvers._arc import ArcPath
+    b, r = _run(S515, solver)
+    assert r.ok and isinstance(r.details["s_of_u"].__self__, ArcPath)
+    assert verify(r.trajectory, b).feasible
+    ref = _reference(S515)
+    assert ref * (1 - 1e-6) <= r.T <= ref * (1 + TOL[solver]), r.T / ref - 1
+    off = (toppra_min_time(S515.path, b, n=400, arc=False) if solver == "toppra"
+           else fixed_path_min_time(S515.path, b, n=200, arc=False))
+    assert off.ok and off.T > ref * 1.2                         # what the map removes
+
+
 STOPS = [p for p in SLOW if p.name in ("s5_25_stop_monotone_dof2", "s5_26_stop_monotone_dof1")]
 
 
@@ -229,7 +242,7 @@ DEFAULT_CASES = [(pb, s) for pb in FAST for s in (toppra_min_time, fixed_path_mi
                          ids=[f"{pb.name}-{s.__name__}" for pb, s in DEFAULT_CASES])
 def test_default_outputs(pb, solver):
     # the default settings (V+A: adaptive grid of 2500); measured on seeds 3 and 5 (76 runs):
-    # all verified, worst misses s5_15 (+22 % / +30 %) and s5_25 toppra (+10.5 %, xfail above)
+    # all verified; before session 7 the worst misses were s5_15 (+22 % / +30 %)
     b = _bounds(pb)
     r = solver(pb.path, b)
     assert r.ok and verify(r.trajectory, b).feasible, (pb.name, r.message)
