@@ -347,19 +347,20 @@ def time_scale(P: SolverPath, bounds: JointBounds, u: np.ndarray) -> float:
 
 
 # ----------------------------------------------------------------- overshoot
-def _vertices(R: np.ndarray) -> np.ndarray:
-    r"""At every interior sample of ``R`` (intervals, samples, joints) that is a local
-    maximum, the vertex of the parabola through it and its two neighbours (``-inf``
-    elsewhere)."""
+def _vertices(R: np.ndarray):
+    r"""Every interior sample of ``R`` (intervals, samples, joints) that is a local
+    maximum, with the vertex of the parabola through it and its two neighbours:
+    ``(interval, sample, joint, vertex)`` arrays (only the vertices inside the three
+    samples' span of a downward parabola)."""
     y0, y1, y2 = R[:, :-2], R[:, 1:-1], R[:, 2:]
-    den = y0 - 2 * y1 + y2
+    k = np.nonzero((y1 > y0) & (y1 >= y2))
+    a, m, c = y0[k], y1[k], y2[k]
+    den = a - 2 * m + c
     with np.errstate(divide="ignore", invalid="ignore"):
-        vert = y1 - 0.125 * (y2 - y0) ** 2 / den
-        off = 0.5 * (y0 - y2) / den                  # vertex offset, in samples
-    ok = (den < 0) & np.isfinite(vert) & (np.abs(off) <= 1.0) & (y1 >= y0) & (y1 >= y2)
-    out = np.full(R.shape, -np.inf)
-    out[:, 1:-1] = np.where(ok, vert, -np.inf)
-    return out
+        vert = m - 0.125 * (c - a) ** 2 / den
+        off = 0.5 * (a - c) / den                    # vertex offset, in samples
+    ok = (den < 0) & np.isfinite(vert) & (np.abs(off) <= 1.0)
+    return k[0][ok], k[1][ok] + 1, k[2][ok], vert[ok]
 
 
 def _peak(R: np.ndarray) -> np.ndarray:
@@ -368,7 +369,19 @@ def _peak(R: np.ndarray) -> np.ndarray:
     one, not only the largest sample's: measured, an interval of s5_19 in the arc-length
     map had its largest sample at an end, 0.9999976, and an interior bump to 1.000018
     between two samples)."""
-    return np.max(np.maximum(np.max(R, axis=1), np.max(_vertices(R), axis=1)), axis=1)
+    out = np.max(R, axis=(1, 2))
+    i, _, _, v = _vertices(R)
+    np.maximum.at(out, i, v)
+    return out
+
+
+def _best_samples(R: np.ndarray) -> np.ndarray:
+    r"""Per interval of ``R`` (intervals, samples, joints), the sample with the largest value
+    or local vertex (:func:`_vertices`), over all joints."""
+    flat = np.max(R, axis=2)
+    i, j, _, v = _vertices(R)
+    np.maximum.at(flat, (i, j), v)
+    return np.argmax(flat, axis=1)
 
 
 def _profile_ratios(P, u, b, bounds, k, tt, kind):
@@ -393,8 +406,9 @@ def interval_ratios(P, u: np.ndarray, sdot: np.ndarray, bounds: JointBounds,
     r"""Largest peak/bound of velocity and acceleration inside each grid interval of the
     constant-:math:`\ddot u` profile (:math:`b` linear in :math:`u`), sampled just inside
     both ends (so the one-sided path derivatives at breakpoints are used); on intervals
-    within 1 % of a bound the best sample is zoomed into ``zooms`` times (9 points over
-    its two neighbours' span) and refined by a parabola through the best samples."""
+    within 1 % of a bound the samples are refined by parabolas through every local
+    maximum and the best sample or vertex is zoomed into ``zooms`` times (9 points over
+    its two neighbours' span); elsewhere the largest sample."""
     n = u.size - 1
     t = np.linspace(0.0, 1.0, samples)
     t[0], t[-1] = 1e-9, 1 - 1e-9
@@ -406,14 +420,14 @@ def interval_ratios(P, u: np.ndarray, sdot: np.ndarray, bounds: JointBounds,
             out.append(np.zeros(n))
             continue
         R = _profile_ratios(P, u, b, bounds, allk, np.broadcast_to(t, (n, samples)), kind)
-        r = _peak(R)
+        r = np.max(R, axis=(1, 2))          # the samples; refined where within 1 %
         near = np.flatnonzero(r > 0.99)
         if near.size:
             tt = np.broadcast_to(t, (near.size, samples))
             Rn = R[near]
+            r[near] = _peak(Rn)
             for _ in range(zooms):          # into the best sample or local vertex
-                flat = np.max(np.maximum(Rn, _vertices(Rn)), axis=2)
-                j = np.argmax(flat, axis=1)
+                j = _best_samples(Rn)
                 rows = np.arange(near.size)
                 lo = tt[rows, np.maximum(j - 1, 0)]
                 hi = tt[rows, np.minimum(j + 1, tt.shape[1] - 1)]
@@ -497,7 +511,9 @@ def worst_rows(P, u: np.ndarray, sdot: np.ndarray, bounds: JointBounds, idx: np.
         return np.where(np.isfinite(bounds.a), r, 0.0), d1, d2
 
     R, _, _ = ratios(np.broadcast_to(t, (idx.size, samples)))
-    flat = np.maximum(R, _vertices(R)).reshape(idx.size, -1)   # the best local peak
+    flat = R.reshape(idx.size, -1).copy()               # the best sample or local vertex
+    i, js, ji, v = _vertices(R)
+    np.maximum.at(flat, (i, js * P.dof + ji), v)
     j = np.argmax(flat, axis=1)
     js, ji = np.divmod(j, P.dof)
     rows = np.arange(idx.size)

@@ -11,6 +11,7 @@ from ..grids import gridpoints
 from ._common import (
     SolverPath,
     _candidates,
+    _speed_scale,
     grid_with_breakpoints,
 )
 
@@ -26,7 +27,7 @@ def stop_points(path) -> list[float]:
     pieces = getattr(path, "pieces", None)
     if pieces is None:
         return []
-    m1 = path.max_abs_derivative(1)[0]
+    m1 = _speed_scale(path, pieces)          # sampled: the scale of the 1e-8 test
     act = m1 > 0
     if not np.any(act):
         return []
@@ -35,24 +36,22 @@ def stop_points(path) -> list[float]:
     out = []
     for p in pieces:
         h = p.s_b - p.s_a
-        for x in _candidates_d1(p):
-            d1 = np.array([p.joint(i, 1)(x) for i in range(p.coef.shape[1])])
-            if np.all(np.abs(d1[act]) <= tol):
-                out.append(p.s_a + x)
-        for x in (0.0, h):                       # piece ends (breakpoints)
-            d1 = np.array([p.joint(i, 1)(x) for i in range(p.coef.shape[1])])
-            if np.all(np.abs(d1[act]) <= tol):
-                out.append(p.s_a + x)
+        c = np.asarray(p.coef, float)
+        k = np.arange(1, c.shape[0])
+        d1c = k[:, None] * c[1:]                 # q' coefficients, ascending, all joints
+        # all q_i' vanish at a stop: the roots of one moving joint's q' (and q'', as a
+        # double root may come out as a complex pair) are the only candidates
+        lead = int(np.argmax(np.max(np.abs(c[1:]), axis=0)))
+        xs = np.array(_candidates(p, (lead,)) + [0.0, h])   # and the piece ends
+        d1 = (xs[:, None] ** (k - 1)) @ d1c
+        hit = np.all(np.abs(d1[:, act]) <= tol, axis=1)
+        out += [p.s_a + float(x) for x in xs[hit]]
     out = sorted(s for s in out if s0 + 1e-9 * (s1 - s0) < s < s1 - 1e-9 * (s1 - s0))
     merged = []
     for s in out:
         if not merged or s - merged[-1] > 1e-7 * (s1 - s0):
             merged.append(s)
     return merged
-
-
-def _candidates_d1(piece):
-    return _candidates(piece, orders=(1,))
 
 
 def reversal_points_u(P: SolverPath) -> list[float]:
