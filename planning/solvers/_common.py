@@ -406,9 +406,9 @@ def interval_ratios(P, u: np.ndarray, sdot: np.ndarray, bounds: JointBounds,
     r"""Largest peak/bound of velocity and acceleration inside each grid interval of the
     constant-:math:`\ddot u` profile (:math:`b` linear in :math:`u`), sampled just inside
     both ends (so the one-sided path derivatives at breakpoints are used); on intervals
-    within 1 % of a bound the samples are refined by parabolas through every local
-    maximum and the best sample or vertex is zoomed into ``zooms`` times (9 points over
-    its two neighbours' span); elsewhere the largest sample."""
+    the samples are refined by parabolas through every local maximum and, within 1 % of
+    a bound, the best sample or vertex is zoomed into ``zooms`` times (9 points over its
+    two neighbours' span)."""
     n = u.size - 1
     t = np.linspace(0.0, 1.0, samples)
     t[0], t[-1] = 1e-9, 1 - 1e-9
@@ -420,12 +420,11 @@ def interval_ratios(P, u: np.ndarray, sdot: np.ndarray, bounds: JointBounds,
             out.append(np.zeros(n))
             continue
         R = _profile_ratios(P, u, b, bounds, allk, np.broadcast_to(t, (n, samples)), kind)
-        r = np.max(R, axis=(1, 2))          # the samples; refined where within 1 %
+        r = _peak(R)
         near = np.flatnonzero(r > 0.99)
         if near.size:
             tt = np.broadcast_to(t, (near.size, samples))
             Rn = R[near]
-            r[near] = _peak(Rn)
             for _ in range(zooms):          # into the best sample or local vertex
                 j = _best_samples(Rn)
                 rows = np.arange(near.size)
