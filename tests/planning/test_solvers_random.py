@@ -334,3 +334,50 @@ def test_toppra_failed_solve_is_failed_never_infeasible(monkeypatch):
     monkeypatch.setattr(ta, "_solve_once", lambda *a, **k: (None, "FailUncontrollable"))
     r = toppra_min_time(EXAM, b)
     assert r.status is Status.FAILED and r.T is None and "always feasible" in r.message
+
+
+#: q' = (s - .3)^2 (s - .7): a monotone stop at .3 (quartic q: degree > m + 1) and a
+#: reversal at .7; V = A = 1; exact T = 2 (sqrt(0.007755) + sqrt(0.016422)) = 0.43248
+#: (bang-bang in q on the two monotone stretches; phase_plane agrees)
+BOTH = PolynomialPath(np.array([[0.0], [-0.063], [0.255], [-1.3 / 3], [0.25]]))
+
+
+@pytest.mark.xfail(strict=True, reason="the monotone stop's window map (SolverPath) of a "
+                   "quartic q has d2q/dsigma2 singular like |tau|^-2 at the stop (degree "
+                   "> m + 1): casadi's default reports OPTIMAL, T = 0.4996, with the "
+                   "acceleration 539 % over its bound (n=400: 1.6e3 %); the same on main")
+def test_casadi_monotone_stop_and_reversal_verified():
+    b = JointBounds((1.0,), (1.0,))
+    r = fixed_path_min_time(BOTH, b)
+    assert r.ok and verify(r.trajectory, b).feasible
+
+
+@pytest.mark.xfail(strict=True, reason="the same path: toppra's default slows down at the "
+                   "monotone stop (singular window map; the arc-length map over it is 'not "
+                   "controllable', over the plain path it stops the motion there, "
+                   "delta > 0): T = 0.50028, +15.7 %, verified (INFEASIBLE on main)")
+def test_toppra_monotone_stop_and_reversal_accuracy():
+    from planning.references.phase_plane import phase_plane
+    b = JointBounds((1.0,), (1.0,))
+    exact = 2 * (math.sqrt(float(-BOTH(np.array([0.7]))[0, 0]))
+                 + math.sqrt(float(BOTH(np.array([1.0]))[0, 0] - BOTH(np.array([0.7]))[0, 0])))
+    assert abs(phase_plane(BOTH, b).T / exact - 1) < 1e-9
+    r = toppra_min_time(BOTH, b)
+    assert r.ok and verify(r.trajectory, b).feasible               # holds since session 7
+    assert r.T <= exact * (1 + TOL["toppra"]), r.T / exact - 1      # the defect
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="blind set random_problems(10, 30) s10_6 (2-DoF C^1 "
+                   "Hermite, no stop point, bounds 1e3 apart): the default is +4.55e-3 "
+                   "(toppra) / +5.2e-3 (casadi) over the exact time, n=400 toppra +3.35 % "
+                   "(over TOL); the arc-length map (not used without stop points) gives "
+                   "+2.25e-3 / +1.33 %: first order in h after the knots where q'' jumps")
+def test_toppra_default_on_a_stiff_hermite_without_stops():
+    from planning.references.phase_plane import phase_plane
+    pb = next(p for p in random_problems(10, 30) if p.name == "s10_6_hermite_dof2")
+    b = _bounds(pb)
+    exact = phase_plane(pb.path, b).T
+    r = toppra_min_time(pb.path, b)
+    assert r.ok and verify(r.trajectory, b).feasible
+    assert exact * (1 - 1e-6) <= r.T <= exact * (1 + 1e-3), r.T / exact - 1
