@@ -213,7 +213,8 @@ def test_arc_path_derivatives_and_nodes():
     P = solver_path(pb.path)
     Q = arc_path(P, b)
     assert isinstance(Q, ArcPath) and Q.ok
-    # q' = (s - .3)^2 (s - .7): a monotone stop at .3 and a reversal at .7: left alone
+    # q' = (s - .3)^2 (s - .7): a monotone stop at .3 and a reversal at .7: left alone (the
+    # trial solve in the map fails, 'not controllable': test_toppra_monotone_stop_and_rev...)
     both = solver_path(PolynomialPath(np.array([[0.0], [-0.063], [0.255], [-1.3 / 3], [0.25]])))
     assert both.stops and not isinstance(arc_path(both, JointBounds((1.0,), (1.0,))), ArcPath)
     assert arc_path(P, JointBounds(tuple(pb.V))) is P              # velocity only
