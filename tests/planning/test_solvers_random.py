@@ -370,7 +370,7 @@ def test_toppra_monotone_stop_and_reversal_accuracy():
 
 @pytest.mark.slow
 @pytest.mark.xfail(strict=True, reason="blind set random_problems(10, 30) s10_6 (2-DoF C^1 "
-                   "Hermite, no stop point, bounds 1e3 apart): the default is +4.55e-3 "
+                   "Hermite, no stop point, loose bounds ~1e3): the default is +4.55e-3 "
                    "(toppra) / +5.2e-3 (casadi) over the exact time, n=400 toppra +3.35 % "
                    "(over TOL); the arc-length map (not used without stop points) gives "
                    "+2.25e-3 / +1.33 %: first order in h after the knots where q'' jumps")
