@@ -347,19 +347,41 @@ def time_scale(P: SolverPath, bounds: JointBounds, u: np.ndarray) -> float:
 
 
 # ----------------------------------------------------------------- overshoot
+def _vertices(R: np.ndarray):
+    r"""Every interior sample of ``R`` (intervals, samples, joints) that is a local
+    maximum, with the vertex of the parabola through it and its two neighbours:
+    ``(interval, sample, joint, vertex)`` arrays (only the vertices inside the three
+    samples' span of a downward parabola)."""
+    y0, y1, y2 = R[:, :-2], R[:, 1:-1], R[:, 2:]
+    k = np.nonzero((y1 > y0) & (y1 >= y2))
+    a, m, c = y0[k], y1[k], y2[k]
+    den = a - 2 * m + c
+    with np.errstate(divide="ignore", invalid="ignore"):
+        vert = m - 0.125 * (c - a) ** 2 / den
+        off = 0.5 * (a - c) / den                    # vertex offset, in samples
+    ok = (den < 0) & np.isfinite(vert) & (np.abs(off) <= 1.0)
+    return k[0][ok], k[1][ok] + 1, k[2][ok], vert[ok]
+
+
 def _peak(R: np.ndarray) -> np.ndarray:
     r"""Largest value along axis 1 of samples ``R`` (intervals, samples, joints), refined
-    by the vertex of the parabola through the best sample and its neighbours."""
-    m = R.shape[1]
-    j = np.clip(np.argmax(R, axis=1), 1, m - 2)                     # (n, dof)
-    take = np.take_along_axis
-    y0, y1, y2 = (take(R, (j + d)[:, None, :], axis=1)[:, 0, :] for d in (-1, 0, 1))
-    den = y0 - 2 * y1 + y2
-    with np.errstate(divide="ignore", invalid="ignore"):
-        vert = y1 - 0.125 * (y2 - y0) ** 2 / den
-        off = 0.5 * (y0 - y2) / den                  # vertex offset, in samples
-    vert = np.where((den < 0) & np.isfinite(vert) & (np.abs(off) <= 1.0), vert, -np.inf)
-    return np.max(np.maximum(np.max(R, axis=1), vert), axis=1)
+    by the vertex of the parabola through each local maximum and its neighbours (every
+    one, not only the largest sample's: measured, an interval of s5_19 in the arc-length
+    map had its largest sample at an end, 0.9999976, and an interior bump to 1.000018
+    between two samples)."""
+    out = np.max(R, axis=(1, 2))
+    i, _, _, v = _vertices(R)
+    np.maximum.at(out, i, v)
+    return out
+
+
+def _best_samples(R: np.ndarray) -> np.ndarray:
+    r"""Per interval of ``R`` (intervals, samples, joints), the sample with the largest value
+    or local vertex (:func:`_vertices`), over all joints."""
+    flat = np.max(R, axis=2)
+    i, j, _, v = _vertices(R)
+    np.maximum.at(flat, (i, j), v)
+    return np.argmax(flat, axis=1)
 
 
 def _profile_ratios(P, u, b, bounds, k, tt, kind):
@@ -384,8 +406,9 @@ def interval_ratios(P, u: np.ndarray, sdot: np.ndarray, bounds: JointBounds,
     r"""Largest peak/bound of velocity and acceleration inside each grid interval of the
     constant-:math:`\ddot u` profile (:math:`b` linear in :math:`u`), sampled just inside
     both ends (so the one-sided path derivatives at breakpoints are used); on intervals
-    within 1 % of a bound the best sample is zoomed into ``zooms`` times (9 points over
-    its two neighbours' span) and refined by a parabola through the best samples."""
+    the samples are refined by parabolas through every local maximum and, within 1 % of
+    a bound, the best sample or vertex is zoomed into ``zooms`` times (9 points over its
+    two neighbours' span)."""
     n = u.size - 1
     t = np.linspace(0.0, 1.0, samples)
     t[0], t[-1] = 1e-9, 1 - 1e-9
@@ -402,9 +425,8 @@ def interval_ratios(P, u: np.ndarray, sdot: np.ndarray, bounds: JointBounds,
         if near.size:
             tt = np.broadcast_to(t, (near.size, samples))
             Rn = R[near]
-            for _ in range(zooms):
-                flat = np.max(Rn, axis=2)
-                j = np.argmax(flat, axis=1)
+            for _ in range(zooms):          # into the best sample or local vertex
+                j = _best_samples(Rn)
                 rows = np.arange(near.size)
                 lo = tt[rows, np.maximum(j - 1, 0)]
                 hi = tt[rows, np.minimum(j + 1, tt.shape[1] - 1)]
@@ -488,7 +510,9 @@ def worst_rows(P, u: np.ndarray, sdot: np.ndarray, bounds: JointBounds, idx: np.
         return np.where(np.isfinite(bounds.a), r, 0.0), d1, d2
 
     R, _, _ = ratios(np.broadcast_to(t, (idx.size, samples)))
-    flat = R.reshape(idx.size, -1)
+    flat = R.reshape(idx.size, -1).copy()               # the best sample or local vertex
+    i, js, ji, v = _vertices(R)
+    np.maximum.at(flat, (i, js * P.dof + ji), v)
     j = np.argmax(flat, axis=1)
     js, ji = np.divmod(j, P.dof)
     rows = np.arange(idx.size)

@@ -22,22 +22,16 @@ EXAM = cubic_hermite_path([math.pi / 2, math.pi], [0, 0], [-2.5, 2.5], [-0.3, -0
 T_EXAM = 1.620280260446
 #: Stated accuracy (relative, from above) of the default settings (toppra n=400, casadi
 #: n=200, repaired), per method.  Where it comes from: measured on seeds 3 and 5 the worst
-#: errors are the 1-DoF C^1 Hermite s5_15 (+30 %, both, KNOWN) and then under 2e-3 (the
-#: monotone stops s5_25/s5_26, +2.2 % / +3.4 % before the arc-length map of
-#: planning.solvers._arc, are now <= 6e-5: test_monotone_stops_in_arc_length);
-#: 2 % is the target for the rest (first order in h where ``u''`` is stiff).
+#: errors are the 1-DoF C^1 Hermite s5_15 (+1.3 % toppra, +0.79 % casadi; +30 % both
+#: before session 7, KNOWN: now the arc-length map on paths with reversals, chosen by
+#: trial, planning.solvers._arc.arc_path) and then under 3.3e-3 (the monotone stops
+#: s5_25/s5_26, +2.2 % / +3.4 % before the arc-length map, are now <= 6e-5:
+#: test_monotone_stops_in_arc_length); 2 % is the target (first order in h where ``u''``
+#: is stiff).
 TOL = {"toppra": 2e-2, "casadi": 2e-2}
-#: Known misses of TOL (measured, not yet fixed): expected to fail, with the reason.
-_S515 = ("b ~ qdot^2/q'^2 changes by ~100x within a few intervals after the knots where q' "
-         "~ -1 and q'' jumps 20x; a linear b that keeps the bound at every point of an "
-         "interval has b_k+1/b_k >= 1 - 2h|q''/q'| (first order, compounding; the raw "
-         "midpoint optimum near the exact T exceeds the bound 375x between its gridpoints). "
-         "The arc-length map (_arc) fixes it (casadi +0.7 %) but is off on paths with "
-         "reversals: toppra 'not controllable' there")
-KNOWN = {
-    ("s5_15_hermite_dof1", "toppra"): "+30 %: " + _S515,
-    ("s5_15_hermite_dof1", "casadi"): "+30 % after repair (raw +24 %): " + _S515,
-}
+#: Known misses of TOL (measured, not yet fixed): expected to fail, with the reason.  Empty
+#: since session 7 (s5_15, both solvers, +30 %: fixed by the map on reversal paths).
+KNOWN: dict = {}
 
 
 def _bounds(pb):
@@ -173,6 +167,25 @@ def test_ruckig_ratio_to_va_optimum():
     assert r.T / T_EXAM < 1.56                    # was 1.6 with path-wide maxima
 
 
+S515 = next(p for p in SLOW if p.name == "s5_15_hermite_dof1")
+
+
+@pytest.mark.parametrize("solver", ["toppra", "casadi"])
+def test_reversal_path_in_arc_length_by_trial(solver):
+    # s5_15: 1-DoF C^1 Hermite with 5 reversals, q'' jumps 20x at a knot where |q'| is
+    # small: +30 % (both, n=400/200) on the path's own parameter; the trial solves of
+    # arc_path choose the arc-length map: toppra +1.3 %, casadi +0.79 % (verified)
+    from planning.solvers._arc import ArcPath
+    b, r = _run(S515, solver)
+    assert r.ok and isinstance(r.details["s_of_u"].__self__, ArcPath)
+    assert verify(r.trajectory, b).feasible
+    ref = _reference(S515)
+    assert ref * (1 - 1e-6) <= r.T <= ref * (1 + TOL[solver]), r.T / ref - 1
+    off = (toppra_min_time(S515.path, b, n=400, arc=False) if solver == "toppra"
+           else fixed_path_min_time(S515.path, b, n=200, arc=False))
+    assert off.ok and off.T > ref * 1.2                         # what the map removes
+
+
 STOPS = [p for p in SLOW if p.name in ("s5_25_stop_monotone_dof2", "s5_26_stop_monotone_dof1")]
 
 
@@ -200,7 +213,8 @@ def test_arc_path_derivatives_and_nodes():
     P = solver_path(pb.path)
     Q = arc_path(P, b)
     assert isinstance(Q, ArcPath) and Q.ok
-    # q' = (s - .3)^2 (s - .7): a monotone stop at .3 and a reversal at .7: left alone
+    # q' = (s - .3)^2 (s - .7): a monotone stop at .3 and a reversal at .7: left alone (the
+    # trial solve in the map fails, 'not controllable': test_toppra_monotone_stop_and_rev...)
     both = solver_path(PolynomialPath(np.array([[0.0], [-0.063], [0.255], [-1.3 / 3], [0.25]])))
     assert both.stops and not isinstance(arc_path(both, JointBounds((1.0,), (1.0,))), ArcPath)
     assert arc_path(P, JointBounds(tuple(pb.V))) is P              # velocity only
@@ -229,7 +243,7 @@ DEFAULT_CASES = [(pb, s) for pb in FAST for s in (toppra_min_time, fixed_path_mi
                          ids=[f"{pb.name}-{s.__name__}" for pb, s in DEFAULT_CASES])
 def test_default_outputs(pb, solver):
     # the default settings (V+A: adaptive grid of 2500); measured on seeds 3 and 5 (76 runs):
-    # all verified, worst misses s5_15 (+22 % / +30 %) and s5_25 toppra (+10.5 %, xfail above)
+    # all verified; before session 7 the worst misses were s5_15 (+22 % / +30 %)
     b = _bounds(pb)
     r = solver(pb.path, b)
     assert r.ok and verify(r.trajectory, b).feasible, (pb.name, r.message)
@@ -267,15 +281,104 @@ def test_casadi_default_on_a_straight_path_verified(seed, name):
     assert verify(r.trajectory, b).feasible
 
 
-@pytest.mark.xfail(strict=True, reason="toppra's default on a 2-DoF Hermite path with bounds 1e3 "
-                   "apart (blind set random_problems(7, 30) s7_28): the adaptive grid's coarse "
-                   "solve fails, the fallback Chebyshev grid of 2500 is 'not controllable' "
-                   "(toppra's LP) and the status says INFEASIBLE on a feasible problem "
-                   "(n=400 solves it); "
-                   "the same on the main branch")
+@pytest.mark.slow
 def test_toppra_default_on_a_hermite_path_with_a_bound_ratio():
+    # blind set random_problems(7, 30) s7_28 (bounds 1e3 apart): the default was INFEASIBLE
+    # (strict xfail until session 7): toppra's seidel LP walked along a row of norm 5e-4
+    # (joint 2's q' ~ 0 near u = 0.967) past its internal bound 1e10 and returned NaN
+    # ("not controllable") on the coarse grid of 253 and the Chebyshev grid of 2500;
+    # with unit-normal rows (toppra_adapter.unit_rows): +5.7e-5, verified
     pb = next(p for p in random_problems(7, 30) if p.name == "s7_28_hermite_dof2")
     b = _bounds(pb)
-    assert toppra_min_time(pb.path, b, n=400).ok                  # feasible
     r = toppra_min_time(pb.path, b)
-    assert r.ok, r.message                                        # the defect
+    assert r.ok and r.details["grid"] == "adaptive", r.message
+    assert "fallback" not in r.details and verify(r.trajectory, b).feasible
+    ref = _reference(pb)
+    assert ref * (1 - 1e-6) <= r.T <= ref * (1 + 1e-3), r.T / ref - 1
+    c = toppra_min_time(pb.path, b, n=2500, grid="chebyshev")
+    assert c.ok and verify(c.trajectory, b).feasible, c.message
+
+
+def test_toppra_unit_rows_same_feasible_set():
+    from planning.solvers.toppra_adapter import unit_rows
+    rng = np.random.default_rng(0)
+    a = rng.normal(size=(50, 4)) * 10.0 ** rng.uniform(-12, 3, (50, 4))
+    b = rng.normal(size=(50, 4)) * 10.0 ** rng.uniform(-12, 3, (50, 4))
+    A, B, c, F, h, _, _ = unit_rows(a, b)
+    assert np.allclose(F, np.eye(8)) and not np.any(h)
+    nrm = np.hypot(A, B)
+    assert np.all((np.abs(nrm - 1) < 1e-12) | ((nrm == 0) & (c == -1)))
+    u = rng.uniform(-1e3, 1e3, (2000, 1, 1))
+    x = rng.uniform(0, 1e3, (2000, 1, 1))
+    old = np.abs(a * u + b * x) <= 1.0                          # |a u + b x| <= 1
+    R = A * u + B * x + c
+    new = (R[..., :4] <= 0) & (R[..., 4:] <= 0)
+    assert 0 < np.mean(old) < 1 and np.array_equal(old, new)
+    # a dropped row cannot bind within toppra's variable bounds (|u|, x <= 1e8)
+    gone = nrm[:, :4] == 0
+    assert np.any(gone) and np.all(np.hypot(a, b)[gone] * np.sqrt(2) * 1e8 < 1.0)
+
+
+def test_toppra_failed_solve_is_failed_never_infeasible(monkeypatch):
+    import planning.solvers.toppra_adapter as ta
+    b = JointBounds((2.0, 3.0), (10.0, 10.0))
+    real, calls = ta._solve_once, []
+
+    def fails_once(*args, **kwargs):              # the adaptive grid's main solve fails
+        calls.append(1)
+        return (None, "FailUncontrollable") if len(calls) == 2 else real(*args, **kwargs)
+
+    monkeypatch.setattr(ta, "_solve_once", fails_once)
+    r = toppra_min_time(EXAM, b)
+    assert r.ok and r.details["grid"] == "chebyshev" and "fallback" in r.details
+    assert verify(r.trajectory, b).feasible and abs(r.T / T_EXAM - 1) < 1e-3
+    monkeypatch.setattr(ta, "_solve_once", lambda *a, **k: (None, "FailUncontrollable"))
+    r = toppra_min_time(EXAM, b)
+    assert r.status is Status.FAILED and r.T is None and "always feasible" in r.message
+
+
+#: q' = (s - .3)^2 (s - .7): a monotone stop at .3 (quartic q: degree > m + 1) and a
+#: reversal at .7; V = A = 1; exact T = 2 (sqrt(0.007755) + sqrt(0.016422)) = 0.43248
+#: (bang-bang in q on the two monotone stretches; phase_plane agrees)
+BOTH = PolynomialPath(np.array([[0.0], [-0.063], [0.255], [-1.3 / 3], [0.25]]))
+
+
+@pytest.mark.xfail(strict=True, reason="the monotone stop's window map (SolverPath) of a "
+                   "quartic q has d2q/dsigma2 singular like |tau|^-2 at the stop (degree "
+                   "> m + 1): casadi's default reports OPTIMAL, T = 0.4996, with the "
+                   "acceleration 539 % over its bound (n=400: 1.6e3 %); the same on main")
+def test_casadi_monotone_stop_and_reversal_verified():
+    b = JointBounds((1.0,), (1.0,))
+    r = fixed_path_min_time(BOTH, b)
+    assert r.ok and verify(r.trajectory, b).feasible
+
+
+@pytest.mark.xfail(strict=True, reason="the same path: toppra's default slows down at the "
+                   "monotone stop (singular window map; the arc-length map over it is 'not "
+                   "controllable', over the plain path it stops the motion there, "
+                   "delta > 0): T = 0.50028, +15.7 %, verified (INFEASIBLE on main)")
+def test_toppra_monotone_stop_and_reversal_accuracy():
+    from planning.references.phase_plane import phase_plane
+    b = JointBounds((1.0,), (1.0,))
+    exact = 2 * (math.sqrt(float(-BOTH(np.array([0.7]))[0, 0]))
+                 + math.sqrt(float(BOTH(np.array([1.0]))[0, 0] - BOTH(np.array([0.7]))[0, 0])))
+    assert abs(phase_plane(BOTH, b).T / exact - 1) < 1e-9
+    r = toppra_min_time(BOTH, b)
+    assert r.ok and verify(r.trajectory, b).feasible               # holds since session 7
+    assert r.T <= exact * (1 + TOL["toppra"]), r.T / exact - 1      # the defect
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="blind set random_problems(10, 30) s10_6 (2-DoF C^1 "
+                   "Hermite, no stop point, loose bounds ~1e3): the default is +4.55e-3 "
+                   "(toppra) / +5.2e-3 (casadi) over the exact time, n=400 toppra +3.35 % "
+                   "(over TOL); the arc-length map (not used without stop points) gives "
+                   "+2.25e-3 / +1.33 %: first order in h after the knots where q'' jumps")
+def test_toppra_default_on_a_stiff_hermite_without_stops():
+    from planning.references.phase_plane import phase_plane
+    pb = next(p for p in random_problems(10, 30) if p.name == "s10_6_hermite_dof2")
+    b = _bounds(pb)
+    exact = phase_plane(pb.path, b).T
+    r = toppra_min_time(pb.path, b)
+    assert r.ok and verify(r.trajectory, b).feasible
+    assert exact * (1 - 1e-6) <= r.T <= exact * (1 + 1e-3), r.T / exact - 1
