@@ -59,6 +59,27 @@ REPAIR_TRIGGER = 1e-7
 RESIDUAL_TOL = 1e-6
 
 
+def verified_or_failed(res, bounds: JointBounds):
+    """The last line of defence of a repaired output: :func:`planning.verify.verify` (exact
+    peak search, derivative consistency) on the trajectory before it is reported as a
+    success.  One that ``verify`` rejects, because a singular reparametrisation hid a peak
+    from the repair's sampled check, is returned as ``Status.FAILED`` with T None and
+    verify's reasons; its trajectory stays in ``details["unverified"]`` (tens of ms)."""
+    from ..results import MinTimeResult, Status
+    from ..verify import verify
+    if not res.ok or res.trajectory is None:
+        return res
+    rep = verify(res.trajectory, bounds)
+    if rep.feasible:
+        return res
+    why = "; ".join(rep.reasons) or f"worst violation {rep.worst_violation}"
+    return MinTimeResult(res.method, Status.FAILED, None, solve_time_s=res.solve_time_s,
+                         iterations=res.iterations,
+                         message=f"output rejected by verify(): {why} ({res.message})",
+                         details={**res.details, "unverified": res.trajectory,
+                                  "T_unverified": res.T})
+
+
 def check_inputs(path, bounds, method: str):
     r"""``path`` as a Path and ``bounds`` checked against its joint count."""
     path = as_path(path)

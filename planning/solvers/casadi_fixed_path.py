@@ -62,6 +62,7 @@ from ._common import (
     solver_path,
     tighten,
     time_scale,
+    verified_or_failed,
     worst_rows,
 )
 from ._grids import (
@@ -392,7 +393,8 @@ def fixed_path_min_time(path, bounds: JointBounds, *, n: int | None = None,
     else:
         det["overshoot"] = raw.details["overshoot"]
         msg += " (not repaired: bounds hold at the constraint points only)"
-    return MinTimeResult(name, Status.OPTIMAL, T, traj, dt, iters_total, msg, det)
+    out = MinTimeResult(name, Status.OPTIMAL, T, traj, dt, iters_total, msg, det)
+    return verified_or_failed(out, bounds) if repair else out
 
 
 # ------------------------------------------------------------ velocity only, one solve

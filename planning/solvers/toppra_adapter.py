@@ -67,6 +67,7 @@ from ._common import (
     spread_to_neighbours,
     tighten,
     time_scale,
+    verified_or_failed,
 )
 from ._grids import (
     coarse_grid,
@@ -474,7 +475,7 @@ def toppra_min_time(path, bounds: JointBounds, *, n: int | None = None,
             out.details.update(T_extrapolated=2 * T_raw - half.T, T_half_grid=half.T)
         out = MinTimeResult(out.method, out.status, out.T, out.trajectory,
                             time.perf_counter() - t0, None, out.message, out.details)
-    return out
+    return verified_or_failed(out, bounds) if repair else out
 
 
 def _lean_toppra():

@@ -343,10 +343,26 @@ def test_toppra_failed_solve_is_failed_never_infeasible(monkeypatch):
 BOTH = PolynomialPath(np.array([[0.0], [-0.063], [0.255], [-1.3 / 3], [0.25]]))
 
 
+@pytest.mark.parametrize("solver,n", [("casadi", None), ("casadi", 200), ("toppra", None)])
+def test_repaired_output_is_verified_or_failed(solver, n):
+    # the repaired output passes verify() or is FAILED with T None and verify's reasons:
+    # on this path casadi's repair sampled the singular window map (see below) and reported
+    # OPTIMAL with the acceleration 539 % (n=200: 3.9e3 %) over its bound before session 7
+    b = JointBounds((1.0,), (1.0,))
+    r = (fixed_path_min_time if solver == "casadi" else toppra_min_time)(BOTH, b, n=n)
+    if r.ok:
+        assert verify(r.trajectory, b).feasible, r.message
+    else:
+        assert r.status is Status.FAILED and r.T is None
+        assert r.message.startswith("output rejected by verify()"), r.message
+        assert not verify(r.details["unverified"], b).feasible
+
+
 @pytest.mark.xfail(strict=True, reason="the monotone stop's window map (SolverPath) of a "
                    "quartic q has d2q/dsigma2 singular like |tau|^-2 at the stop (degree "
-                   "> m + 1): casadi's default reports OPTIMAL, T = 0.4996, with the "
-                   "acceleration 539 % over its bound (n=400: 1.6e3 %); the same on main")
+                   "> m + 1): casadi's default solution has the acceleration 539 % over its "
+                   "bound (n=400: 1.6e3 %); since session 7 it is FAILED (rejected by "
+                   "verify()) instead of OPTIMAL; the same on main")
 def test_casadi_monotone_stop_and_reversal_verified():
     b = JointBounds((1.0,), (1.0,))
     r = fixed_path_min_time(BOTH, b)
