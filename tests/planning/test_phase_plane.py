@@ -326,10 +326,11 @@ SURVEY_A = ()
 #:    joint 1's acceleration event located late by its expanded event row; the polish on the
 #:    accurate form (passes._polish_accel_event) is limited to 1e-10 in x and does not
 #:    reach it.  Blind seeds 90-109 (s6-causes): (105, 20) (velocity 621 % and acceleration
-#:    0.0107 % over), (107, 13) (acceleration 5.5 % over), causes not located.  Fixed by
+#:    0.0107 % over), (107, 13) (acceleration 5.5 % over): fixed by s7-survey (see
+#:    SURVEY_B_FIXED).  Fixed by
 #:    s6-causes (see SURVEY_B_FIXED): (32, 6), (69, 6); the bounds of (30, 12), (81, 13)
 #:    hold to 2e-13 now (they are in D).
-SURVEY_B = ((37, 18), (105, 20), (107, 13))
+SURVEY_B = ((37, 18),)
 #: C. "no admissible continuation" (at clamped spline ends and interior stops): fixed by
 #:    s6-causes, see test_survey_fixed.
 SURVEY_C = ()
@@ -361,14 +362,22 @@ SURVEY_E = ((98, 18),)
 #:    local meet series (meet_series_nz): the forward arc now meets U at the end of a
 #:    segment that ends at a zero of q_4' (its 0/0 point) and follows a 1e-7-long piece of
 #:    that segment of zero duration (b = 0 at its start by the arc's evaluation); cause of
-#:    the zero value not located.
-SURVEY_F = ((37, 6),)
+#:    the zero value not located.  Fixed by s7-survey (see SURVEY_F_FIXED).
+SURVEY_F = ()
 #: Seeds 70-89 (393 problems, surveyed blind after the s5-survey fixes) added to B-E:
 #: 15 failures (main: 17; (70, 10) and (77, 23), velocity 821 and acceleration 174 times
 #: over next to a reversal and a cusp, are fixed).  Seeds 90-109 (405 problems, blind,
 #: s6-causes): 8 failures at commit 1d5da1e (main: 17); (93, 18) fixed since, the others
 #: added to B, D and E.
 SURVEY_FAILURES = SURVEY_A + SURVEY_B + SURVEY_C + SURVEY_D + SURVEY_E + SURVEY_F
+#: Category F (s7-survey): the segment of U is a decel arc of joint 4 started at a zero
+#: z of q_4' (a zero-inertia point, N(z) = N'(z) = 0); the meet polynomial
+#: N_c D_u - N_u D_c of the forward arc with it has a double zero at z, split by rounding
+#: into a root 1.04e-7 before z: a spurious meet, where U's b read as 0 (its Laurent
+#: series at a point 1e-7 from z).  N_u and D_u are divided by (x - z)^2 for the meet
+#: (arcs.deflated_zi); on 10 of the 186 comparison problems this removes a spurious
+#: event that split a forward arc into two (T and samples unchanged to 4e-14).
+SURVEY_F_FIXED = ((37, 6),)
 
 
 #: Category C of the survey (s6-causes): "no admissible continuation".  Monotone stops
@@ -400,7 +409,16 @@ SURVEY_C_FIXED = ((42, 9), (54, 12), (63, 12), (40, 15), (43, 3), (73, 3), (79, 
 #: to a zero of q_1': U crossed without an event, b clipped, a jump).  (89, 23): category E.
 #: (93, 18) (blind seed, 2-DoF cusp stop): ValueError('max() arg is an empty sequence')
 #: from a part of the path on which no joint moves (polynomials.stack of no rows).
-SURVEY_B_FIXED = ((32, 6), (69, 6), (89, 23), (93, 18))
+#: (105, 20) (s7-survey): a ceiling tie read from the expanded candidate rows (4.6e-8
+#: off next to a pole of joint 2's velocity curve, V_2 = 7.6e-7) was no tie: the
+#: backward pass followed a decel arc above that curve (velocity 621 % over); then the
+#: acceleration event at the end of the velocity curve located 7e-9 late (1.2e-4 over),
+#: beyond the polish's reach.  (107, 13) (s7-survey): an acceleration event row of a
+#: decel arc anchored where q_2' = -0.004 had its genuine value 2.9e-9 below 1e-13 of
+#: its largest Taylor coefficient (3e4), read as a zero at the anchor: the limit of
+#: joint 4, reached 1.8e-5 later, was missed (5.5 % over); then that event located
+#: 3e-7 late (4.8e-4 over): free arcs get the acceleration polish (accel_events.py).
+SURVEY_B_FIXED = ((32, 6), (69, 6), (89, 23), (93, 18), (105, 20), (107, 13))
 
 
 #: Problems outside SURVEY_FAILURES that failed check() on main before session 6's fixes
@@ -413,7 +431,8 @@ SURVEY_NEW_FIXED = ((37, 8), (39, 19), (44, 12), (40, 0), (41, 16), (43, 8), (67
 @pytest.mark.parametrize("seed,idx", [(42, 11), (34, 6), (60, 14), (61, 23), (33, 2),
                                       (54, 20), (56, 4), (64, 12), (102, 2)]
                          + list(SURVEY_C_FIXED) + list(SURVEY_B_FIXED)
-                         + list(SURVEY_D_FIXED) + list(SURVEY_NEW_FIXED),
+                         + list(SURVEY_D_FIXED) + list(SURVEY_NEW_FIXED)
+                         + list(SURVEY_F_FIXED),
                          ids=lambda v: str(v))
 def test_survey_fixed(seed, idx):
     # (42, 11): 6-DoF cusp stop, velocity 219 times its bound on main before s5-phase;

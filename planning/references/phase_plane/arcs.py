@@ -39,6 +39,7 @@ from .polynomials import (
     _EXP,
     CROSS_NEAR,
     ROOT_NEAR,
+    SIGN_ZERO,
     SQUARE_ZERO,
     amax,
     cross_order,
@@ -451,7 +452,7 @@ def free_events(pc: Piece, A, V, c: Curve) -> np.ndarray:
 START_GAP = 1e-7
 
 
-def free_event_nonzero(pc: Piece, V, c: Curve) -> np.ndarray:
+def free_event_nonzero(pc: Piece, V, c: Curve, A=None, C=None) -> np.ndarray:
     r"""Rows of :func:`free_events` known not to vanish at the arc's start ``c.x0``: the
     velocity limits of the joints m whose velocity curve the arc does not start on
     (away from zeros of q_i' and q_m'),
@@ -460,7 +461,12 @@ def free_event_nonzero(pc: Piece, V, c: Curve) -> np.ndarray:
     be far below the largest coefficient of the row when the bounds differ by orders of
     magnitude (V_m = 1e-6 with the other terms ~1: 1e-13 relative, read as a zero at the
     point, and a velocity limit reached 5e-8 later was missed); the acceleration rows
-    are left to the Taylor test."""
+    are left to the Taylor test.  With ``A`` and the batch ``C``, so are the acceleration
+    rows (q_i'^3 (q_m_ddot -+ A_m)) whose value at x0 is small against the row's
+    largest coefficient (below SIGN_ZERO) where | |q_m_ddot| - A_m | exceeds START_GAP
+    of its terms (q_m_ddot from q_i_ddot = sigma A_i on the arc): high Taylor coefficients
+    (3e4) left a genuine 2.9e-9 read as a zero, an acceleration limit reached 1.8e-5 later
+    missed (5.5 % over)."""
     i = c.joint
     na = sum(1 for m in pc.act if m != i)
     out = np.zeros(2 * na + len(pc.vfin), bool)
@@ -475,6 +481,20 @@ def free_event_nonzero(pc: Piece, V, c: Curve) -> np.ndarray:
         t1 = V[m] ** 2 * (1.0 if m == i else Di)
         t2 = w * Dm
         out[2 * na + r] = abs(t2 - t1) > START_GAP * (abs(t1) + abs(t2))
+    if C is None or not na:
+        return out
+    Ca = np.abs(C[:2 * na])
+    small = Ca[:, 0] <= SIGN_ZERO * Ca.max(axis=1)
+    if not small.any():
+        return out
+    pi = pval(pc.P[i], c.x0)
+    b0 = w / Di
+    h = (c.sigma * A[i] - pval(pc.R[i], c.x0) * b0) / pi     # q_i_ddot = sigma A_i
+    for n, m in enumerate(m for m in pc.act if m != i):
+        if small[2 * n] or small[2 * n + 1]:
+            t1, t2 = pval(pc.R[m], c.x0) * b0, pval(pc.P[m], c.x0) * h
+            far = abs(abs(t1 + t2) - A[m]) > START_GAP * (abs(t1) + abs(t2) + A[m])
+            out[2 * n] = out[2 * n + 1] = far
     return out
 
 
@@ -572,6 +592,33 @@ def meet_series(c: Curve, cu: Curve, x: float) -> np.ndarray:
 MEET_ZERO = 1e-13
 
 
+#: A free arc of U anchored where |q_j'| is below this fraction of its largest
+#: coefficient passes through a zero-inertia point there (b = N/D a 0/0 limit).
+ZI_ANCHOR = 1e-9
+
+
+def deflated_zi(cu: Curve):
+    """A free arc anchored at a zero z of its q_j' with N(z) = N'(z) = 0 to rounding (a
+    segment of U started at a zero-inertia point), as the same b with N and D divided by
+    (x - z)^2 (for :func:`meet_series_nz` only: no global N, D), or None.  The meet
+    polynomial with it, N_c D_u - N_u D_c, has a double zero at z that is no meet:
+    rounding splits it into roots 1e-7 away, a spurious meet inside the segment (the
+    forward pass then followed U from b read as 0 there)."""
+    dp = cu.dp
+    if dp is None or cu.kind not in ("accel", "decel") or len(cu.nloc) < 3 or len(dp) < 2:
+        return None
+    z = cu.x0
+    nl = np.abs(cu.nloc)
+    if abs(pval(dp, z)) > ZI_ANCHOR * amax(dp) or max(nl[0], nl[1]) > ZI_ANCHOR * nl.max():
+        return None
+    g = np.zeros(len(dp) - 1)                 # dp / (x - z), the remainder dropped
+    acc = 0.0
+    for k in range(len(dp) - 1, 0, -1):
+        acc = dp[k] + z * acc
+        g[k - 1] = acc
+    return Curve(None, None, cu.kind, cu.joint, cu.sigma, x0=z, nloc=cu.nloc[2:], dp=g)
+
+
 def meet_series_nz(c: Curve, cu: Curve, x: float):
     """:func:`meet_series` and whether it is known not to vanish at x: its constant term
     above MEET_ZERO times its terms' size there and no simple or double zero within
@@ -594,7 +641,7 @@ def meet_series_nz(c: Curve, cu: Curve, x: float):
 __all__ = ["Curve", "curve_series", "curve_n_at", "Segment", "CandidateSet", "curve_value",
            "signs", "free_curve", "free_curves", "free_slopes",
            "mvc_candidates", "state_w", "curve_w", "free_events", "curve_events",
-           "follow_events", "meet_polynomial", "meet_series", "meet_series_nz",
+           "follow_events", "meet_polynomial", "meet_series", "meet_series_nz", "deflated_zi",
            "free_event_nonzero",
            "first_significant",
            "shift"]

@@ -27,6 +27,7 @@ import math
 import numpy as np
 
 from ...errors import SolverFailedError
+from .accel_events import _polish_accel_event, _slope
 from .arcs import (
     D_ZERO,
     CandidateSet,
@@ -36,6 +37,7 @@ from .arcs import (
     curve_series,
     curve_value,
     curve_w,
+    deflated_zi,
     follow_events,
     free_curve,
     free_curves,
@@ -154,16 +156,6 @@ def _snap_to_zero_velocity(pc, x):
     return x
 
 
-def _slope(c, x0):
-    """db/dx of curve c at x0, or None where D(x0) is (nearly) zero."""
-    dv = c.d_at(x0)
-    if abs(dv) <= D_ZERO * c.dmax():
-        return None
-    n0, nx = curve_n_at(c, x0)
-    dx = c.d_der_at(x0)
-    return (nx * dv - n0 * dx) / (dv * dv)
-
-
 def _gap(a, b, rel):
     """The keys a <= b differ by more than ``rel`` (relative): equal keys never do."""
     return b - a > rel * (abs(a) + abs(b)) + 1e-300
@@ -272,80 +264,6 @@ def _polish_member_meet(c, cset, x, xn, d):
     return xn if best is None else best
 
 
-#: Relative distance of a joint's acceleration along a followed member of the maximum
-#: velocity curve from its bound, at an event point of the backward pass, below which the
-#: point is polished onto the exact crossing (see :func:`_polish_accel_event`).
-ACC_NEAR = 1e-4
-#: Largest move of that polish (in x): the event rows' location error (1.3e-11 seen);
-#: next to a pole of a velocity curve a joint's acceleration crosses its bound within
-#: 1e-9 of events of another kind, which a larger move would displace (velocity 320 times
-#: its bound on the scale-disparity problem of the tests).
-ACC_XMAX = 1e-10
-
-
-def _joint_accels(pc, c, x):
-    """Joint accelerations q_m'' b + q_m' b'/2 along curve c at x (from b = N/D and its
-    slope in their accurate forms), or None where the slope is undefined."""
-    b, sl = curve_value(c, x), _slope(c, x)
-    if sl is None or not math.isfinite(b):
-        return None
-    h = 0.5 * sl / pc.L
-    return [pval(pc.R[m], x) * b + pval(pc.P[m], x) * h for m in pc.act]
-
-
-def _polish_accel_event(pc, A, c, x, xn, d):
-    """The event point xn of the backward pass along a member c of the maximum velocity
-    curve, moved onto the nearby point where a joint's acceleration along c reaches its
-    bound (secant steps on |q_m_ddot| - A_m evaluated from the accurate forms, within
-    ACC_XMAX in x), where it is within ACC_NEAR of the bound there but not to 1e-12.
-
-    The event rows (:func:`.arcs.curve_events`, e.g. V_j^2 cross(m, j) -+ A_m q_j'^3 on a
-    velocity curve) are expanded products: where q_j' is small they cancel (values ~1e-7
-    against coefficients ~1e3), and the root is located only to ~1e-11 in x.  At a tangency
-    of the curve with the acceleration arc of joint m the forward pass then reads the slopes
-    1.4e-8 apart there, the first-order gap of the curvature times the location error, and
-    follows the curve on while it needs up to 1.34 A_m (seen on a Hermite path, V_0 1e3
-    below the other bounds); elsewhere the segment of U ended late, 1.35e-5 over the bound
-    (hence ACC_NEAR = 1e-4)."""
-    acc = _joint_accels(pc, c, xn)
-    if acc is None:
-        return xn
-    best = None
-    for n, m in enumerate(pc.act):
-        g = abs(acc[n]) / A[m] - 1.0
-        if not 1e-12 < abs(g) <= ACC_NEAR:
-            continue
-        sgn = math.copysign(1.0, acc[n])
-        xm, gm = xn, g
-        h = 1e-9 * d
-        for _ in range(4):
-            a2 = _joint_accels(pc, c, xm + h)
-            if a2 is None:
-                break
-            g2 = sgn * a2[n] / A[m] - 1.0
-            if g2 == gm:
-                break
-            step = -gm * h / (g2 - gm)
-            if not math.isfinite(step) or abs(xm + step - xn) > ACC_XMAX:
-                xm = None
-                break
-            xm += step
-            a1 = _joint_accels(pc, c, xm)
-            if a1 is None:
-                xm = None
-                break
-            gm = sgn * a1[n] / A[m] - 1.0
-            h = -step if step != 0.0 else h
-            if abs(gm) <= 1e-13 or step == 0.0:
-                break
-        if xm is None or abs(gm) > 1e-12 or d * (xm - x) <= 0.0 or \
-                not pc.x_lo <= xm <= pc.x_hi:
-            continue
-        if best is None or abs(xm - xn) < abs(best - xn):
-            best = xm
-    return xn if best is None else best
-
-
 def _lowest(curves, x0, d, best=None, ties=False):
     """The curve lying lowest beyond x0 (ties to the later with ``ties``), as (series,
     curve); series are computed only when there is a choice to make."""
@@ -421,6 +339,8 @@ class Solver:
             if dv > tol and dv > MEET_NEAR * abs(b0):
                 continue
             c = ceil.curve(r) if is_set else ceil[r]
+            if dv > tol and is_set:          # expanded rows cancel near a pole: 4.6e-8 off
+                dv = abs(curve_value(c, x0) - b0)
             if dv > tol:                     # within what x's resolution can place?
                 sl = _slope(c, x0)
                 if sl is None or dv > abs(sl) * xres:
@@ -507,7 +427,7 @@ class Solver:
         """Length of the step along a free arc: first event or meeting the ceiling U."""
         assert c.x0 == x                      # free arcs are anchored where they start
         C = free_events(pc, self.A, self.V, c)
-        nz = free_event_nonzero(pc, self.V, c) if C.shape[0] else None
+        nz = free_event_nonzero(pc, self.V, c, self.A, C) if C.shape[0] else None
         t = earliest_root(C, x, d, span, True, local=True, nonzero=nz)
         if useg is None:
             return t
@@ -520,7 +440,8 @@ class Solver:
         # where the arc meets each ceiling segment, inside that segment (one batch);
         # segments in increasing x: the first that is met is the earliest
         # (as Taylor coefficients about x, from the curves' local forms: meet_series)
-        got = [meet_series_nz(c, us.curve, x) for us in segs]
+        got = [meet_series_nz(c, us.curve if us.curve.D is c.D else
+                              (deflated_zi(us.curve) or us.curve), x) for us in segs]
         mp = stack([g[0] for g in got])
         nzr = np.array([g[1] for g in got])
         lo_r = np.array([max(us.xa - x, 0.0) for us in segs])
@@ -587,7 +508,7 @@ class Solver:
                     xm = _polish_member_meet(c, cset, x, xn, d)
                     # (an event moved onto a meet is a meet: no acceleration polish there)
                     xn = _polish_accel_event(pc, self.A, c, x, xn, d) if \
-                        xm == xn and c.kind in MEMBER_KINDS else xm
+                        xm == xn else xm
             a_, b_ = (x, xn) if d > 0 else (xn, x)
             if b_ > a_:
                 segs.append(Segment(k, a_, b_, c))

@@ -1,0 +1,104 @@
+"""Acceleration events located on the accurate forms of the curves (moved out of
+:mod:`.passes`, unchanged, with the late-event case of :func:`_polish_accel_event`)."""
+
+from __future__ import annotations
+
+import math
+
+from .arcs import D_ZERO, curve_n_at, curve_value
+from .polynomials import pval
+
+
+def _slope(c, x0):
+    """db/dx of curve c at x0, or None where D(x0) is (nearly) zero."""
+    dv = c.d_at(x0)
+    if abs(dv) <= D_ZERO * c.dmax():
+        return None
+    n0, nx = curve_n_at(c, x0)
+    dx = c.d_der_at(x0)
+    return (nx * dv - n0 * dx) / (dv * dv)
+
+
+#: Relative distance of a joint's acceleration along a followed member of the maximum
+#: velocity curve from its bound, at an event point of the backward pass, below which the
+#: point is polished onto the exact crossing (see :func:`_polish_accel_event`).
+ACC_NEAR = 1e-4
+#: Largest move of that polish (in x): the event rows' location error (1.3e-11 seen);
+#: next to a pole of a velocity curve a joint's acceleration crosses its bound within
+#: 1e-9 of events of another kind, which a larger move would displace (velocity 320 times
+#: its bound on the scale-disparity problem of the tests).
+ACC_XMAX = 1e-10
+#: Where the bound is exceeded at xn (the event located late, 1.2e-4 over seen), a move
+#: back toward x (no other event lies there) up to this far in x (7e-9 seen) and excesses
+#: up to ACC_LATE.
+ACC_XLATE, ACC_LATE = 1e-6, 1e-2
+
+
+def _joint_accels(pc, c, x):
+    """Joint accelerations q_m'' b + q_m' b'/2 along curve c at x (from b = N/D and its
+    slope in their accurate forms), or None where the slope is undefined."""
+    b, sl = curve_value(c, x), _slope(c, x)
+    if sl is None or not math.isfinite(b):
+        return None
+    h = 0.5 * sl / pc.L
+    return [pval(pc.R[m], x) * b + pval(pc.P[m], x) * h for m in pc.act]
+
+
+def _polish_accel_event(pc, A, c, x, xn, d):
+    """The event point xn of the backward pass along a member c of the maximum velocity
+    curve, moved onto the nearby point where a joint's acceleration along c reaches its
+    bound (secant steps on |q_m_ddot| - A_m evaluated from the accurate forms, within
+    ACC_XMAX in x), where it is within ACC_NEAR of the bound there but not to 1e-12.
+
+    The event rows (:func:`.arcs.curve_events`, e.g. V_j^2 cross(m, j) -+ A_m q_j'^3 on a
+    velocity curve) are expanded products: where q_j' is small they cancel (values ~1e-7
+    against coefficients ~1e3), and the root is located only to ~1e-11 in x.  At a tangency
+    of the curve with the acceleration arc of joint m the forward pass then reads the slopes
+    1.4e-8 apart there, the first-order gap of the curvature times the location error, and
+    follows the curve on while it needs up to 1.34 A_m (seen on a Hermite path, V_0 1e3
+    below the other bounds); elsewhere the segment of U ended late, 1.35e-5 over the bound
+    (hence ACC_NEAR = 1e-4).  Also on free arcs (their own joint excepted).  Where the
+    bound is exceeded at xn (the event late: 1.2e-4 over on a velocity curve next to its
+    pole, 4.8e-4 on a decel arc with q_i' 0.004 at its anchor, the event rows cancelling)
+    the move goes back toward x, within ACC_XLATE, and the accurate form's noise there
+    (5e-11 seen) is accepted up to 1e-6 of the excess."""
+    acc = _joint_accels(pc, c, xn)
+    if acc is None:
+        return xn
+    best = None
+    for n, m in enumerate(pc.act):
+        g = abs(acc[n]) / A[m] - 1.0
+        if m == c.joint and c.kind != "velocity":
+            continue                         # (a free arc's own joint is at its bound)
+        if not 1e-12 < abs(g) <= (ACC_LATE if g > 0 else ACC_NEAR):
+            continue
+        sgn = math.copysign(1.0, acc[n])
+        xm, gm = xn, g
+        h = -1e-9 * d if g > 0 else 1e-9 * d
+        for _ in range(6 if g > 0 else 4):
+            a2 = _joint_accels(pc, c, xm + h)
+            if a2 is None:
+                break
+            g2 = sgn * a2[n] / A[m] - 1.0
+            if g2 == gm:
+                break
+            step = -gm * h / (g2 - gm)
+            lim = ACC_XLATE if g > 0 and d * (xm + step - xn) < 0 else ACC_XMAX
+            if not math.isfinite(step) or abs(xm + step - xn) > lim:
+                xm = None
+                break
+            xm += step
+            a1 = _joint_accels(pc, c, xm)
+            if a1 is None:
+                xm = None
+                break
+            gm = sgn * a1[n] / A[m] - 1.0
+            h = -step if step != 0.0 else h
+            if abs(gm) <= 1e-13 or step == 0.0:
+                break
+        if xm is None or abs(gm) > max(1e-12, 1e-6 * g) or d * (xm - x) <= 0.0 or \
+                not pc.x_lo <= xm <= pc.x_hi:
+            continue
+        if best is None or abs(xm - xn) < abs(best - xn):
+            best = xm
+    return xn if best is None else best
