@@ -288,27 +288,23 @@ def test_scale_disparity_next_to_velocity_poles():
     # largest coefficient, divided out as a zero at the point; (3) slopes of a free arc
     # and a velocity curve 3.6e-7 and 2.9e-5 apart at a tangency event, decided by the
     # slopes alone, where the second-order terms overturn them within 1e-8 in x.
-    # The acceleration excess left (test_scale_disparity_verified) is beyond the
-    # self-check's 1e-8: the checked call raises; the fixes are tested on the profile.
+    # The acceleration excess left until s7-survey (1.5e-6, test_scale_disparity_verified)
+    # was an acceleration event along a velocity curve located late (the accel polish's
+    # late case, accel_events.py): the checked call returns now.
     pb = _scale_disparity_problem()
     b = JointBounds(pb.V, pb.A)
-    with pytest.raises(SolverFailedError, match="self-check.*joint 0 acceleration 1.00001"):
-        phase_plane(pb.path, b)
-    r = phase_plane(pb.path, b, check=False)
+    r = phase_plane(pb.path, b)
     tr = r.trajectory()
     t = np.unique(np.concatenate([np.linspace(0, tr.duration, 20001), tr.breakpoints]))
     assert np.max(np.abs(tr(t, 1)) / b.v) <= 1 + 1e-9
-    assert np.max(np.abs(tr(t, 2)) / b.a) <= 1 + 1e-5
+    assert np.max(np.abs(tr(t, 2)) / b.a) <= 1 + 1e-9
     o = oracle_time(pb.path, pb.V, pb.A, tol=1e-6, max_nodes=70_000)
     assert abs(r.T - o.T) <= max(1e-6 * r.T, 3 * o.error_estimate), (r.T, o.T)
 
 
-@pytest.mark.xfail(strict=True, reason="known defect: on random_problems(13)[7] the "
-                   "acceleration of joint 0 exceeds its bound by 1.5e-6 (relative) where a "
-                   "deceleration arc ends on joint 1's velocity curve next to its pole "
-                   "(s = 0.27465): the event point there is located to ~1e-8 only; "
-                   "verify() (tol 1e-6) reports it infeasible")
 def test_scale_disparity_verified():
+    # fixed by s7-survey (was a strict xfail: joint 0's acceleration 1.5e-6 over its bound
+    # where a deceleration arc ends on joint 1's velocity curve next to its pole)
     pb = _scale_disparity_problem()
     b = JointBounds(pb.V, pb.A)
     check(phase_plane(pb.path, b), b)
@@ -329,8 +325,8 @@ SURVEY_A = ()
 #:    0.0107 % over), (107, 13) (acceleration 5.5 % over): fixed by s7-survey (see
 #:    SURVEY_B_FIXED).  Fixed by
 #:    s6-causes (see SURVEY_B_FIXED): (32, 6), (69, 6); the bounds of (30, 12), (81, 13)
-#:    hold to 2e-13 now (they are in D).
-SURVEY_B = ((37, 18),)
+#:    hold to 2e-13 now (they are in D).  (37, 18): fixed by s7-survey (SURVEY_B_FIXED).
+SURVEY_B = ()
 #: C. "no admissible continuation" (at clamped spline ends and interior stops): fixed by
 #:    s6-causes, see test_survey_fixed.
 SURVEY_C = ()
@@ -418,7 +414,12 @@ SURVEY_C_FIXED = ((42, 9), (54, 12), (63, 12), (40, 15), (43, 3), (73, 3), (79, 
 #: its largest Taylor coefficient (3e4), read as a zero at the anchor: the limit of
 #: joint 4, reached 1.8e-5 later, was missed (5.5 % over); then that event located
 #: 3e-7 late (4.8e-4 over): free arcs get the acceleration polish (accel_events.py).
-SURVEY_B_FIXED = ((32, 6), (69, 6), (89, 23), (93, 18), (105, 20), (107, 13))
+#: (37, 18) (s7-survey): the crossing lay 1.8e-9 beyond the located event (in the
+#: backward pass's direction; the side already passed is the one over the bound): the
+#: polish may now move up to 1e-6 either way where the bound is exceeded at the event,
+#: beyond it only if no other event row of the curve vanishes in between
+#: (Solver._no_event).  The same fixed random_problems(13)[7] (test_scale_disparity_*).
+SURVEY_B_FIXED = ((32, 6), (69, 6), (89, 23), (93, 18), (105, 20), (107, 13), (37, 18))
 
 
 #: Problems outside SURVEY_FAILURES that failed check() on main before session 6's fixes

@@ -29,8 +29,9 @@ ACC_NEAR = 1e-4
 #: its bound on the scale-disparity problem of the tests).
 ACC_XMAX = 1e-10
 #: Where the bound is exceeded at xn (the event located late, 1.2e-4 over seen), a move
-#: back toward x (no other event lies there) up to this far in x (7e-9 seen) and excesses
-#: up to ACC_LATE.
+#: up to this far in x (7e-9 back toward x seen, 1.8e-9 beyond xn) and excesses up to
+#: ACC_LATE; a move beyond xn by more than ACC_XMAX is kept by the backward pass only if
+#: no other event of the curve lies in between (Solver._no_event).
 ACC_XLATE, ACC_LATE = 1e-6, 1e-2
 
 
@@ -60,8 +61,10 @@ def _polish_accel_event(pc, A, c, x, xn, d):
     (hence ACC_NEAR = 1e-4).  Also on free arcs (their own joint excepted).  Where the
     bound is exceeded at xn (the event late: 1.2e-4 over on a velocity curve next to its
     pole, 4.8e-4 on a decel arc with q_i' 0.004 at its anchor, the event rows cancelling)
-    the move goes back toward x, within ACC_XLATE, and the accurate form's noise there
-    (5e-11 seen) is accepted up to 1e-6 of the excess."""
+    the move may reach ACC_XLATE (in either direction: on a velocity curve the side
+    already passed may be the one over the bound, 1.35e-5 at xn, the crossing 1.8e-9
+    beyond), and the accurate form's noise there (5e-11 seen) is accepted up to 1e-6 of
+    the excess."""
     acc = _joint_accels(pc, c, xn)
     if acc is None:
         return xn
@@ -83,8 +86,7 @@ def _polish_accel_event(pc, A, c, x, xn, d):
             if g2 == gm:
                 break
             step = -gm * h / (g2 - gm)
-            lim = ACC_XLATE if g > 0 and d * (xm + step - xn) < 0 else ACC_XMAX
-            if not math.isfinite(step) or abs(xm + step - xn) > lim:
+            if not math.isfinite(step) or abs(xm + step - xn) > (ACC_XLATE if g > 0 else ACC_XMAX):
                 xm = None
                 break
             xm += step

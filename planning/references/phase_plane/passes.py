@@ -27,7 +27,7 @@ import math
 import numpy as np
 
 from ...errors import SolverFailedError
-from .accel_events import _polish_accel_event, _slope
+from .accel_events import ACC_XMAX, _polish_accel_event, _slope
 from .arcs import (
     D_ZERO,
     CandidateSet,
@@ -55,6 +55,7 @@ from .polynomials import (
     compare,
     laurent_value,
     pval,
+    shift_rows,
     stack,
 )
 from .roots import SMALL_BATCH, _deflate_far_sel, earliest_root, earliest_roots_each
@@ -465,6 +466,17 @@ class Solver:
             t = _polish_meet(c, segs[hit[0]].curve, x, float(tt[hit[0]]), d)
         return t
 
+    def _no_event(self, pc, c, cset, xa, xb, d):
+        """No event row of the followed curve c (other than those vanishing at xa)
+        vanishes between xa and xb (beyond xa in direction d)."""
+        if c.kind in ("accel", "decel"):
+            C = shift_rows(free_events(pc, self.A, self.V, c), xa - c.x0)
+            t = earliest_root(C, xa, d, abs(xb - xa), False, local=True)
+        else:
+            t = earliest_root(follow_events(pc, self.A, self.V, c, cset), xa, d, abs(xb - xa),
+                              False)
+        return t == math.inf
+
     def run(self, d, k0, k1, useg=None):
         """d = -1: backward pass over pieces k1..k0 under the MVC; d = +1: forward pass over
         k0..k1 under the ceiling ``useg`` ({piece: [Segment]}).  Returns the segments."""
@@ -507,8 +519,11 @@ class Solver:
                 if cset is not None:         # the backward pass
                     xm = _polish_member_meet(c, cset, x, xn, d)
                     # (an event moved onto a meet is a meet: no acceleration polish there)
-                    xn = _polish_accel_event(pc, self.A, c, x, xn, d) if \
-                        xm == xn else xm
+                    if xm == xn:
+                        xp = _polish_accel_event(pc, self.A, c, x, xn, d)
+                        if d * (xp - xn) <= ACC_XMAX or self._no_event(pc, c, cset, xn, xp, d):
+                            xm = xp
+                    xn = xm
             a_, b_ = (x, xn) if d > 0 else (xn, x)
             if b_ > a_:
                 segs.append(Segment(k, a_, b_, c))
