@@ -351,8 +351,14 @@ SURVEY_D_FIXED = ((48, 19), (57, 5), (59, 12), (59, 13), (73, 19), (79, 22), (80
 #:    s6-causes ((73, 12) with C; (89, 23): the forward pass ended a segment of U at
 #:    x + (x_b - x), x_b only to ulp(x), 3e-8 off the braking arc's start 3.7e-9 from the
 #:    path end; now at x_b exactly).  Blind seeds 90-109: (98, 18) (monotone stop, 1.85e-9
-#:    over; main the same), cause not located.
-SURVEY_E = ((98, 18),)
+#:    over; main the same): fixed by s7-survey (SURVEY_E_FIXED).
+SURVEY_E = ()
+#: (98, 18) (s7-survey): the last piece has a pass-through stop at its left end and the
+#: final rest at its right end; it kept its origin at the stop, so that the braking arc
+#: over dx = 1.3e-8 next to x = 1 met joint 0's velocity curve at a point placed only to
+#: ulp(1) (b 3.7e-9 relative above that curve there).  A first or last piece with a stop
+#: at its other end (not only a rest stop) is halved now (stops.preprocess): 2.2e-16.
+SURVEY_E_FIXED = ((98, 18),)
 #: F. positions and derivatives inconsistent (adaptive quadrature: acceleration mismatch
 #:    0.0755 of the bound), T 6.3e-7 below main's: (37, 6), a regression of s6-causes's
 #:    local meet series (meet_series_nz): the forward arc now meets U at the end of a
@@ -433,7 +439,7 @@ SURVEY_NEW_FIXED = ((37, 8), (39, 19), (44, 12), (40, 0), (41, 16), (43, 8), (67
                                       (54, 20), (56, 4), (64, 12), (102, 2)]
                          + list(SURVEY_C_FIXED) + list(SURVEY_B_FIXED)
                          + list(SURVEY_D_FIXED) + list(SURVEY_NEW_FIXED)
-                         + list(SURVEY_F_FIXED),
+                         + list(SURVEY_F_FIXED) + list(SURVEY_E_FIXED),
                          ids=lambda v: str(v))
 def test_survey_fixed(seed, idx):
     # (42, 11): 6-DoF cusp stop, velocity 219 times its bound on main before s5-phase;

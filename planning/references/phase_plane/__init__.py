@@ -49,8 +49,8 @@ the stop; the numerator of an acceleration arc is stored about the point it star
 ceiling is polished by Newton steps on the accurate :math:`b_c - b_u`.
 
 The path's rest ends are put at a coordinate origin as well (the last piece gets origin 1;
-a piece with rests at both ends -- the path's start or end, or a rest stop: reversal,
-cusp -- is halved): a braking arc over dx ~ 1e-9 next to x = 1 is placed only to
+a piece with rests or stops at both ends -- the path's start or end, a reversal, a
+cusp, a pass-through stop -- is halved): a braking arc over dx ~ 1e-9 next to x = 1 is placed only to
 ulp(1)/dx relative in b, and a meet with U far from the origin was located 3e-8 off.
 Ties with the ceiling are accepted within the value's x-resolution (|b'| times a few
 ulp(x)) as well as within 1e-8 relative.  The order of a zero of D = q_j'^2 (and of a
@@ -65,11 +65,10 @@ moves take no time and are dropped.
 
 Limitations: stops with :math:`\mathrm{ord}(q_i'' q_j' - q_j'' q_i') = 3m` exactly (finite
 joint speed limit at the stop) are treated as rest points (slightly conservative);
-joints that move on one side of a stop breakpoint only force rest.  Known defect: next
-to a pole of a velocity curve (a zero of q_j' with V_j 1e3 below the other bounds) an
-event point can be located to ~1e-8 only, leaving an acceleration ~1.5e-6 (relative) over
-its bound at one junction (strict xfail ``test_scale_disparity_verified``); the
-self-check rejects that profile (``SolverFailedError``).
+joints that move on one side of a stop breakpoint only force rest.  Next to a pole of a
+velocity curve (a zero of q_j' with V_j 1e3 below the other bounds) an acceleration
+event is located by the expanded event rows to ~1e-8 only; it is polished on the
+accurate form (``accel_events``), also where the bound is already exceeded there.
 
 Self-check
 ----------

@@ -281,17 +281,6 @@ def _boundary_type(L_: Piece, R_: Piece, corner: str) -> str:
     return "regular"
 
 
-def _rest_next(parts, a, b, A, V, corner) -> bool:
-    """The boundary between parts a and b is a rest (not a pass-through) stop."""
-    if a < 0 or b >= len(parts):
-        return False
-    pa, pb = (pt[3] if pt[3] is not None else Piece(pt[0], pt[1], pt[2], A, V)
-              for pt in (parts[a], parts[b]))
-    if not (pa.act and pb.act):
-        return False
-    return _boundary_type(pa, pb, corner) == "rest"
-
-
 def preprocess(pieces, A, V, corner: str):
     """Split at interior stop points, drop pieces where nothing moves, type the boundaries.
 
@@ -334,10 +323,10 @@ def preprocess(pieces, A, V, corner: str):
         zl, zr = _zero_speed_at(pc, 0.0), _zero_speed_at(pc, 1.0)
         if last and not zr and not zl:      # (not next to a pass-through stop: see the
             zl, zr = n_ == 0, True           # module notes)
-        elif n_ == 0 and zr and not zl and _rest_next(parts, 0, 1, A, V, corner):
-            zl = True                        # the initial rest, a rest stop at the right
-        elif last and zl and not zr and _rest_next(parts, n_ - 1, n_, A, V, corner):
-            zr = True                        # the final rest, a rest stop at the left
+        elif n_ == 0 and zr and not zl:
+            zl = True                        # the initial rest, a stop at the right
+        elif last and zl and not zr:
+            zr = True                        # the final rest, a stop at the left
         # (the zeros of q' at a stop or rest point at the origin made exact: Piece(stop=))
         if not zr:
             split.append(Piece(sa, sb, cs, A, V, 0, True) if zl else pc)
