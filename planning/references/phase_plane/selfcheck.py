@@ -185,21 +185,28 @@ def find_defects(result, max_report: int = 4) -> list[str]:
     jnt = np.array([0 if a.joint is None else a.joint for a in arcs])
     sig = np.array([float(a.sign) for a in arcs])
     Lc = np.array([a.pc.L for a in arcs])
-    eN, eD = np.zeros(na), np.zeros(na)
+    eN, eD, eW = np.zeros(na), np.zeros(na), np.zeros(na)
     mvc = [k for k in range(na) if kind[k] == 2]
     for k, a in enumerate(arcs):
         if kind[k] == 0:
             # N = w + 2 sigma A_j (q_j(x) - q_j(x_anc)): its error is that of the terms
             j = a.joint
-            eN[k] = IN_REL * (abs(float(a.nl[0])) + 4.0 * A[j] * MQ[pidx[k], j]) \
-                * (1 + 2.0 ** (len(a.nl) - 1))
+            f = IN_REL * (1 + 2.0 ** (len(a.nl) - 1))
+            eW[k] = f * abs(float(a.nl[0]))
+            eN[k] = f * 4.0 * A[j] * MQ[pidx[k], j]
         elif kind[k] == 2:
             i, j = a.pair
             eN[k] = IN_REL * (A[i] * MP[pidx[k], j] + A[j] * MP[pidx[k], i])
             eD[k] = IN_REL * (MR[pidx[k], i] * MP[pidx[k], j] + MR[pidx[k], j] * MP[pidx[k], i])
     xanc = np.repeat([a.x_anc for a in arcs], K)
+    # an acceleration arc's N errs by its coefficients' errors times |x - x_anc|^k (k >= 1)
+    # beyond w's: near the anchor far less than on the whole piece (at 1.8e-5 from it,
+    # where q_j' = 0.004, the coarse bound hid an acceleration 4.8e-4 over its bound)
+    u = np.abs(X - xanc)
+    near = np.where(u < 0.5, u / (1.0 - np.minimum(u, 0.5)), 1.0)
+    eNn = np.repeat(eW, K) + np.repeat(eN, K) * np.where(np.repeat(kind == 0, K), near, 1.0)
     N = _Val(_horner(stack([a.nl for a in arcs])[np.repeat(np.arange(na), K)], X - xanc),
-             np.repeat(eN, K))
+             eNn)
     r_all = np.arange(na * K)
     jr = np.repeat(jnt, K)
     Pj = _Val(P.v[r_all, jr], P.e[r_all, jr])
