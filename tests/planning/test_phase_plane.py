@@ -372,6 +372,15 @@ SURVEY_F = ()
 #: s6-causes): 8 failures at commit 1d5da1e (main: 17); (93, 18) fixed since, the others
 #: added to B, D and E.
 SURVEY_FAILURES = SURVEY_A + SURVEY_B + SURVEY_C + SURVEY_D + SURVEY_E + SURVEY_F
+#: s7-survey's survey (with the oracle for every problem without a closed form; seeds
+#: 30-129): check() passes everywhere; the oracle disagrees on two problems, both the
+#: oracle's error, not the phase plane's (same T on main): (74, 18) (1-DoF Hermite path
+#: with 6 reversals) phase_plane 0.178309313597 = closed_form_1d to 6e-13, the oracle
+#: 0.19948 (11.9 % above); (47, 18) (2-DoF, bounds 1e3 apart) phase_plane 5.5561274,
+#: the oracle 5.55581 +- 2.9e-5, 5.55660 +- 7.9e-4, 5.55594 +- 6.7e-4 at tol 1e-6, 1e-7,
+#: 1e-8 (not converging); raw toppra on 4000 / 16000 / 64000 Chebyshev intervals
+#: 5.558008 / 5.556617 / 5.556274, its excess over phase_plane shrinking 3.8 and 3.3
+#: times per 4x refinement (toward phase_plane, not the oracle).
 #: Category F (s7-survey): the segment of U is a decel arc of joint 4 started at a zero
 #: z of q_4' (a zero-inertia point, N(z) = N'(z) = 0); the meet polynomial
 #: N_c D_u - N_u D_c of the forward arc with it has a double zero at z, split by rounding

@@ -50,8 +50,9 @@ ceiling is polished by Newton steps on the accurate :math:`b_c - b_u`.
 
 The path's rest ends are put at a coordinate origin as well (the last piece gets origin 1;
 a piece with rests or stops at both ends -- the path's start or end, a reversal, a
-cusp, a pass-through stop -- is halved): a braking arc over dx ~ 1e-9 next to x = 1 is placed only to
-ulp(1)/dx relative in b, and a meet with U far from the origin was located 3e-8 off.
+cusp, a pass-through stop -- is halved): a braking arc over dx ~ 1e-9 next to x = 1 is
+placed only to ulp(1)/dx relative in b, and a meet with U far from the origin was located
+3e-8 off.
 Ties with the ceiling are accepted within the value's x-resolution (|b'| times a few
 ulp(x)) as well as within 1e-8 relative.  The order of a zero of D = q_j'^2 (and of a
 pair's cross term) is decided on its factors, not on D's expanded coefficients, and q' is
