@@ -288,27 +288,23 @@ def test_scale_disparity_next_to_velocity_poles():
     # largest coefficient, divided out as a zero at the point; (3) slopes of a free arc
     # and a velocity curve 3.6e-7 and 2.9e-5 apart at a tangency event, decided by the
     # slopes alone, where the second-order terms overturn them within 1e-8 in x.
-    # The acceleration excess left (test_scale_disparity_verified) is beyond the
-    # self-check's 1e-8: the checked call raises; the fixes are tested on the profile.
+    # The acceleration excess left until s7-survey (1.5e-6, test_scale_disparity_verified)
+    # was an acceleration event along a velocity curve located late (the accel polish's
+    # late case, accel_events.py): the checked call returns now.
     pb = _scale_disparity_problem()
     b = JointBounds(pb.V, pb.A)
-    with pytest.raises(SolverFailedError, match="self-check.*joint 0 acceleration 1.00001"):
-        phase_plane(pb.path, b)
-    r = phase_plane(pb.path, b, check=False)
+    r = phase_plane(pb.path, b)
     tr = r.trajectory()
     t = np.unique(np.concatenate([np.linspace(0, tr.duration, 20001), tr.breakpoints]))
     assert np.max(np.abs(tr(t, 1)) / b.v) <= 1 + 1e-9
-    assert np.max(np.abs(tr(t, 2)) / b.a) <= 1 + 1e-5
+    assert np.max(np.abs(tr(t, 2)) / b.a) <= 1 + 1e-9
     o = oracle_time(pb.path, pb.V, pb.A, tol=1e-6, max_nodes=70_000)
     assert abs(r.T - o.T) <= max(1e-6 * r.T, 3 * o.error_estimate), (r.T, o.T)
 
 
-@pytest.mark.xfail(strict=True, reason="known defect: on random_problems(13)[7] the "
-                   "acceleration of joint 0 exceeds its bound by 1.5e-6 (relative) where a "
-                   "deceleration arc ends on joint 1's velocity curve next to its pole "
-                   "(s = 0.27465): the event point there is located to ~1e-8 only; "
-                   "verify() (tol 1e-6) reports it infeasible")
 def test_scale_disparity_verified():
+    # fixed by s7-survey (was a strict xfail: joint 0's acceleration 1.5e-6 over its bound
+    # where a deceleration arc ends on joint 1's velocity curve next to its pole)
     pb = _scale_disparity_problem()
     b = JointBounds(pb.V, pb.A)
     check(phase_plane(pb.path, b), b)
@@ -326,10 +322,11 @@ SURVEY_A = ()
 #:    joint 1's acceleration event located late by its expanded event row; the polish on the
 #:    accurate form (passes._polish_accel_event) is limited to 1e-10 in x and does not
 #:    reach it.  Blind seeds 90-109 (s6-causes): (105, 20) (velocity 621 % and acceleration
-#:    0.0107 % over), (107, 13) (acceleration 5.5 % over), causes not located.  Fixed by
+#:    0.0107 % over), (107, 13) (acceleration 5.5 % over): fixed by s7-survey (see
+#:    SURVEY_B_FIXED).  Fixed by
 #:    s6-causes (see SURVEY_B_FIXED): (32, 6), (69, 6); the bounds of (30, 12), (81, 13)
-#:    hold to 2e-13 now (they are in D).
-SURVEY_B = ((37, 18), (105, 20), (107, 13))
+#:    hold to 2e-13 now (they are in D).  (37, 18): fixed by s7-survey (SURVEY_B_FIXED).
+SURVEY_B = ()
 #: C. "no admissible continuation" (at clamped spline ends and interior stops): fixed by
 #:    s6-causes, see test_survey_fixed.
 SURVEY_C = ()
@@ -354,21 +351,44 @@ SURVEY_D_FIXED = ((48, 19), (57, 5), (59, 12), (59, 13), (73, 19), (79, 22), (80
 #:    s6-causes ((73, 12) with C; (89, 23): the forward pass ended a segment of U at
 #:    x + (x_b - x), x_b only to ulp(x), 3e-8 off the braking arc's start 3.7e-9 from the
 #:    path end; now at x_b exactly).  Blind seeds 90-109: (98, 18) (monotone stop, 1.85e-9
-#:    over; main the same), cause not located.
-SURVEY_E = ((98, 18),)
+#:    over; main the same): fixed by s7-survey (SURVEY_E_FIXED).
+SURVEY_E = ()
+#: (98, 18) (s7-survey): the last piece has a pass-through stop at its left end and the
+#: final rest at its right end; it kept its origin at the stop, so that the braking arc
+#: over dx = 1.3e-8 next to x = 1 met joint 0's velocity curve at a point placed only to
+#: ulp(1) (b 3.7e-9 relative above that curve there).  A first or last piece with a stop
+#: at its other end (not only a rest stop) is halved now (stops.preprocess): 2.2e-16.
+SURVEY_E_FIXED = ((98, 18),)
 #: F. positions and derivatives inconsistent (adaptive quadrature: acceleration mismatch
 #:    0.0755 of the bound), T 6.3e-7 below main's: (37, 6), a regression of s6-causes's
 #:    local meet series (meet_series_nz): the forward arc now meets U at the end of a
 #:    segment that ends at a zero of q_4' (its 0/0 point) and follows a 1e-7-long piece of
 #:    that segment of zero duration (b = 0 at its start by the arc's evaluation); cause of
-#:    the zero value not located.
-SURVEY_F = ((37, 6),)
+#:    the zero value not located.  Fixed by s7-survey (see SURVEY_F_FIXED).
+SURVEY_F = ()
 #: Seeds 70-89 (393 problems, surveyed blind after the s5-survey fixes) added to B-E:
 #: 15 failures (main: 17; (70, 10) and (77, 23), velocity 821 and acceleration 174 times
 #: over next to a reversal and a cusp, are fixed).  Seeds 90-109 (405 problems, blind,
 #: s6-causes): 8 failures at commit 1d5da1e (main: 17); (93, 18) fixed since, the others
 #: added to B, D and E.
 SURVEY_FAILURES = SURVEY_A + SURVEY_B + SURVEY_C + SURVEY_D + SURVEY_E + SURVEY_F
+#: s7-survey's survey (with the oracle for every problem without a closed form; seeds
+#: 30-129): check() passes everywhere; the oracle disagrees on two problems, both the
+#: oracle's error, not the phase plane's (same T on main): (74, 18) (1-DoF Hermite path
+#: with 6 reversals) phase_plane 0.178309313597 = closed_form_1d to 6e-13, the oracle
+#: 0.19948 (11.9 % above); (47, 18) (2-DoF, bounds 1e3 apart) phase_plane 5.5561274,
+#: the oracle 5.55581 +- 2.9e-5, 5.55660 +- 7.9e-4, 5.55594 +- 6.7e-4 at tol 1e-6, 1e-7,
+#: 1e-8 (not converging); raw toppra on 4000 / 16000 / 64000 Chebyshev intervals
+#: 5.558008 / 5.556617 / 5.556274, its excess over phase_plane shrinking 3.8 and 3.3
+#: times per 4x refinement (toward phase_plane, not the oracle).
+#: Category F (s7-survey): the segment of U is a decel arc of joint 4 started at a zero
+#: z of q_4' (a zero-inertia point, N(z) = N'(z) = 0); the meet polynomial
+#: N_c D_u - N_u D_c of the forward arc with it has a double zero at z, split by rounding
+#: into a root 1.04e-7 before z: a spurious meet, where U's b read as 0 (its Laurent
+#: series at a point 1e-7 from z).  N_u and D_u are divided by (x - z)^2 for the meet
+#: (arcs.deflated_zi); on 10 of the 186 comparison problems this removes a spurious
+#: event that split a forward arc into two (T and samples unchanged to 4e-14).
+SURVEY_F_FIXED = ((37, 6),)
 
 
 #: Category C of the survey (s6-causes): "no admissible continuation".  Monotone stops
@@ -400,7 +420,21 @@ SURVEY_C_FIXED = ((42, 9), (54, 12), (63, 12), (40, 15), (43, 3), (73, 3), (79, 
 #: to a zero of q_1': U crossed without an event, b clipped, a jump).  (89, 23): category E.
 #: (93, 18) (blind seed, 2-DoF cusp stop): ValueError('max() arg is an empty sequence')
 #: from a part of the path on which no joint moves (polynomials.stack of no rows).
-SURVEY_B_FIXED = ((32, 6), (69, 6), (89, 23), (93, 18))
+#: (105, 20) (s7-survey): a ceiling tie read from the expanded candidate rows (4.6e-8
+#: off next to a pole of joint 2's velocity curve, V_2 = 7.6e-7) was no tie: the
+#: backward pass followed a decel arc above that curve (velocity 621 % over); then the
+#: acceleration event at the end of the velocity curve located 7e-9 late (1.2e-4 over),
+#: beyond the polish's reach.  (107, 13) (s7-survey): an acceleration event row of a
+#: decel arc anchored where q_2' = -0.004 had its genuine value 2.9e-9 below 1e-13 of
+#: its largest Taylor coefficient (3e4), read as a zero at the anchor: the limit of
+#: joint 4, reached 1.8e-5 later, was missed (5.5 % over); then that event located
+#: 3e-7 late (4.8e-4 over): free arcs get the acceleration polish (accel_events.py).
+#: (37, 18) (s7-survey): the crossing lay 1.8e-9 beyond the located event (in the
+#: backward pass's direction; the side already passed is the one over the bound): the
+#: polish may now move up to 1e-6 either way where the bound is exceeded at the event,
+#: beyond it only if no other event row of the curve vanishes in between
+#: (Solver._no_event).  The same fixed random_problems(13)[7] (test_scale_disparity_*).
+SURVEY_B_FIXED = ((32, 6), (69, 6), (89, 23), (93, 18), (105, 20), (107, 13), (37, 18))
 
 
 #: Problems outside SURVEY_FAILURES that failed check() on main before session 6's fixes
@@ -413,7 +447,8 @@ SURVEY_NEW_FIXED = ((37, 8), (39, 19), (44, 12), (40, 0), (41, 16), (43, 8), (67
 @pytest.mark.parametrize("seed,idx", [(42, 11), (34, 6), (60, 14), (61, 23), (33, 2),
                                       (54, 20), (56, 4), (64, 12), (102, 2)]
                          + list(SURVEY_C_FIXED) + list(SURVEY_B_FIXED)
-                         + list(SURVEY_D_FIXED) + list(SURVEY_NEW_FIXED),
+                         + list(SURVEY_D_FIXED) + list(SURVEY_NEW_FIXED)
+                         + list(SURVEY_F_FIXED) + list(SURVEY_E_FIXED),
                          ids=lambda v: str(v))
 def test_survey_fixed(seed, idx):
     # (42, 11): 6-DoF cusp stop, velocity 219 times its bound on main before s5-phase;
