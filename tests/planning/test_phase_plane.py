@@ -386,7 +386,7 @@ SURVEY_FAILURES = SURVEY_A + SURVEY_B + SURVEY_C + SURVEY_D + SURVEY_E + SURVEY_
 #: N_c D_u - N_u D_c of the forward arc with it has a double zero at z, split by rounding
 #: into a root 1.04e-7 before z: a spurious meet, where U's b read as 0 (its Laurent
 #: series at a point 1e-7 from z).  N_u and D_u are divided by (x - z)^2 for the meet
-#: (arcs.deflated_zi); on 10 of the 186 comparison problems this removes a spurious
+#: (meets.deflated_zi); on 10 of the 186 comparison problems this removes a spurious
 #: event that split a forward arc into two (T and samples unchanged to 4e-14).
 SURVEY_F_FIXED = ((37, 6),)
 
@@ -468,15 +468,16 @@ def test_survey_fixed(seed, idx):
         assert abs(r.T - pb.exact) <= REL * pb.exact, (r.T, pb.exact)
 
 
-@pytest.mark.slow
-@pytest.mark.xfail(strict=True, raises=(AssertionError, SolverFailedError),
-                   reason="known defects by category: see SURVEY_FAILURES")
-@pytest.mark.parametrize("seed,idx", SURVEY_FAILURES, ids=lambda v: str(v))
-def test_survey_failures(seed, idx):
-    pb = list(random_problems(seed, idx + 1))[idx]
-    assert pb.A is not None
-    b = JointBounds(pb.V, pb.A)
-    check(phase_plane(pb.path, b), b)
+if SURVEY_FAILURES:       # empty since session 7: defined again when a survey finds one
+    @pytest.mark.slow
+    @pytest.mark.xfail(strict=True, raises=(AssertionError, SolverFailedError),
+                       reason="known defects by category: see SURVEY_FAILURES")
+    @pytest.mark.parametrize("seed,idx", SURVEY_FAILURES, ids=lambda v: str(v))
+    def test_survey_failures(seed, idx):
+        pb = list(random_problems(seed, idx + 1))[idx]
+        assert pb.A is not None
+        b = JointBounds(pb.V, pb.A)
+        check(phase_plane(pb.path, b), b)
 
 
 @pytest.mark.slow

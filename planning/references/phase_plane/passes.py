@@ -37,18 +37,17 @@ from .arcs import (
     curve_series,
     curve_value,
     curve_w,
-    deflated_zi,
     follow_events,
     free_curve,
     free_curves,
     free_event_nonzero,
     free_events,
     free_slopes,
-    meet_series_nz,
     mvc_candidates,
     signs,
     state_w,
 )
+from .meets import deflated_zi, meet_series_nz
 from .polynomials import (
     _EXPF,
     amax,
