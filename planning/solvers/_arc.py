@@ -212,7 +212,7 @@ ARC_TRIAL_N = 100
 ARC_GAIN = 1e-2
 
 
-def arc_path(P, bounds, arc=True):
+def arc_path(P, bounds, arc=True, trial=None):
     r"""``P`` in the weighted arc length (:class:`ArcPath`), weights :math:`1/A_i` (0 for
     an infinite :math:`A_i`), or ``P`` itself: without a finite acceleration bound, on a
     path without stop points, if the map does not fit, or (below) on a path with
@@ -235,7 +235,11 @@ def arc_path(P, bounds, arc=True):
       :func:`~planning.solvers.toppra_adapter.unit_rows`; and an overshoot between two
       samples in the zone, fixed in :func:`~planning.solvers._common.interval_ratios`.)
     * ``arc="always"``: the map whenever there are stop points (the trial's second
-      solve); ``arc=False`` is handled by the callers (no map)."""
+      solve); ``arc=False`` is handled by the callers (no map).
+
+    ``trial(arc)`` is the caller's toppra solve of the path on the Chebyshev grid of
+    ``ARC_TRIAL_N`` with that ``arc`` option (passed in: this module is imported by the
+    toppra adapter); without it a path with reversals keeps ``P``."""
     a = np.asarray(bounds.a, float)
     fin = np.isfinite(a)
     if not np.any(fin):
@@ -249,10 +253,9 @@ def arc_path(P, bounds, arc=True):
         return P
     if not rev or arc == "always":
         return Q
-    from .toppra_adapter import toppra_min_time
-    plain = toppra_min_time(P.path, bounds, n=ARC_TRIAL_N, grid="chebyshev", arc=False)
-    mapped = toppra_min_time(P.path, bounds, n=ARC_TRIAL_N, grid="chebyshev",
-                             arc="always")
+    if trial is None:
+        return P
+    plain, mapped = trial(False), trial("always")
     if mapped.ok and (not plain.ok or mapped.T < plain.T * (1.0 - ARC_GAIN)):
         return Q
     return P

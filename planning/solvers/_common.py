@@ -44,6 +44,8 @@ import numpy as np
 from ..bounds import JointBounds
 from ..errors import InvalidInputError
 from ..paths import as_path
+from ..results import MinTimeResult, Status
+from ..verify import verify
 
 #: Relative size under which a Taylor coefficient of q' counts as zero (stop detection).
 STOP_TOL = 1e-7
@@ -65,8 +67,6 @@ def verified_or_failed(res, bounds: JointBounds):
     success.  One that ``verify`` rejects, because a singular reparametrisation hid a peak
     from the repair's sampled check, is returned as ``Status.FAILED`` with T None and
     verify's reasons; its trajectory stays in ``details["unverified"]`` (tens of ms)."""
-    from ..results import MinTimeResult, Status
-    from ..verify import verify
     if not res.ok or res.trajectory is None:
         return res
     rep = verify(res.trajectory, bounds)

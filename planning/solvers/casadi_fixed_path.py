@@ -45,7 +45,7 @@ from ..errors import InvalidInputError
 from ..grids import gridpoints
 from ..results import MinTimeResult, Status
 from ..trajectory import ProfileTrajectory
-from ._arc import arc_path
+from ._arc import ARC_TRIAL_N, arc_path
 from ._caps import (
     caps_profile,
     velocity_setup,
@@ -73,6 +73,7 @@ from ._grids import (
     refine_grid,
     reversal_points_u,
 )
+from .toppra_adapter import toppra_min_time
 
 _SOLVER_CACHE: dict = {}
 #: Where the acceleration constraints are imposed in each interval.
@@ -227,7 +228,8 @@ def fixed_path_min_time(path, bounds: JointBounds, *, n: int | None = None,
     t0 = time.perf_counter()
     P = P0 = solver_path(path)
     if acc and arc:        # b smooth next to monotone stop windows (_arc)
-        P = arc_path(P, bounds, arc)
+        P = arc_path(P, bounds, arc, trial=lambda a, p=P.path: toppra_min_time(
+            p, bounds, n=ARC_TRIAL_N, grid="chebyshev", arc=a))
     default_n = n is None         # the default output: adaptive grid (V+A)
     n = (N_ACC if acc else 400) if n is None else int(n)
     # as in toppra: monotone stops keep the Chebyshev grid (q'' singular in their window)

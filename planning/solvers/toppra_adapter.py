@@ -51,7 +51,7 @@ from ..grids import gridpoints
 from ..paths import as_path
 from ..results import MinTimeResult, Status
 from ..trajectory import ProfileTrajectory
-from ._arc import arc_path
+from ._arc import ARC_TRIAL_N, arc_path
 from ._caps import (
     caps_profile,
     velocity_setup,
@@ -371,7 +371,8 @@ def toppra_min_time(path, bounds: JointBounds, *, n: int | None = None,
     t0 = time.perf_counter()
     P = solver_path(path)
     if acc and arc:        # b smooth next to monotone stop windows (_arc)
-        P = arc_path(P, bounds, arc)
+        P = arc_path(P, bounds, arc, trial=lambda a, p=P.path: toppra_min_time(
+            p, bounds, n=ARC_TRIAL_N, grid="chebyshev", arc=a))
     # the adaptive indicator assumes a smooth optimum; in a monotone stop's window q'' is
     # singular and refining there makes the profile slower (s5_25: +1.1 % on the Chebyshev
     # grid of 400, +10.9 % adaptive), so paths with such stops keep the Chebyshev grid
