@@ -61,7 +61,8 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy import optimize
 
-__all__ = ["OracleResult", "oracle_time", "find_stop_points", "classify_stop", "solve_on_mesh",
+__all__ = ["OracleResult", "OracleUnreliableError", "oracle_time", "resolve_inertia",
+           "unresolved_near_zeros", "find_stop_points", "classify_stop", "solve_on_mesh",
            "velocity_only_time", "build_mesh", "StopReparametrisedPath"]
 
 
@@ -73,9 +74,19 @@ class OracleResult:
     error_estimate: float = float("nan")  # estimated absolute error of T
     nodes: list = field(default_factory=list)  # number of mesh intervals per level
     stop_points: tuple = ()
+    reliable: bool = True  # False: a check failed (``reasons``); T is then not to be used
+    reasons: tuple = ()
 
     def __float__(self):
         return float(self.T)
+
+
+class OracleUnreliableError(RuntimeError):
+    """The oracle cannot vouch for its value (``.result`` holds it, with ``reasons``)."""
+
+    def __init__(self, message, result=None):
+        super().__init__(message)
+        self.result = result
 
 
 # --------------------------------------------------------------------------- helpers
@@ -209,6 +220,108 @@ def build_mesh(path, n_base, stop_info=None, grade=1.0, min_per_seg=4, refine_le
         pieces.append(x[:-1])
     pieces.append(np.array([s1]))
     return np.concatenate(pieces)
+
+
+def _inertia_scale(path, x):
+    """min_i |q_i'(x)| / (2 |q_i''(x)|): the s-length over which a joint's q_i' changes by its
+    own size.  The explicit step is stable for joint i only where Delta <= this scale
+    (rho_i = 2 Delta |q_i''| / |q_i'| <= 1); otherwise the discrete constraint invents a bound
+    b <= A_i / (|q_i''| (1 - 1/rho_i)) that the continuous problem does not have."""
+    x = np.asarray(x, float)
+    d1 = np.abs(_qd(path, x, 1))
+    d2 = np.abs(_qd(path, x, 2))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        lam = np.where(d2 > 0, d1 / (2 * d2), np.inf)
+    # joints that do not move (q_i' = q_i'' = 0) have no constraint
+    lam = np.where((d1 == 0) & (d2 == 0), np.inf, lam)
+    return lam.min(axis=-1)
+
+
+def resolve_inertia(path, s, delta_min):
+    """Bisect the intervals of mesh ``s`` until each is no longer than
+    max(delta_min, the inertia scale at its ends and midpoint) (see ``_inertia_scale``).
+
+    Near-zeros of some q_i' (|q_i'| small but non-zero, e.g. at a breakpoint where q_i' has a
+    corner) get a geometric cluster of knots down to their scale, so that the nested uniform
+    refinements of this mesh are in the asymptotic regime there; at exact zeros (zero-inertia
+    and stop points) the grading stops at delta_min."""
+    out = [s[0]]
+    stack = [(float(a), float(b)) for a, b in zip(s[-2::-1], s[:0:-1])]  # last first
+    lam_cache = {}
+
+    def lam(x):
+        v = lam_cache.get(x)
+        if v is None:
+            v = float(_inertia_scale(path, np.array([x]))[0])
+            lam_cache[x] = v
+        return v
+
+    while stack:
+        a, b = stack.pop()
+        m = 0.5 * (a + b)
+        if b - a > max(delta_min, RESOLVE_FRACTION * min(lam(a), lam(m), lam(b))) \
+                and b - a > 2 * delta_min:
+            stack.append((m, b))
+            stack.append((a, m))
+        else:
+            out.append(b)
+    return np.asarray(out)
+
+
+def unresolved_near_zeros(path, A, base, s, b, rest, load_min=0.5):
+    """Where the inertia grading of ``base`` stopped at its floor although the scale is not
+    that of an exact zero: (s, joint) of base intervals longer than joint i's inertia scale
+    (see ``_inertia_scale``) in which q_i' keeps a strict sign and, on the finest mesh ``s``
+    with its profile ``b``, joint i's curvature term |q_i''| b uses at least ``load_min`` of
+    A_i.  There the discrete constraint bounds b where the continuous problem does not, the
+    error is not in its asymptotic regime and the extrapolated T cannot be trusted.
+    Intervals touching a rest point (``rest``: ends with q' = 0, pinned stop points) and
+    intervals within 4 lengths of a sign change of q_i' (true zero-inertia points, where
+    b <= A_i/|q_i''| is real) are excluded."""
+    a_, b_ = base[:-1], base[1:]
+    m_ = 0.5 * (a_ + b_)
+    d1 = [_qd(path, x, 1) for x in (a_, m_, b_)]
+    d2 = [np.abs(_qd(path, x, 2)) for x in (a_, m_, b_)]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        lam = np.min([np.where(dd > 0, np.abs(d) / (2 * dd), np.inf) for d, dd in zip(d1, d2)],
+                     axis=0)
+    keeps = (d1[0] * d1[1] > 0) & (d1[1] * d1[2] > 0)
+    long_ = (b_ - a_)[:, None] > 1.01 * lam
+    rest = np.asarray(sorted(rest), float)
+    if rest.size:
+        touch = np.isin(a_, rest) | np.isin(b_, rest)
+        long_ &= ~touch[:, None]
+    cand = np.argwhere(long_ & keeps)
+    out = []
+    if not cand.size:
+        return out
+    q2 = np.abs(_qd(path, s, 2))
+    load = q2 * np.asarray(b)[:, None] / np.asarray(A, float)
+    s0, s1 = path.s_range
+    scale = np.max(np.abs(np.concatenate(d1)), axis=0)
+    for k, i in cand:
+        # a sign change (or zero) of q_i' within 4 interval lengths: the floor of the grading
+        # next to an exact zero, not a near-zero
+        h = b_[k] - a_[k]
+        xs = np.array([max(s0, a_[k] - 4 * h), a_[k], b_[k], min(s1, b_[k] + 4 * h)])
+        v = _qd(path, xs, 1)[:, i]
+        v = np.where(np.abs(v) <= 1e-12 * scale[i], 0.0, v)  # rounding residue of a zero
+        if np.any(v[:-1] * v[1:] <= 0):
+            continue
+        lo, hi = np.searchsorted(s, [a_[k], b_[k]])
+        if np.any(load[lo:hi + 1, i] >= load_min):
+            out.append((float(m_[k]), int(i)))
+    return out
+
+
+def _subdivide(s, level):
+    """Each interval of s split into 2**level equal parts (nested meshes)."""
+    if level == 0:
+        return s
+    k = 2 ** level
+    t = np.arange(k) / k
+    inner = (s[:-1, None] + np.diff(s)[:, None] * t[None, :]).reshape(-1)
+    return np.concatenate([inner, s[-1:]])
 
 
 # --------------------------------------------------------------------------- discrete solve
@@ -545,6 +658,8 @@ class StopReparametrisedPath:
 
 
 # --------------------------------------------------------------------------- driver
+RESOLVE_LEVELS = 10  # inertia grading stops at (uniform spacing) / 2**RESOLVE_LEVELS
+RESOLVE_FRACTION = 1.0  # interval length <= this fraction of the inertia scale
 EXPONENTS = (1.0, 1.5, 2.0, 2.5, 3.0)
 
 
@@ -587,7 +702,8 @@ def _richardson(Ts, exponents=EXPONENTS):
 
 
 def oracle_time(path, V, A=None, *, tol=1e-7, n_base=None, levels=6, max_nodes=200_000,
-                grade=1.0, scheme="euler", pin_stops=True, monotone="pass"):
+                grade=1.0, scheme="euler", pin_stops=True, monotone="pass", resolve=True,
+                strict=True):
     """Minimum rest-to-rest traversal time of ``path`` under joint velocity (and acceleration)
     bounds.
 
@@ -618,10 +734,16 @@ def oracle_time(path, V, A=None, *, tol=1e-7, n_base=None, levels=6, max_nodes=2
     Ts, nodes = [], []
     lvl = 0
     res = None
+    base = build_mesh(path, n_base, info, grade=grade, refine_level=0, ell=ell)
+    if resolve:
+        L = path.s_range[1] - path.s_range[0]
+        base = resolve_inertia(path, base, L / n_base / 2 ** RESOLVE_LEVELS)
     while True:
-        s = build_mesh(path, n_base, info, grade=grade, refine_level=lvl, ell=ell)
+        s = _subdivide(base, lvl)
         pin = np.searchsorted(s, np.asarray(info[0], float)) if pin_stops else None
-        Ts.append(solve_on_mesh(path, V, A, s, scheme=scheme, pin_zero=pin))
+        T_l, b_fine, _ = solve_on_mesh(path, V, A, s, return_profile=True, scheme=scheme,
+                                       pin_zero=pin)
+        Ts.append(T_l)
         nodes.append(len(s) - 1)
         lvl += 1
         if len(Ts) >= levels:
@@ -629,4 +751,15 @@ def oracle_time(path, V, A=None, *, tol=1e-7, n_base=None, levels=6, max_nodes=2
             res = OracleResult(T, list(Ts), p, err, list(nodes), interior)
             if err <= tol * abs(T) or 2 * nodes[-1] > max_nodes:
                 break
+    # trust check on the finest mesh: every near-zero of a loaded joint resolved
+    s0, s1 = path.s_range
+    rest = list(info[0]) + ([s0] if info[1] else []) + ([s1] if info[2] else [])
+    bad = unresolved_near_zeros(path, A, base, s, b_fine, rest)
+    if bad:
+        res.reliable = False
+        res.reasons = tuple(f"joint {i}'s q' near zero at s = {x:.9g} is not resolved by the "
+                            f"mesh (its inertia scale is below the grading floor)"
+                            for x, i in bad[:5])
+        if strict:
+            raise OracleUnreliableError("oracle_time: " + "; ".join(res.reasons), res)
     return res
