@@ -276,8 +276,9 @@ def unresolved_near_zeros(path, A, base, s, b, rest, load_min=0.5):
     A_i.  There the discrete constraint bounds b where the continuous problem does not, the
     error is not in its asymptotic regime and the extrapolated T cannot be trusted.
     Intervals touching a rest point (``rest``: ends with q' = 0, pinned stop points) and
-    intervals within 4 lengths of a sign change of q_i' (true zero-inertia points, where
-    b <= A_i/|q_i''| is real) are excluded."""
+    intervals within 4 lengths of a zero of q_i' (true zero-inertia points, where
+    b <= A_i/|q_i''| is real; a zero is a sign change or |q_i'| <= 1e-6 max |q_i'|) are
+    excluded."""
     a_, b_ = base[:-1], base[1:]
     m_ = 0.5 * (a_ + b_)
     d1 = [_qd(path, x, 1) for x in (a_, m_, b_)]
@@ -307,6 +308,12 @@ def unresolved_near_zeros(path, A, base, s, b, rest, load_min=0.5):
         v = _qd(path, xs, 1)[:, i]
         v = np.where(np.abs(v) <= 1e-12 * scale[i], 0.0, v)  # rounding residue of a zero
         if np.any(v[:-1] * v[1:] <= 0):
+            continue
+        # a zero without a sign change (double zero, e.g. at a stop point)
+        r = optimize.minimize_scalar(lambda x, i=i: abs(float(_qd(path, np.array([x]), 1)[0, i])),
+                                     bounds=(xs[0], xs[-1]), method="bounded",
+                                     options={"xatol": 1e-3 * h})
+        if r.fun <= 1e-6 * scale[i]:
             continue
         lo, hi = np.searchsorted(s, [a_[k], b_[k]])
         if np.any(load[lo:hi + 1, i] >= load_min):
