@@ -217,3 +217,90 @@ def test_toppra_converges_to_oracle(coef, dofV):
     errs = [abs(toppra_ref.toppra_time(p, V, V, n) - T) for n in (200, 800, 3200)]
     assert errs[0] > errs[1] > errs[2]
     assert errs[2] < 2e-3 * T
+
+
+# ---------------------------------------------------------------- the s7 survey's three cases
+# Cause of all three: the explicit step's constraint at node s_k, |q_i' u + q_i'' b| <= A_i,
+# with rho_i = 2 Delta |q_i''| / |q_i'| > 1 bounds b by ~A_i / |q_i''| where the continuous
+# problem does not (a bound that vanishes only once Delta < |q_i'| / (2 |q_i''|)).  Next to a
+# near-zero of some q_i' (a corner of q_i' at a breakpoint, a zero-inertia point closer to a
+# rest end than one interval) the meshes used for the extrapolation were all in that
+# pre-asymptotic regime: a clean order-1 sequence towards a wrong limit.  ``resolve_inertia``
+# grades the base mesh down to that scale; ``unresolved_near_zeros`` raises where it cannot.
+from planning.bounds import JointBounds  # noqa: E402
+from planning.references.phase_plane import phase_plane  # noqa: E402
+
+from .oracle import OracleUnreliableError  # noqa: E402
+
+
+def _survey_problem(seed, idx, name):
+    pb = list(random_problems(seed, idx + 1))[idx]
+    assert pb.name == name
+    return pb
+
+
+def _closed_form_1dof(path, V, A):
+    """Rest-to-rest on a 1-DoF piecewise polynomial: one line_time per monotone leg between
+    the sign changes of q' (roots from numpy, per piece)."""
+    cuts = [path.s_range[0]]
+    for pc in path.pieces:
+        c = np.asarray(pc.coef, float)[:, 0]
+        dc = np.polynomial.polynomial.polyder(c)
+        for x in np.polynomial.polynomial.polyroots(dc):
+            if abs(x.imag) < 1e-12 and 0 < x.real < pc.s_b - pc.s_a:
+                u = pc.s_a + x.real
+                lo, hi = path(np.array([u - 1e-7, u + 1e-7]), 1)[:, 0]
+                if lo * hi < 0:
+                    cuts.append(float(u))
+    cuts.append(path.s_range[1])
+    q = path(np.array(cuts), 0)[:, 0]
+    return sum(line_time(abs(b - a), V, A) for a, b in zip(q[:-1], q[1:]))
+
+
+def test_survey_74_18_near_zero_at_a_corner():
+    # 1-DoF Hermite path with 6 reversals; at the breakpoint s = -0.42005 q' has a corner
+    # with |q'| = 0.0136 (inertia scale 5e-6, uniform spacing 1.6e-3): the oracle was 11.9 %
+    # high with an error estimate of 3e-5 relative
+    pb = _survey_problem(74, 18, "s74_18_hermite_dof1")
+    exact = _closed_form_1dof(pb.path, pb.V[0], pb.A[0])
+    pp = phase_plane(pb.path, JointBounds(pb.V, pb.A)).T
+    assert abs(pp - exact) <= 1e-10 * exact
+    r = oracle_time(pb.path, pb.V, pb.A)
+    assert r.reliable
+    err = abs(r.T - exact)
+    assert err <= 3 * r.error_estimate and err <= 3e-5 * exact, (r.T, exact, r.error_estimate)
+    # without the grading the trust check refuses the old value instead of returning it
+    with pytest.raises(OracleUnreliableError):
+        oracle_time(pb.path, pb.V, pb.A, tol=1e-6, max_nodes=70_000, resolve=False)
+
+
+def test_survey_47_18_zero_inertia_next_to_the_start():
+    # 2-DoF Hermite path, bounds 1e3 apart: q_0' = 0.0023 at s = 0 and a zero of q_0' at
+    # s = 1.8e-4 (a tenth of the uniform spacing); the oracle did not converge
+    # (5.55581, 5.55660, 5.55594 at tol 1e-6, 1e-7, 1e-8)
+    pb = _survey_problem(47, 18, "s47_18_hermite_dof2")
+    pp = phase_plane(pb.path, JointBounds(pb.V, pb.A)).T
+    r6 = oracle_time(pb.path, pb.V, pb.A, tol=1e-6, max_nodes=70_000)
+    r7 = oracle_time(pb.path, pb.V, pb.A, tol=1e-7, max_nodes=200_000)
+    for r in (r6, r7):
+        assert r.reliable
+        err = abs(r.T - pp)
+        assert err <= 3 * r.error_estimate and err <= 1e-6 * pp, (r.T, pp, r.error_estimate)
+    assert abs(r6.T - r7.T) <= 3 * (r6.error_estimate + r7.error_estimate)
+    # independent route: toppra converges from above towards the same value
+    t1, t4 = (toppra_ref.toppra_time(pb.path, pb.V, pb.A, n) for n in (1000, 4000))
+    assert t1 > t4 > r7.T and (t4 - r7.T) < 0.25 * (t1 - r7.T)
+
+
+def test_survey_9_5_clamped_spline_tight_bounds():
+    # 6-DoF clamped spline (q' = 0 at both ends), bounds 1e-3 with A_2 1e3 smaller: zeros of
+    # q_2' next to both ends.  reference_time(tol=1e-5, max_nodes=40_000), as
+    # test_solvers_random uses it, was 1.03e-3 above the exact time
+    pb = _survey_problem(9, 5, "s9_5_spline_dof6")
+    pp = phase_plane(pb.path, JointBounds(pb.V, pb.A)).T
+    r = oracle_time(pb.path, pb.V, pb.A, tol=1e-5, max_nodes=40_000)
+    assert r.reliable
+    err = abs(r.T - pp)
+    assert err <= 3 * r.error_estimate and err <= 1e-6 * pp, (r.T, pp, r.error_estimate)
+    t1, t4 = (toppra_ref.toppra_time(pb.path, pb.V, pb.A, n) for n in (1000, 4000))
+    assert t1 > t4 > r.T and (t4 - r.T) < 0.6 * (t1 - r.T)
