@@ -75,6 +75,7 @@ class OracleResult:
     nodes: list = field(default_factory=list)  # number of mesh intervals per level
     stop_points: tuple = ()
     reliable: bool = True  # False: a check failed (``reasons``); T is then not to be used
+    converged: bool = True  # error_estimate <= tol * T (False: max_nodes reached first)
     reasons: tuple = ()
 
     def __float__(self):
@@ -715,7 +716,10 @@ def oracle_time(path, V, A=None, *, tol=1e-7, n_base=None, levels=6, max_nodes=2
     bounds.
 
     Returns OracleResult(T, T_estimates, order, error_estimate). ``tol`` is a relative target:
-    further mesh levels are added (up to ``max_nodes`` intervals) while error_estimate > tol*T.
+    further mesh levels are added (up to ``max_nodes`` intervals) while error_estimate > tol*T
+    (``converged`` says whether it was met).  ``resolve`` grades the base mesh to the inertia
+    scale of every joint (``resolve_inertia``); the trust check (``unresolved_near_zeros``)
+    then raises ``OracleUnreliableError`` (``strict``) or sets ``reliable = False``.
     """
     V = np.broadcast_to(np.asarray(V, float), (path.dof,)).copy()
     if A is None:
@@ -758,6 +762,7 @@ def oracle_time(path, V, A=None, *, tol=1e-7, n_base=None, levels=6, max_nodes=2
             res = OracleResult(T, list(Ts), p, err, list(nodes), interior)
             if err <= tol * abs(T) or 2 * nodes[-1] > max_nodes:
                 break
+    res.converged = bool(res.error_estimate <= tol * abs(res.T))
     # trust check on the finest mesh: every near-zero of a loaded joint resolved
     s0, s1 = path.s_range
     rest = list(info[0]) + ([s0] if info[1] else []) + ([s1] if info[2] else [])
