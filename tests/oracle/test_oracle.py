@@ -304,3 +304,19 @@ def test_survey_9_5_clamped_spline_tight_bounds():
     assert err <= 3 * r.error_estimate and err <= 1e-6 * pp, (r.T, pp, r.error_estimate)
     t1, t4 = (toppra_ref.toppra_time(pb.path, pb.V, pb.A, n) for n in (1000, 4000))
     assert t1 > t4 > r.T and (t4 - r.T) < 0.6 * (t1 - r.T)
+
+
+@pytest.mark.xfail(strict=True, raises=AssertionError,
+                   reason="error_estimate low by 7x / 4.7x (errors 1.7e-7, 2.3e-7 "
+                   "relative, below tol 1e-6): the Richardson columns agree by luck where the "
+                   "raw error is not smooth in h (a bang-bang switch moving across the mesh on "
+                   "a straight line with bounds 1e3 apart; a cusp stop); the same without the "
+                   "inertia grading (found by the s7-oracle sample of seeds 30-35, 2 of 111)")
+@pytest.mark.parametrize("seed,idx,name", [(31, 1, "s31_1_straight_dof2"),
+                                           (34, 4, "s34_4_stop_cusp_dof2")])
+def test_error_estimate_honest_on_non_smooth_error(seed, idx, name):
+    pb = _survey_problem(seed, idx, name)
+    exact = pb.exact if pb.exact is not None else phase_plane(pb.path,
+                                                              JointBounds(pb.V, pb.A)).T
+    r = oracle_time(pb.path, pb.V, pb.A, tol=1e-6, max_nodes=70_000)
+    assert abs(r.T - exact) <= 3 * r.error_estimate
