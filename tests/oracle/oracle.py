@@ -246,27 +246,23 @@ def resolve_inertia(path, s, delta_min):
     corner) get a geometric cluster of knots down to their scale, so that the nested uniform
     refinements of this mesh are in the asymptotic regime there; at exact zeros (zero-inertia
     and stop points) the grading stops at delta_min."""
-    out = [s[0]]
-    stack = [(float(a), float(b)) for a, b in zip(s[-2::-1], s[:0:-1])]  # last first
-    lam_cache = {}
-
-    def lam(x):
-        v = lam_cache.get(x)
-        if v is None:
-            v = float(_inertia_scale(path, np.array([x]))[0])
-            lam_cache[x] = v
-        return v
-
-    while stack:
-        a, b = stack.pop()
+    s = np.asarray(s, float)
+    knots = [s]
+    a, b = s[:-1], s[1:]
+    la, lb = _inertia_scale(path, a), _inertia_scale(path, b)
+    while a.size:  # breadth first, vectorised: one path call per bisection level
         m = 0.5 * (a + b)
-        if b - a > max(delta_min, RESOLVE_FRACTION * min(lam(a), lam(m), lam(b))) \
-                and b - a > 2 * delta_min:
-            stack.append((m, b))
-            stack.append((a, m))
-        else:
-            out.append(b)
-    return np.asarray(out)
+        lm = _inertia_scale(path, m)
+        lam = np.minimum(np.minimum(la, lb), lm)
+        split = ((b - a) > np.maximum(delta_min, RESOLVE_FRACTION * lam)) & (b - a > 2 * delta_min)
+        if not split.any():
+            break
+        a, b, m = a[split], b[split], m[split]
+        la, lb, lm = la[split], lb[split], lm[split]
+        knots.append(m)
+        a, b = np.concatenate([a, m]), np.concatenate([m, b])
+        la, lb = np.concatenate([la, lm]), np.concatenate([lm, lb])
+    return np.unique(np.concatenate(knots))
 
 
 def unresolved_near_zeros(path, A, base, s, b, rest, load_min=0.5):
