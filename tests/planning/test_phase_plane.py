@@ -380,7 +380,9 @@ SURVEY_FAILURES = SURVEY_A + SURVEY_B + SURVEY_C + SURVEY_D + SURVEY_E + SURVEY_
 #: the oracle 5.55581 +- 2.9e-5, 5.55660 +- 7.9e-4, 5.55594 +- 6.7e-4 at tol 1e-6, 1e-7,
 #: 1e-8 (not converging); raw toppra on 4000 / 16000 / 64000 Chebyshev intervals
 #: 5.558008 / 5.556617 / 5.556274, its excess over phase_plane shrinking 3.8 and 3.3
-#: times per 4x refinement (toward phase_plane, not the oracle).
+#: times per 4x refinement (toward phase_plane, not the oracle).  Fixed in the oracle
+#: (s7-oracle): its meshes now resolve each joint's inertia scale |q'|/(2|q''|) (8.8e-6
+#: and 6.3e-8 from phase_plane), tests/oracle/test_oracle.py.
 #: Category F (s7-survey): the segment of U is a decel arc of joint 4 started at a zero
 #: z of q_4' (a zero-inertia point, N(z) = N'(z) = 0); the meet polynomial
 #: N_c D_u - N_u D_c of the forward arc with it has a double zero at z, split by rounding
