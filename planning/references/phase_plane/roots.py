@@ -377,19 +377,9 @@ def _earliest_small(rows: list, n: int, d: int, span: float, nonzero=None) -> fl
         rows = [[v if k % 2 == 0 else -v for k, v in enumerate(r)] for r in rows]
     out = []
     for k, r in enumerate(rows):              # divide out the zeros at the current point
-        ac = [abs(v) for v in r]
-        mx = max(ac)
-        if mx == 0.0:
-            continue                          # i0 = n: no factor left
-        t = SIGN_ZERO * mx
-        i0 = 0
-        while not ac[i0] > t:
-            i0 += 1
-        if i0:
-            i0 = 0 if nonzero is not None and nonzero[k] else lead_zeros(r, SIGN_ZERO)
-        if i0 >= n - 1:
-            continue
-        out.append(r[i0:] + [0.0] * i0 if i0 else r)
+        i0 = _lead_order(r, n, nonzero is not None and nonzero[k])
+        if i0 is not None:
+            out.append(r[i0:] + [0.0] * i0 if i0 else r)
     if not out:
         return math.inf
     hi_t = span * (1 + 1e-12) + 1e-14
@@ -539,6 +529,24 @@ def earliest_roots_each(C: np.ndarray, x0: float, lo: np.ndarray, hi: np.ndarray
     return out
 
 
+def _lead_order(r: list, n: int, nonzero: bool):
+    """The order of the zero of row ``r`` (n coefficients, plain floats) at the current
+    point (its leading coefficients below SIGN_ZERO of the largest, confirmed by
+    :func:`lead_zeros` unless the row is known ``nonzero`` there), or None when no factor
+    of degree >= 1 is left (an all-zero row included)."""
+    ac = [abs(v) for v in r]
+    mx = max(ac)
+    if mx == 0.0:
+        return None
+    t = SIGN_ZERO * mx
+    i0 = 0
+    while not ac[i0] > t:
+        i0 += 1
+    if i0:
+        i0 = 0 if nonzero else lead_zeros(r, SIGN_ZERO)
+    return None if i0 >= n - 1 else i0
+
+
 def _roots_each_small(rows: list, n: int, lo: list, hi: list, nonzero=None) -> np.ndarray:
     """:func:`earliest_roots_each` after the shift for a few rows given as lists: the same
     arithmetic in plain floats (the Bernstein product, the eigenvalues and Newton's sums
@@ -546,17 +554,8 @@ def _roots_each_small(rows: list, n: int, lo: list, hi: list, nonzero=None) -> n
     out = [math.inf] * len(rows)
     kr, kc, khi, klo = [], [], [], []
     for k, r in enumerate(rows):              # divide out the zeros at the current point
-        ac = [abs(v) for v in r]
-        mx = max(ac)
-        i0 = n
-        if mx != 0.0:
-            t = SIGN_ZERO * mx
-            i0 = 0
-            while not ac[i0] > t:
-                i0 += 1
-        if i0:
-            i0 = 0 if nonzero is not None and nonzero[k] else lead_zeros(r, SIGN_ZERO)
-        if i0 >= n - 1:
+        i0 = _lead_order(r, n, nonzero is not None and nonzero[k])
+        if i0 is None:
             continue
         kr.append(k)
         kc.append(r[i0:] + [0.0] * i0 if i0 else r)
