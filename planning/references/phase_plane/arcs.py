@@ -573,7 +573,8 @@ def conv_rows(a: np.ndarray, M: np.ndarray) -> np.ndarray:
 
 def follow_events(pc: Piece, A, V, c: Curve, cset: CandidateSet) -> np.ndarray:
     """Events while following a maximum-velocity-curve member c in the backward pass:
-    acceleration limits, meeting another member, a sign change (cached per set)."""
+    acceleration limits and meeting another member (cached per set); the sign changes,
+    which depend on the path only, are looked up apart (:mod:`.sign_roots`)."""
     key = (c.kind, c.joint, c.pair, c.D.tobytes())
     got = cset.events.get(key)
     if got is not None:
@@ -581,7 +582,7 @@ def follow_events(pc: Piece, A, V, c: Curve, cset: CandidateSet) -> np.ndarray:
     keep = [r for r in range(cset.n)
             if not (cset.kinds[r] == c.kind and cset.joints[r] == c.joint
                     and cset.pairs[r] == c.pair)]
-    parts = [curve_events(pc, A, V, c), pc.sign_batch]
+    parts = [curve_events(pc, A, V, c)]
     if keep:
         a = conv_rows(c.N, cset.Dm[keep])
         b = conv_rows(c.D, cset.Nm[keep])

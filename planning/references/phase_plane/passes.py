@@ -58,6 +58,8 @@ from .polynomials import (
     stack,
 )
 from .roots import SMALL_BATCH, _deflate_far_sel, earliest_root, earliest_roots_each
+from .sign_roots import CARRY_GAP, _member_search, _sign_free, next_sign_change
+from .sign_roots import prepare as prepare_signs
 from .stops import _zero_speed_at
 
 #: Relative agreement of a candidate's value with the current b to count as passing
@@ -474,6 +476,8 @@ class Solver:
         else:
             t = earliest_root(follow_events(pc, self.A, self.V, c, cset), xa, d, abs(xb - xa),
                               False)
+            if t == math.inf:
+                t = next_sign_change(pc, xa, d, abs(xb - xa), far=False)[0]
         return t == math.inf
 
     def run(self, d, k0, k1, useg=None):
@@ -482,6 +486,9 @@ class Solver:
         segs = []
         k, x = (k0, self.pcs[k0].x_lo) if d > 0 else (k1, self.pcs[k1].x_hi)
         b0, w = self.rest_state(k, x, d)
+        if useg is None:
+            prepare_signs(self.pcs[k0:k1 + 1])
+        carry = bound = None
         for _it in range(MAX_EVENTS):
             pc = self.pcs[k]
             xe = pc.x_hi if d > 0 else pc.x_lo
@@ -492,8 +499,13 @@ class Solver:
                 cset = None
             else:
                 ceil = cset = mvc_candidates(pc, self.A, self.V, sg)
-            c, b0, w = self.decide(k, x, b0, w, d, ceil, sg)
+            carried = carry is not None
+            if carried:                       # across a sign change that leaves c as it is
+                c, carry = carry, None
+            else:
+                c, b0, w = self.decide(k, x, b0, w, d, ceil, sg)
             self.nevents += 1
+            srows = ()
             span = abs(xe - x)
             if c.useg is None and c.kind in ("accel", "decel"):
                 t = self._step_free(pc, k, x, d, span, c, useg)
@@ -505,7 +517,12 @@ class Solver:
                 # found none on 594 segments of 149 problems)
                 t = min(span, c.useg.xb - x)
             else:
-                t = earliest_root(follow_events(pc, self.A, self.V, c, cset), x, d, span, True)
+                C = follow_events(pc, self.A, self.V, c, cset)
+                ts, srows = next_sign_change(pc, x, d, span)
+                t, bound = _member_search(C, x, d, span, ts, bound if carried else None)
+                if not (ts < span and t > ts * (1 + CARRY_GAP) + 1e-12):
+                    srows = ()                # (no sign change alone ends the step)
+                t = min(t, ts)
             t = min(t, span)
             # to the end of a segment of U exactly (x + (xb - x) is xb only to ulp(x): a
             # junction 3e-8 off a braking arc's start, velocity 4.7e-9 over its bound)
@@ -522,7 +539,11 @@ class Solver:
                         xp = _polish_accel_event(pc, self.A, c, x, xn, d)
                         if d * (xp - xn) <= ACC_XMAX or self._no_event(pc, c, cset, xn, xp, d):
                             xm = xp
+                    if xm != xn:
+                        srows = ()            # a meet or an acceleration event there
                     xn = xm
+            else:
+                srows = ()
             a_, b_ = (x, xn) if d > 0 else (xn, x)
             if b_ > a_:
                 segs.append(Segment(k, a_, b_, c))
@@ -537,6 +558,8 @@ class Solver:
                 else:
                     b0 = max(b0, 0.0)
                     w = state_w(pc, xn, b0)
+            if srows and not at_end and 0.0 < b0 < math.inf and _sign_free(pc, c, srows):
+                carry = c
             x = xn
             if at_end:
                 if (d > 0 and k == k1) or (d < 0 and k == k0):
