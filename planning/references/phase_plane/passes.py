@@ -310,6 +310,8 @@ class Solver:
     def __init__(self, pieces, btype, A, V):
         self.pcs, self.bt, self.A, self.V = pieces, btype, A, V
         self.nevents = 0
+        #: (piece, x) where the backward pass carried a member across a sign change
+        self.carried = set()
 
     def _ceiling_ties(self, k, x0, b0, w, ceil):
         """Split the ceiling candidates into (lowest value below b0, ties with b0)."""
@@ -488,7 +490,7 @@ class Solver:
         b0, w = self.rest_state(k, x, d)
         if useg is None:
             prepare_signs(self.pcs[k0:k1 + 1])
-        carry = bound = None
+        carry = bound = along = None
         for _it in range(MAX_EVENTS):
             pc = self.pcs[k]
             xe = pc.x_hi if d > 0 else pc.x_lo
@@ -502,6 +504,15 @@ class Solver:
             carried = carry is not None
             if carried:                       # across a sign change that leaves c as it is
                 c, carry = carry, None
+                self.carried.add((k, x))
+            elif along is not None and ceil and ceil[0].N is along.N and \
+                    ceil[0].D is along.D and ceil[0].useg.xa == x and (k, x) in self.carried:
+                # the forward pass on U reaches a point where the backward pass carried
+                # that curve across a sign change: no acceleration limit binds there (no
+                # row of curve_events, both signs, within CARRY_GAP), so the pass stays
+                # on U, as the decision would find (a curve of U that merely continues,
+                # e.g. where an acceleration limit of the other sign binds, is decided)
+                c = ceil[0]
             else:
                 c, b0, w = self.decide(k, x, b0, w, d, ceil, sg)
             self.nevents += 1
@@ -560,6 +571,8 @@ class Solver:
                     w = state_w(pc, xn, b0)
             if srows and not at_end and 0.0 < b0 < math.inf and _sign_free(pc, c, srows):
                 carry = c
+            along = c if (useg is not None and c.useg is not None and not at_end
+                          and xn == c.useg.xb and 0.0 < b0 < math.inf) else None
             x = xn
             if at_end:
                 if (d > 0 and k == k1) or (d < 0 and k == k0):
