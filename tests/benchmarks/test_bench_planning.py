@@ -62,6 +62,19 @@ def _with_cpu(benchmark, f, *args, **kwargs):
 # (paired ratios 0.875, 0.896, 0.884, 0.874).  The targets (5 / 20 ms) are not met: the
 # time is spread over ~10^4 Python-level operations per solve (no function above 6 % own
 # time); LAPACK's eigenvalues are 7-8 % of it, the event root searches 30-40 %.
+# Round 5 (s8-speed, algorithmic): half of the backward pass's events are sign changes of
+# q_j' or of a pair's cross term (7-DoF cubic 9 of 19, spline 23 of 40); their roots are
+# path-only, now found once per pass in one batched call (sign_roots.py) instead of in
+# every event search; a member of the maximum velocity curve is carried across a sign
+# change it does not depend on without a new decision (backward, and forward on U), and
+# only the event rows that changed with the signs are searched again.  Rows searched per
+# solve 1187 -> 412 (7-DoF cubic), 2536 -> 1093 (spline); decisions 25 -> 16, 79 -> 36.
+# T within 3.8e-16 and switching points within 3.8e-15 (relative) of main on the
+# 186-problem baseline.  Paired alternating calls in one process, CPU medians of 50 (load
+# 7-8 on 2 cores), main 968a6d5 -> s8-speed: exam 12.43 -> 11.94 ms, 7-DoF cubic 29.76 ->
+# 26.14, 7-DoF spline 68.27 -> 60.06, UR5 phase_plane 52.23 -> 50.00 (paired ratios 0.955,
+# 0.876, 0.874, 0.960); this file's CPU medians: exam 12.70 -> 11.63, 7-DoF cubic 31.33 ->
+# 25.80, 7-DoF spline 74.39 -> 58.01 ms.  The targets (5 / 20 ms) are still not met.
 def test_bench_phase_plane_exam_cubic(benchmark):
     # the exam's 2-DoF cubic: target < 5 ms
     path = cubic_hermite_path([np.pi / 2, np.pi], [0, 0], [-2.5, 2.5], [-0.3, -0.1])
