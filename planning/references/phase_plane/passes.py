@@ -58,6 +58,8 @@ from .polynomials import (
     stack,
 )
 from .roots import SMALL_BATCH, _deflate_far_sel, earliest_root, earliest_roots_each
+from .sign_roots import CARRY_GAP, _member_search, _sign_free, next_sign_change
+from .sign_roots import prepare as prepare_signs
 from .stops import _zero_speed_at
 
 #: Relative agreement of a candidate's value with the current b to count as passing
@@ -308,6 +310,8 @@ class Solver:
     def __init__(self, pieces, btype, A, V):
         self.pcs, self.bt, self.A, self.V = pieces, btype, A, V
         self.nevents = 0
+        #: (piece, x) where the backward pass carried a member across a sign change
+        self.carried = set()
 
     def _ceiling_ties(self, k, x0, b0, w, ceil):
         """Split the ceiling candidates into (lowest value below b0, ties with b0)."""
@@ -474,6 +478,8 @@ class Solver:
         else:
             t = earliest_root(follow_events(pc, self.A, self.V, c, cset), xa, d, abs(xb - xa),
                               False)
+            if t == math.inf:
+                t = next_sign_change(pc, xa, d, abs(xb - xa), far=False)[0]
         return t == math.inf
 
     def run(self, d, k0, k1, useg=None):
@@ -482,6 +488,9 @@ class Solver:
         segs = []
         k, x = (k0, self.pcs[k0].x_lo) if d > 0 else (k1, self.pcs[k1].x_hi)
         b0, w = self.rest_state(k, x, d)
+        if useg is None:
+            prepare_signs(self.pcs[k0:k1 + 1])
+        carry = bound = along = None
         for _it in range(MAX_EVENTS):
             pc = self.pcs[k]
             xe = pc.x_hi if d > 0 else pc.x_lo
@@ -492,8 +501,22 @@ class Solver:
                 cset = None
             else:
                 ceil = cset = mvc_candidates(pc, self.A, self.V, sg)
-            c, b0, w = self.decide(k, x, b0, w, d, ceil, sg)
+            carried = carry is not None
+            if carried:                       # across a sign change that leaves c as it is
+                c, carry = carry, None
+                self.carried.add((k, x))
+            elif along is not None and ceil and ceil[0].N is along.N and \
+                    ceil[0].D is along.D and ceil[0].useg.xa == x and (k, x) in self.carried:
+                # the forward pass on U reaches a point where the backward pass carried
+                # that curve across a sign change: no acceleration limit binds there (no
+                # row of curve_events, both signs, within CARRY_GAP), so the pass stays
+                # on U, as the decision would find (a curve of U that merely continues,
+                # e.g. where an acceleration limit of the other sign binds, is decided)
+                c = ceil[0]
+            else:
+                c, b0, w = self.decide(k, x, b0, w, d, ceil, sg)
             self.nevents += 1
+            srows = ()
             span = abs(xe - x)
             if c.useg is None and c.kind in ("accel", "decel"):
                 t = self._step_free(pc, k, x, d, span, c, useg)
@@ -505,7 +528,12 @@ class Solver:
                 # found none on 594 segments of 149 problems)
                 t = min(span, c.useg.xb - x)
             else:
-                t = earliest_root(follow_events(pc, self.A, self.V, c, cset), x, d, span, True)
+                C = follow_events(pc, self.A, self.V, c, cset)
+                ts, srows = next_sign_change(pc, x, d, span)
+                t, bound = _member_search(C, x, d, span, ts, bound if carried else None)
+                if not (ts < span and t > ts * (1 + CARRY_GAP) + 1e-12):
+                    srows = ()                # (no sign change alone ends the step)
+                t = min(t, ts)
             t = min(t, span)
             # to the end of a segment of U exactly (x + (xb - x) is xb only to ulp(x): a
             # junction 3e-8 off a braking arc's start, velocity 4.7e-9 over its bound)
@@ -522,7 +550,11 @@ class Solver:
                         xp = _polish_accel_event(pc, self.A, c, x, xn, d)
                         if d * (xp - xn) <= ACC_XMAX or self._no_event(pc, c, cset, xn, xp, d):
                             xm = xp
+                    if xm != xn:
+                        srows = ()            # a meet or an acceleration event there
                     xn = xm
+            else:
+                srows = ()
             a_, b_ = (x, xn) if d > 0 else (xn, x)
             if b_ > a_:
                 segs.append(Segment(k, a_, b_, c))
@@ -537,6 +569,10 @@ class Solver:
                 else:
                     b0 = max(b0, 0.0)
                     w = state_w(pc, xn, b0)
+            if srows and not at_end and 0.0 < b0 < math.inf and _sign_free(pc, c, srows):
+                carry = c
+            along = c if (useg is not None and c.useg is not None and not at_end
+                          and xn == c.useg.xb and 0.0 < b0 < math.inf) else None
             x = xn
             if at_end:
                 if (d > 0 and k == k1) or (d < 0 and k == k0):
