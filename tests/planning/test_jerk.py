@@ -138,19 +138,19 @@ def test_failed_attempts_retried_other_barrier_then_from_quintic(monkeypatch, ex
         return run
 
     # the first attempt fails: the same warm start with the other barrier update
-    # (the default is monotone: the retry is adaptive, and monotone after adaptive)
-    assert sv.IPOPT_DEFAULTS["ipopt.mu_strategy"] == "monotone"
+    # (the default is adaptive: the retry is monotone, and adaptive after monotone)
+    assert sv.IPOPT_DEFAULTS["ipopt.mu_strategy"] == "adaptive"
     monkeypatch.setattr(sv, "_solve", failing(1))
     r = fixed_path_jerk(EXAM, B_EXAM, n=20, warm=exam_warm)
-    assert [c[1] for c in calls] == [None, "adaptive"]
+    assert [c[1] for c in calls] == [None, "monotone"]
     assert "quintic" not in calls[1][0]
     assert r.details["first_attempt"]["message"] == "forced 1"
     assert [f["message"] for f in r.details["failed_attempts"]] == ["forced 1"]
     _verified(r, EXAM, B_EXAM)
     calls.clear()
     r = fixed_path_jerk(EXAM, B_EXAM, n=20, warm=exam_warm,
-                        ipopt={"ipopt.mu_strategy": "adaptive"})
-    assert [c[1] for c in calls] == ["adaptive", "monotone"]
+                        ipopt={"ipopt.mu_strategy": "monotone"})
+    assert [c[1] for c in calls] == ["monotone", "adaptive"]
     _verified(r, EXAM, B_EXAM)
     # both fail: the quintic law, with the caller's options
     calls.clear()
@@ -260,19 +260,11 @@ def test_ur5_answer_independent_of_warm_start():
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, raises=AssertionError,
-                   reason="IPOPT's path on the refined grid depends erratically on "
-                   "its start (issue 12): the V+A warm start's path acceleration is nonzero at "
-                   "the ends and jumps at the switches (initial violation 3.8 uniform, 8.4 "
-                   "refined), and with one time scale per phase the first steps slow the whole "
-                   "motion down (objective 1 -> 2.3).  Iterations, uniform / refined N = 100: "
-                   "58 / 66 before the session-5 phase-plane fixes, 64 / 54 after them (the "
-                   "warm start differs at the 1e-16 level); from the quintic start 75 / 500 "
-                   "(the refined solve fails); the warm start's slowdown factor 1.05-1.3 alone "
-                   "gave 46-188 / 84-415.  With the monotone barrier update (the default since "
-                   "session 7): 63 / 116 from the V+A start, 104 / 145 from the quintic law "
-                   "(adaptive, same session: 59 / 357)")
 def test_refined_grid_iterations_like_uniform(exam_warm):
+    """The refined grid costs at most 1.25 times the uniform grid's IPOPT iterations, from both
+    starts.  A strict xfail until session 8: with two rows at the rest nodes breaking LICQ
+    (multipliers 6e6) IPOPT's path was erratic (63 / 116 iterations from the V+A start,
+    104 / 145 from the quintic law, monotone update; 59 / 357 adaptive)."""
     for warm in (exam_warm, WarmStart(exam_warm.T_va, None)):     # V+A, quintic law
         uni = fixed_path_jerk(EXAM, B_EXAM, warm=warm)
         ref = fixed_path_jerk(EXAM, B_EXAM, warm=warm, refine=1.0)

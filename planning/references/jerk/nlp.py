@@ -180,7 +180,17 @@ def solver(n_per_phase: tuple, dof: int, deg: int, nsub: int, nu: int, opts: dic
     k5 = st * np.arange(N + 1)
     pos = np.concatenate([k5, k5 + 1, k5 + 2] + [k5[:-1] + 3 + i for i in range(nu)]
                          + [k5[:-1] + 3 + nu])
-    out = Structure(S, tuple(int(x) for x in Ni), N, nu, pos, np.tile(glb, N),
+    glb_all = np.tile(glb, N)
+    # At the rest nodes (V = A = 0 fixed) the first interior Bernstein coefficient of
+    # sdot on the first interval (V0 + h A0 / 3, or / 2 for constant jerk) and the last
+    # one on the last interval are identically 0: as active rows ``>= 0`` they would make
+    # the constraint gradients linearly dependent (LICQ fails; IPOPT's multipliers
+    # grew to 6e6 on the 2R benchmark path and it took 63 iterations instead of 44), so they
+    # are freed; sdot >= 0 still holds there (the other coefficients are >= 0).
+    nsd = int(np.sum(np.isinf(gub)))
+    glb_all[3] = -np.inf
+    glb_all[(N - 1) * m + 3 + nsd - 1] = -np.inf
+    out = Structure(S, tuple(int(x) for x in Ni), N, nu, pos, glb_all,
                     np.tile(gub, N), len(same))
     if len(_CACHE) >= _CACHE_SIZE:
         _CACHE.pop(next(iter(_CACHE)))

@@ -71,14 +71,20 @@ METHOD = "fixed-path-jerk"
 DEFAULT_N = 100
 #: Largest relative bound excess of the dense check for an OPTIMAL status.
 CHECK_TOL = 1e-6
-#: The barrier parameter is updated monotonically (Fiacco-McCormick): IPOPT's adaptive
-#: update has erratic iteration counts on this degenerate NLP (UR5 problem at the default
-#: N: 487 iterations adaptive, 128 monotone; the jerk-bounds sweep's worst point 271 / 189,
-#: its 8 points 1013 / 868; a 3-joint waypoint path at N = 40 no convergence in 500 / 59;
-#: the 2R benchmark path 59 / 63).  Monotone is not better everywhere: 2R path, N = 20: 72 / 147,
-#: UR5 at J = 215, N = 50, from the quintic law 56 / 206.
+#: IPOPT options.  The barrier update is adaptive (Nocedal, Waechter & Waltz 2009) and MUMPS
+#: runs without its scaling and permutation, with the approximate minimum degree ordering:
+#: the KKT matrix is block-banded (one block per interval) and small-fronted, where MUMPS'
+#: default analysis costs more than the factorization saves (2R benchmark path, N = 100:
+#: 1.74 -> 0.99 s CPU, 31 iterations either way).  Measured once the two rest-node rows
+#: that broke LICQ were freed (:func:`.nlp.solver`), adaptive / monotone iterations:
+#: 2R path N = 20, 50, 100, 200: 28 / 33, 28 / 41, 31 / 44, 34 / 47; refined N = 50: 31 / 42;
+#: UR5 problem: 28 / 40; a six-joint spline (N = 24): 32 / 41; a three-joint waypoint path
+#: (N = 40): 26 / 38.  (Before that fix the NLP's multipliers grew to 6e6 and the adaptive
+#: update was erratic: 487 iterations on the UR5 problem, monotone 128.)
 IPOPT_DEFAULTS = {"ipopt.tol": 1e-9, "ipopt.constr_viol_tol": 1e-10, "ipopt.max_iter": 500,
-                  "ipopt.mu_strategy": "monotone", "ipopt.bound_relax_factor": 1e-10}
+                  "ipopt.mu_strategy": "adaptive", "ipopt.bound_relax_factor": 1e-10,
+                  "ipopt.mumps_permuting_scaling": 0, "ipopt.mumps_scaling": 0,
+                  "ipopt.mumps_pivot_order": 0}
 #: IPOPT options of the retry from the same warm start, by the first attempt's barrier update.
 RETRY_OPTIONS = {"adaptive": {"ipopt.mu_strategy": "monotone"},
                  "monotone": {"ipopt.mu_strategy": "adaptive"}}
@@ -212,7 +218,7 @@ def fixed_path_jerk(path, bounds: JointBounds, *, n: int | None = None, warm=Non
         0: uniform in time within each piece).
     retry : bool
         If IPOPT fails (not infeasible), solve again from the same warm start with
-        the other barrier update (:data:`RETRY_OPTIONS`: adaptive after monotone),
+        the other barrier update (:data:`RETRY_OPTIONS`: monotone after adaptive),
         and if that fails too (and the warm start
         was not the quintic law) from the quintic law (feasible, slower); the failed
         attempts are kept in ``details["failed_attempts"]`` (the first also in
