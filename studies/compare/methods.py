@@ -43,14 +43,13 @@ P_JERK = "fixed-path V+A+J (converged estimate)"
 
 
 #: Grids of the converged estimate: Richardson on the grids refined around the V+A
-#: switches (``refine`` = :data:`JERK_CONVERGENCE_REFINE`), N = 50, 100, 200 (30 s CPU,
-#: 78 + 116 + 126 IPOPT iterations; with the adaptive barrier update 52 s, 54 + 357 + 112):
-#: 1.7404053 s on the exam path, 6.6e-5 (relative) below the asymptotic estimate
-#: 1.7405231 of the refined N = 100, 200, 400 (order 2.0), which two routes agree on to
-#: 3e-7 (the uniform N = 200, 400, 800: 1.7405225).  The refined 100/200/400 triple costs
-#: about 77 s CPU (168 IPOPT iterations at N = 400) in every comparison run; the uniform
-#: triple 50, 100, 200 (the previous choice) is 3.1e-4 low.
-JERK_CONVERGENCE_NS = (50, 100, 200)
+#: switches (``refine`` = :data:`JERK_CONVERGENCE_REFINE`), N = 100, 200, 400 (15 s CPU,
+#: 31 + 46 + 43 IPOPT iterations): 1.7405247 s on the exam path, fitted order 2.02; a
+#: second route, the uniform grids N = 200, 400, 800 (35 s CPU, order 1.84), gives
+#: 1.7405222, 1.4e-6 apart.  The refined triple 50, 100, 200 (9 s CPU, order 1.51, not
+#: yet asymptotic) is 6.9e-5 low: 1.7404050.  Before session 8 the refined 100/200/400
+#: triple cost 77 s CPU and the 50/100/200 one was used (30 s).
+JERK_CONVERGENCE_NS = (100, 200, 400)
 #: Mesh refinement of the convergence grids (``refine`` of ``fixed_path_jerk``).
 JERK_CONVERGENCE_REFINE = 1.0
 

@@ -27,10 +27,11 @@ from planning.waypoints import waypoint_path
 EXAM = cubic_hermite_path([np.pi / 2, np.pi], [0, 0], [-2.5, 2.5], [-0.3, -0.1])
 B_EXAM = JointBounds((2.0, 3.0), (10.0, 10.0), (100.0, 100.0))
 T_VA_EXAM = 1.620280          # exact V+A optimum (phase plane)
-# converged estimate: Richardson on the refined grids N = 100, 200, 400 (T = 1.741266,
-# 1.740708, 1.740569; order 2.00) gives 1.7405231; second route, the uniform grids N = 200,
-# 400, 800 (1.7411588, 1.7406995, 1.7405717; order 1.85) give 1.7405225 (3e-7 apart); the
-# pre-asymptotic triples 50, 100, 200 (order 1.5) give 1.740406 (refined), 1.739986 (uniform)
+# converged estimate (session 8, after the LICQ fix of the rest-node rows): Richardson on the
+# refined grids N = 100, 200, 400 (T = 1.7412664, 1.7407081, 1.7405701; order 2.02) gives
+# 1.7405247; second route, the uniform grids N = 200, 400, 800 (1.7411588, 1.7406997,
+# 1.7405717; order 1.84) give 1.7405222 (1.4e-6 apart); the pre-asymptotic refined triple
+# 50, 100, 200 (order 1.51) gives 1.7404050.  (Before the fix: 1.7405231 / 1.7405225.)
 T_JERK_EXAM = 1.74052
 PATH1 = PolynomialPath(np.array([[0.0], [1.0], [0.5], [-0.7]]), (0.0, 2.0))
 B1 = JointBounds((1.0,), (2.0,), (5.0,))

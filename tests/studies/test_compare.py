@@ -74,16 +74,14 @@ def test_jerk_rows_bracketed(data):
 
 
 def test_jerk_converged_estimate(data):
-    r"""The fixed-path-jerk row's reference: Richardson on the refined grids N = 50, 100,
-    200, within 1e-4 of 1.74052 s (tests/planning/test_jerk.py T_JERK_EXAM, the asymptotic
-    estimate of the refined N = 100, 200, 400, order 2.0: 1.7405231; second route, measured
-    once: the uniform grids N = 200, 400, 800 extrapolate to 1.7405225, 3e-7 apart).  The
-    refined 50/100/200 triple gives 1.740406 (6.7e-5 low); the uniform one 1.739986 (3e-4
-    low: not yet asymptotic)."""
+    r"""The fixed-path-jerk row's reference: Richardson on the refined grids N = 100, 200,
+    400 (studies.compare.methods.JERK_CONVERGENCE_NS; order 2.02: 1.7405247), within 1e-4
+    of 1.74052 s (tests/planning/test_jerk.py T_JERK_EXAM; second route, measured once: the
+    uniform grids N = 200, 400, 800 extrapolate to 1.7405222, 1.4e-6 apart)."""
     rows = {r["method"]: r for r in data.json["rows"]}
     jerk = rows["fixed-path-jerk"]
-    assert "refined grids N = (50, 100, 200)" in jerk["note"] and "fitted order" in jerk["note"]
+    assert "refined grids N = (100, 200, 400)" in jerk["note"] and "fitted order" in jerk["note"]
     order = float(jerk["note"].split("fitted order ")[1].split(",")[0])
-    assert 1.2 < order < 2.3
+    assert 1.7 < order < 2.3
     assert jerk["reference"] < jerk["T"]
     assert abs(jerk["reference"] / 1.74052 - 1) < 1e-4

@@ -14,7 +14,7 @@ Formulation
   On the 2R benchmark path the refined grid at :math:`N` is about as accurate as
   the uniform one at :math:`2N`; the fitted order is 1.5 on N = 50, 100, 200 (both
   grids: not yet asymptotic) and 2.0 on N = 100, 200, 400; its estimate there agrees
-  to 3e-7 with the uniform grids' on N = 200, 400, 800 (order 1.85); on paths whose
+  to 1.4e-6 with the uniform grids' on N = 200, 400, 800 (order 1.84); on paths whose
   error comes from the smooth arcs it is worse than the uniform grid, hence off by default.
 * **States** :math:`s, \dot s, \ddot s` at the nodes; the path jerk is linear in
   time on each interval (``jerk_order=1``, :math:`s` quartic; ``0``: constant,
