@@ -27,10 +27,11 @@ from planning.waypoints import waypoint_path
 EXAM = cubic_hermite_path([np.pi / 2, np.pi], [0, 0], [-2.5, 2.5], [-0.3, -0.1])
 B_EXAM = JointBounds((2.0, 3.0), (10.0, 10.0), (100.0, 100.0))
 T_VA_EXAM = 1.620280          # exact V+A optimum (phase plane)
-# converged estimate: Richardson on the refined grids N = 100, 200, 400 (T = 1.741266,
-# 1.740708, 1.740569; order 2.00) gives 1.7405231; second route, the uniform grids N = 200,
-# 400, 800 (1.7411588, 1.7406995, 1.7405717; order 1.85) give 1.7405225 (3e-7 apart); the
-# pre-asymptotic triples 50, 100, 200 (order 1.5) give 1.740406 (refined), 1.739986 (uniform)
+# converged estimate (session 8, after the LICQ fix of the rest-node rows): Richardson on the
+# refined grids N = 100, 200, 400 (T = 1.7412664, 1.7407081, 1.7405701; order 2.02) gives
+# 1.7405247; second route, the uniform grids N = 200, 400, 800 (1.7411588, 1.7406997,
+# 1.7405717; order 1.84) give 1.7405222 (1.4e-6 apart); the pre-asymptotic refined triple
+# 50, 100, 200 (order 1.51) gives 1.7404050.  (Before the fix: 1.7405231 / 1.7405225.)
 T_JERK_EXAM = 1.74052
 PATH1 = PolynomialPath(np.array([[0.0], [1.0], [0.5], [-0.7]]), (0.0, 2.0))
 B1 = JointBounds((1.0,), (2.0,), (5.0,))
@@ -138,19 +139,19 @@ def test_failed_attempts_retried_other_barrier_then_from_quintic(monkeypatch, ex
         return run
 
     # the first attempt fails: the same warm start with the other barrier update
-    # (the default is monotone: the retry is adaptive, and monotone after adaptive)
-    assert sv.IPOPT_DEFAULTS["ipopt.mu_strategy"] == "monotone"
+    # (the default is adaptive: the retry is monotone, and adaptive after monotone)
+    assert sv.IPOPT_DEFAULTS["ipopt.mu_strategy"] == "adaptive"
     monkeypatch.setattr(sv, "_solve", failing(1))
     r = fixed_path_jerk(EXAM, B_EXAM, n=20, warm=exam_warm)
-    assert [c[1] for c in calls] == [None, "adaptive"]
+    assert [c[1] for c in calls] == [None, "monotone"]
     assert "quintic" not in calls[1][0]
     assert r.details["first_attempt"]["message"] == "forced 1"
     assert [f["message"] for f in r.details["failed_attempts"]] == ["forced 1"]
     _verified(r, EXAM, B_EXAM)
     calls.clear()
     r = fixed_path_jerk(EXAM, B_EXAM, n=20, warm=exam_warm,
-                        ipopt={"ipopt.mu_strategy": "adaptive"})
-    assert [c[1] for c in calls] == ["adaptive", "monotone"]
+                        ipopt={"ipopt.mu_strategy": "monotone"})
+    assert [c[1] for c in calls] == ["monotone", "adaptive"]
     _verified(r, EXAM, B_EXAM)
     # both fail: the quintic law, with the caller's options
     calls.clear()
@@ -260,19 +261,11 @@ def test_ur5_answer_independent_of_warm_start():
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, raises=AssertionError,
-                   reason="IPOPT's path on the refined grid depends erratically on "
-                   "its start (issue 12): the V+A warm start's path acceleration is nonzero at "
-                   "the ends and jumps at the switches (initial violation 3.8 uniform, 8.4 "
-                   "refined), and with one time scale per phase the first steps slow the whole "
-                   "motion down (objective 1 -> 2.3).  Iterations, uniform / refined N = 100: "
-                   "58 / 66 before the session-5 phase-plane fixes, 64 / 54 after them (the "
-                   "warm start differs at the 1e-16 level); from the quintic start 75 / 500 "
-                   "(the refined solve fails); the warm start's slowdown factor 1.05-1.3 alone "
-                   "gave 46-188 / 84-415.  With the monotone barrier update (the default since "
-                   "session 7): 63 / 116 from the V+A start, 104 / 145 from the quintic law "
-                   "(adaptive, same session: 59 / 357)")
 def test_refined_grid_iterations_like_uniform(exam_warm):
+    """The refined grid costs at most 1.25 times the uniform grid's IPOPT iterations, from both
+    starts.  A strict xfail until session 8: with two rows at the rest nodes breaking LICQ
+    (multipliers 6e6) IPOPT's path was erratic (63 / 116 iterations from the V+A start,
+    104 / 145 from the quintic law, monotone update; 59 / 357 adaptive)."""
     for warm in (exam_warm, WarmStart(exam_warm.T_va, None)):     # V+A, quintic law
         uni = fixed_path_jerk(EXAM, B_EXAM, warm=warm)
         ref = fixed_path_jerk(EXAM, B_EXAM, warm=warm, refine=1.0)
