@@ -378,9 +378,21 @@ def test_second_sweep_on_the_same_output_is_refused(tmp_path):
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                             start_new_session=True)
     try:
+        lock = tmp_path / "velocity-bounds.lock"
+
+        def holder():
+            try:
+                return lock.read_text().strip()
+            except FileNotFoundError:
+                return ""
+
         deadline = time.time() + 60
-        while time.time() < deadline and not (tmp_path / "velocity-bounds.lock").exists():
-            time.sleep(0.1)
+        while time.time() < deadline and holder() != str(proc.pid):
+            time.sleep(0.05)
+        # the first sweep is stopped (alive, holding its lock, its PID written) while the
+        # second one runs: on a loaded machine it could otherwise end before that starts
+        os.killpg(proc.pid, signal.SIGSTOP)
+        assert holder() == str(proc.pid), "the first sweep holds no lock"
         r = subprocess.run(sweep_cmd(tmp_path, 6, "--workers", "1"), cwd=ROOT, env=ENV,
                            capture_output=True, text=True, timeout=120)
         assert r.returncode == 2 and len(r.stderr.strip().splitlines()) == 1, r.stderr
