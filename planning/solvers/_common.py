@@ -18,21 +18,41 @@ At an interior :math:`s^*` where every :math:`q_i'` vanishes to even order
 :math:`m` (the leading term :math:`e_{m+1}(s - s^*)^{m+1}` keeps its direction:
 the path does not reverse), the time-optimal motion passes through with
 :math:`\dot s \to \infty`, which no grid on :math:`b = \dot s^2` represents.
-Inside a window :math:`|s - s^*| \le w` the path is reparametrised by
-:math:`\sigma - \sigma^* = \alpha\,\mathrm{sign}(\tau)|\tau|^{m+1}`,
-:math:`\tau = s - s^*`, :math:`\alpha = w^{-m}/(m+1)`, so that :math:`ds/d\sigma = 1`
-at the window edges (the map is :math:`C^1`; the edges become breakpoints where
-:math:`d^2q/d\sigma^2` may jump).  :math:`dq/d\sigma = e_{m+1}/\alpha + \dots` is finite
-and non-zero at :math:`\sigma^*`: the solvers see an ordinary point, and the
-trajectory :math:`q(s(\sigma(t)))` is the same motion.  Inside the window the path
-is evaluated from its exact Taylor expansion about :math:`s^*` (no cancellation).
-For polynomial pieces of degree :math:`\le m + 1` (every cubic) :math:`q(\sigma)` is
-exactly a polynomial of degree 1 near :math:`s^*`; higher terms make
-:math:`d^2q/d\sigma^2` singular like :math:`|\tau|^{-m}` (the joint-space curvature is
-infinite there, so the motion must slow down: the solvers see that from the
-samples).  At a reversal (odd :math:`m`) the motion has to stop and nothing is
-changed.  Stop points at a breakpoint are reparametrised only when both sides
-have the same even order and the same leading coefficient.
+Inside a window :math:`|s - s^*| \le w` the path is reparametrised by a map
+:math:`\sigma(\tau)`, :math:`\tau = s - s^*`, with
+:math:`d\sigma/d\tau = \alpha(m+1)\tau^m f(\tau)\varphi(\tau)`, :math:`\alpha =
+w^{-m}/(m+1)`: :math:`f = \hat e\cdot q'/(|e_{m+1}|(m+1)\tau^m)` is the path's speed
+along the stop's direction :math:`\hat e = e_{m+1}/|e_{m+1}|` divided by its leading
+term (:math:`f(0) = 1`), and :math:`\varphi = 1 + c(|\tau|/w)^{m+1}`, one c per side,
+makes :math:`ds/d\sigma = 1` at the window edges (the map is :math:`C^1`; the edges
+become breakpoints where :math:`d^2q/d\sigma^2` may jump);
+:class:`~planning.solvers._arc.StopWindow`.  :math:`dq/d\sigma = (q'/\tau^m) /
+(\alpha(m+1)f\varphi)` is finite and non-zero at :math:`\sigma^*`: the solvers see an
+ordinary point, and the trajectory :math:`q(s(\sigma(t)))` is the same motion.  Inside
+the window the path is evaluated from its exact Taylor expansion about :math:`s^*`, the
+factors :math:`\tau^m` divided out analytically (no cancellation).
+
+Why this map: its :math:`d^2q/d\sigma^2` is :math:`(N_\perp\varphi/\tau^m -
+(q'/\tau^m) f\varphi'/\tau^m)/(\dots)` with :math:`N = (q'/\tau^m)'f - (q'/\tau^m)f'`,
+whose :math:`\hat e` component is exactly zero; :math:`\varphi'/\tau^m` is a constant.  So
+:math:`d^2q/d\sigma^2` is bounded unless the path leaves the line :math:`\hat e` at
+:math:`s^*` (:math:`N_\perp \ne 0`: infinite joint-space curvature, the motion must
+slow down, and the solvers see that from the samples).  The plain power map
+:math:`\sigma - \sigma^* = \alpha\,\mathrm{sign}(\tau)|\tau|^{m+1}` (used before; it is
+this map with f = 1) has :math:`d^2q/d\sigma^2 \sim |\tau|^{-m}` for every term of q of
+degree :math:`> m + 1`, curved or not: on the 1-DoF quartic :math:`q' = (s-.3)^2(s-.7)`
+(V = A = 1) the repaired casadi output then exceeded the acceleration bound by 539 %
+between its nodes (FAILED by verify()), toppra's default was +15.7 %; with this map
++3.4e-4 and +7.3e-4 (verified).  A global arc length (:mod:`planning.solvers._arc`) does
+not remove the singularity: :math:`|q'| \to 0` at the stop makes its :math:`dq/d\sigma`
+vanish (regularised) or its map singular there, so it is applied on top of this map.
+For pieces of degree :math:`\le m + 1` (every cubic) f = 1, c = 0 and the map is the
+power map (closed forms, bit-identical): :math:`q(\sigma)` is linear near :math:`s^*`.
+The window is halved until f is within [1/2, 2] on it
+(:func:`~planning.solvers._arc.window_width`: the map is monotone).  At a reversal (odd
+:math:`m`) the motion has to stop and nothing is changed.  Stop points at a breakpoint
+are reparametrised only when both sides have the same even order and the same leading
+coefficient.
 """
 
 from __future__ import annotations
@@ -46,6 +66,7 @@ from ..errors import InvalidInputError
 from ..paths import as_path
 from ..results import MinTimeResult, Status
 from ..verify import verify
+from ._arc import StopWindow, window_width
 
 #: Relative size under which a Taylor coefficient of q' counts as zero (stop detection).
 STOP_TOL = 1e-7
@@ -228,7 +249,7 @@ def monotone_stops(path) -> list[Stop]:
             gaps.append(s - found[j - 1][0])
         if j + 1 < len(found):
             gaps.append(found[j + 1][0] - s)
-        w = 0.5 * min(gaps)
+        w = window_width(m, 0.5 * min(gaps), el, er)
         if w > 0:
             stops.append(Stop(float(s), int(m), float(w), el, er))
     return stops
@@ -250,15 +271,17 @@ class SolverPath:
         s0, s1 = path.s_range
         # segments in s: linear pieces and windows, with their sigma offsets
         edges, sig = [s0], [0.0]
-        self._win = []                      # (sigma_c, stop)
+        self._win = []                      # (sigma_c, window map)
         for st in self.stops:
             a = st.s - st.w
             sig.append(sig[-1] + (a - edges[-1]))
             edges.append(a)
-            sc = sig[-1] + st.w / (st.m + 1)
-            self._win.append((sc, st))
+            win = StopWindow(0.0, st)
+            sc = sig[-1] + win.hl
+            win.sc = sc
+            self._win.append((sc, win))
             edges.append(st.s + st.w)
-            sig.append(sc + st.w / (st.m + 1))
+            sig.append(sc + win.hr)
         sig.append(sig[-1] + (s1 - edges[-1]))
         edges.append(s1)
         self._edges, self._sig = np.array(edges), np.array(sig)
@@ -272,10 +295,9 @@ class SolverPath:
 
     def u_of_s(self, s: float) -> float:
         s = float(s)
-        for sc, st in self._win:
-            if abs(s - st.s) <= st.w:
-                t = s - st.s
-                return (sc + st.alpha * np.sign(t) * abs(t) ** (st.m + 1)) / self.length
+        for sc, win in self._win:
+            if abs(s - win.st.s) <= win.st.w:
+                return (sc + win.u_sigma(s - win.st.s)) / self.length
         k = int(np.clip(np.searchsorted(self._edges, s, side="right") - 1, 0,
                         self._edges.size - 2))
         return (self._sig[k] + (s - self._edges[k])) / self.length
@@ -283,10 +305,9 @@ class SolverPath:
     def s_of_u(self, u) -> np.ndarray:
         sigma = np.asarray(u, float) * self.length
         s = np.interp(sigma, self._sig, self._edges)        # exact on the linear parts
-        for sc, st in self._win:
-            inside = np.abs(sigma - sc) <= st.w / (st.m + 1)
-            d = sigma[inside] - sc
-            s[inside] = st.s + np.sign(d) * (np.abs(d) / st.alpha) ** (1.0 / (st.m + 1))
+        for sc, win in self._win:
+            inside = (sigma - sc >= -win.hl) & (sigma - sc <= win.hr)
+            s[inside] = win.st.s + win.tau(sigma[inside] - sc)
         return s
 
     def __call__(self, u, order: int = 0) -> np.ndarray:
@@ -298,16 +319,20 @@ class SolverPath:
         s = np.clip(self.s_of_u(u), *self.path.s_range)
         out = self.path(s, order).reshape(u.size, self.dof) * self.length ** order
         sigma = u * self.length
-        for sc, st in self._win:
-            half = st.w / (st.m + 1)     # right-continuous at the window edges, like PPoly
-            inside = (sigma >= sc - half) & (sigma < sc + half)
+        for sc, win in self._win:
+            # right-continuous at the window edges, like PPoly
+            inside = (sigma >= sc - win.hl) & (sigma < sc + win.hr)
             if np.any(inside):
-                out[inside] = self._window(st, s[inside] - st.s, order) * self.length ** order
+                out[inside] = self._window(win, s[inside] - win.st.s, order) \
+                    * self.length ** order
         return out.reshape(shape + (self.dof,))
 
     @staticmethod
-    def _window(st: Stop, tau: np.ndarray, order: int) -> np.ndarray:
+    def _window(win: StopWindow, tau: np.ndarray, order: int) -> np.ndarray:
+        st = win.st
         m, al = st.m, st.alpha
+        if order > 0 and not win.power:
+            return win.derivs(tau, order)
         out = np.zeros((tau.size, st.left.shape[1]))
         for side, e in ((tau < 0, st.left), (tau >= 0, st.right)):
             t = tau[side][:, None]

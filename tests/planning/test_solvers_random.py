@@ -213,8 +213,8 @@ def test_arc_path_derivatives_and_nodes():
     P = solver_path(pb.path)
     Q = arc_path(P, b)
     assert isinstance(Q, ArcPath) and Q.ok
-    # q' = (s - .3)^2 (s - .7): a monotone stop at .3 and a reversal at .7: left alone (the
-    # trial solve in the map fails, 'not controllable': test_toppra_monotone_stop_and_rev...)
+    # q' = (s - .3)^2 (s - .7): a monotone stop at .3 and a reversal at .7: without a trial
+    # solve the map is not used on a path with reversals
     both = solver_path(PolynomialPath(np.array([[0.0], [-0.063], [0.255], [-1.3 / 3], [0.25]])))
     assert both.stops and not isinstance(arc_path(both, JointBounds((1.0,), (1.0,))), ArcPath)
     assert arc_path(P, JointBounds(tuple(pb.V))) is P              # velocity only
@@ -346,8 +346,9 @@ BOTH = PolynomialPath(np.array([[0.0], [-0.063], [0.255], [-1.3 / 3], [0.25]]))
 @pytest.mark.parametrize("solver,n", [("casadi", None), ("casadi", 200), ("toppra", None)])
 def test_repaired_output_is_verified_or_failed(solver, n):
     # the repaired output passes verify() or is FAILED with T None and verify's reasons:
-    # on this path casadi's repair sampled the singular window map (see below) and reported
-    # OPTIMAL with the acceleration 539 % (n=200: 3.9e3 %) over its bound before session 7
+    # on this path casadi's repair sampled the singular window map and reported OPTIMAL
+    # with the acceleration 539 % (n=200: 3.9e3 %) over its bound before session 7 (FAILED
+    # in session 7, verified since session 8: the window map along the stop's direction)
     b = JointBounds((1.0,), (1.0,))
     r = (fixed_path_min_time if solver == "casadi" else toppra_min_time)(BOTH, b, n=n)
     if r.ok:
@@ -358,30 +359,46 @@ def test_repaired_output_is_verified_or_failed(solver, n):
         assert not verify(r.details["unverified"], b).feasible
 
 
-@pytest.mark.xfail(strict=True, reason="the monotone stop's window map (SolverPath) of a "
-                   "quartic q has d2q/dsigma2 singular like |tau|^-2 at the stop (degree "
-                   "> m + 1): casadi's default solution has the acceleration 539 % over its "
-                   "bound (n=400: 1.6e3 %); since session 7 it is FAILED (rejected by "
-                   "verify()) instead of OPTIMAL; the same on main")
-def test_casadi_monotone_stop_and_reversal_verified():
-    b = JointBounds((1.0,), (1.0,))
-    r = fixed_path_min_time(BOTH, b)
-    assert r.ok and verify(r.trajectory, b).feasible
-
-
-@pytest.mark.xfail(strict=True, reason="the same path: toppra's default slows down at the "
-                   "monotone stop (singular window map; the arc-length map over it is 'not "
-                   "controllable', over the plain path it stops the motion there, "
-                   "delta > 0): T = 0.50028, +15.7 %, verified (INFEASIBLE on main)")
-def test_toppra_monotone_stop_and_reversal_accuracy():
+@pytest.mark.parametrize("solver", ["casadi", "toppra"])
+def test_monotone_stop_and_reversal_verified_and_accurate(solver):
+    # strict xfails until session 8: with the plain power map of the stop window
+    # (d2q/dsigma2 ~ |tau|^-2 at the stop: degree 4 > m + 1) casadi's default was FAILED
+    # (539 % over the acceleration bound between its nodes, rejected by verify()) and
+    # toppra's default T = 0.50028, +15.7 %; with the window map along the stop's
+    # direction (planning.solvers._common): casadi +3.4e-4, toppra +7.3e-4, both verified
     from planning.references.phase_plane import phase_plane
     b = JointBounds((1.0,), (1.0,))
     exact = 2 * (math.sqrt(float(-BOTH(np.array([0.7]))[0, 0]))
                  + math.sqrt(float(BOTH(np.array([1.0]))[0, 0] - BOTH(np.array([0.7]))[0, 0])))
     assert abs(phase_plane(BOTH, b).T / exact - 1) < 1e-9
-    r = toppra_min_time(BOTH, b)
-    assert r.ok and verify(r.trajectory, b).feasible               # holds since session 7
-    assert r.T <= exact * (1 + TOL["toppra"]), r.T / exact - 1      # the defect
+    r = (fixed_path_min_time if solver == "casadi" else toppra_min_time)(BOTH, b)
+    assert r.ok and verify(r.trajectory, b).feasible, r.message
+    assert exact * (1 - 1e-6) <= r.T <= exact * (1 + 2e-3), r.T / exact - 1
+
+
+def test_stop_window_map_bounded_along_its_direction():
+    # the window map of BOTH's monotone stop (quartic q): d2q/dsigma2 bounded (was
+    # ~|tau|^-2), derivatives consistent with the positions, the map invertible; on a cubic
+    # it is the power map sigma - sigma* = alpha sign(tau) |tau|^3
+    from planning.solvers._common import solver_path
+    S = solver_path(BOTH)
+    (sc, win), = S._win
+    assert not win.power and S.stops[0].s == pytest.approx(0.3)
+    us = sc / S.length
+    u = us + np.concatenate([-np.logspace(-12, -1.5, 200), np.logspace(-12, -1.5, 200)])
+    assert np.max(np.abs(S(u, 2))) < 2.0                       # bounded at the stop
+    v = np.random.default_rng(0).uniform(0.0, 1.0, 4000)
+    bp = np.array(S.breakpoints)
+    v = v[np.min(np.abs(v[:, None] - bp[None]), axis=1) > 1e-5]
+    e = 1e-7
+    for k in (1, 2):
+        fd = (S(v + e, k - 1) - S(v - e, k - 1)) / (2 * e)
+        assert np.max(np.abs(fd - S(v, k))) < 1e-5 * np.max(np.abs(S(v, k)))
+    s = S.s_of_u(v)
+    assert np.max(np.abs(np.array([S.u_of_s(x) for x in s]) - v)) < 1e-13
+    assert np.max(np.abs(S(v)[:, 0] - BOTH(s)[:, 0])) < 1e-14
+    (_, cub), = solver_path(MONO)._win
+    assert cub.power
 
 
 @pytest.mark.slow
