@@ -405,9 +405,20 @@ def test_stop_window_map_bounded_along_its_direction():
 @pytest.mark.xfail(strict=True, reason="blind set random_problems(10, 30) s10_6 (2-DoF C^1 "
                    "Hermite, no stop point, loose bounds ~1e3): the default is +4.55e-3 "
                    "(toppra) / +5.2e-3 (casadi) over the exact time, n=400 toppra +3.35 % "
-                   "(over TOL); the arc-length map (not used without stop points) gives "
-                   "+2.25e-3 / +1.33 %: first order in h after the knots where q'' jumps")
+                   "(over TOL): first order in h with a large constant, not a repair "
+                   "defect (toppra raw +4.54e-3)")
 def test_toppra_default_on_a_stiff_hermite_without_stops():
+    # measured in session 8: the time is lost on the decel arc [0.677, 0.7265] before the
+    # knot at s = 0.7268 (q'' jumps from -366 to +15 with |q'| ~ 2 on joint 0): the
+    # acceleration band there is narrow and forced positive (a in [988, 1652] at s =
+    # 0.7264), the exact b = sdot^2 is strongly curved, and the default grid's b is up to
+    # 17 % low at s = 0.7197 (loss 2.7e-3 in [0.70, 0.725] alone).  What was tried
+    # (toppra default grid, T / exact - 1): 16x the nodes on [0.70, 0.7268] +1.6e-3;
+    # bisection to h |q''/q'| <= 0.05 (6007 nodes) +1.6e-3; intervals split by a measured
+    # per-interval loss (a coarse solve against its bisection) +1.6e-3, and the optimal
+    # allocation of that model +1.36e-3 at 2379 nodes, +6.3e-4 at 4995 (first order); the
+    # arc-length map +2.25e-3 (casadi +1.6e-3), but chosen by trial on paths without stops
+    # it made the 7-DoF Hermites s5_6 / s5_22 +7.0e-4 -> +4.9e-3 / +1.4e-3 -> +5.5e-3
     from planning.references.phase_plane import phase_plane
     pb = next(p for p in random_problems(10, 30) if p.name == "s10_6_hermite_dof2")
     b = _bounds(pb)
