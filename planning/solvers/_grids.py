@@ -144,6 +144,9 @@ ADAPT_VEL_ON = 1e-2
 #: Cap of the per-interval constraint variation in the indicator (an interval holding an
 #: accel/decel switch varies by up to 2: it needs no more nodes than a stiff arc).
 ADAPT_CAP = 0.2
+#: Count a row's bulge inside an interval (at the ADAPT_INNER points) in the indicator.
+ADAPT_MID = True
+ADAPT_INNER = (0.5,)
 
 
 def adaptive_indicator(P, u: np.ndarray, sdot: np.ndarray, bounds: JointBounds):
@@ -156,7 +159,13 @@ def adaptive_indicator(P, u: np.ndarray, sdot: np.ndarray, bounds: JointBounds):
       and a profile with :math:`g_i \le 1` everywhere lies below the bound by
       :math:`\varepsilon_k / 2` on average: a loss :math:`O(h_k^2)` (first order in
       total).  :math:`\varepsilon_k` is the change of the active row between the two ends
-      (one-sided derivatives); 0 where no joint is near its acceleration bound.
+      (one-sided derivatives) or, if larger (``ADAPT_MID``), the excess of the largest
+      row at the interval's midpoint over the active row's larger end: a row at its
+      bound at both ends but curved between them varies by nothing at the ends (the
+      blind problem random_problems(11, 30) s11_29: the coarse interval before the knot
+      at s = 0.0887 had :math:`\varepsilon_k` = 8e-9 and held the largest loss of the
+      default grid; toppra's default +1.86e-3 -> +1.12e-3, s10_6 +4.55e-3 -> +3.06e-3).
+      0 where no joint is near its acceleration bound.
     * Switches: an interval whose two ends are on different kinds of arc (acceleration
       row active at one end only, or on the velocity limit at one end only) counts as
       an acceleration-limited one of variation ``ADAPT_CAP``.
@@ -190,17 +199,24 @@ def adaptive_indicator(P, u: np.ndarray, sdot: np.ndarray, bounds: JointBounds):
         return (P(x, 1)[:, mask] * a[:, None] + P(x, 2)[:, mask] * bb[:, None]) / A
 
     g0, g1 = rows(u[:-1] + 1e-9 * h, b[:-1]), rows(u[1:] - 1e-9 * h, b[1:])
+    # the rows inside (the linear b): their largest |g| over ADAPT_INNER points
+    gm = np.max([np.max(np.abs(rows(u[:-1] + t * h, (1 - t) * b[:-1] + t * b[1:])), axis=1)
+                 for t in ADAPT_INNER], axis=0)
     act = np.maximum(np.abs(g0), np.abs(g1))
     i = np.argmax(act, axis=1)
     k = np.arange(n)
-    eps = np.minimum(np.abs(g1[k, i] - g0[k, i]), ADAPT_CAP)
+    eps = np.abs(g1[k, i] - g0[k, i])
+    if ADAPT_MID:      # the row's bulge between the ends (equal ends: zero variation)
+        eps = np.maximum(eps, gm - act[k, i])
+    eps = np.minimum(eps, ADAPT_CAP)
     # an interval whose ends are on different kinds of arc holds a switch between an
     # acceleration-limited and a velocity-limited or free arc: linear b cuts that corner,
     # a first-order loss like a stiff acceleration arc's (counted at the cap)
     a0 = np.max(np.abs(g0), axis=1) >= ADAPT_ACTIVE
     a1 = np.max(np.abs(g1), axis=1) >= ADAPT_ACTIVE
-    eps = np.where((a0 != a1) | (v0 != v1), ADAPT_CAP, eps)
-    e_acc = np.where((act[k, i] >= ADAPT_ACTIVE) | (v0 != v1), 0.5 * eps * dt, 0.0)
+    sw = (a0 != a1) | (v0 != v1)
+    eps = np.where(sw, ADAPT_CAP, eps)
+    e_acc = np.where((act[k, i] >= ADAPT_ACTIVE) | sw, 0.5 * eps * dt, 0.0)
     return e_acc, e_vel
 
 
