@@ -403,12 +403,14 @@ def test_stop_window_map_bounded_along_its_direction():
 
 @pytest.mark.slow
 @pytest.mark.xfail(strict=True, reason="blind set random_problems(10, 30) s10_6 (2-DoF C^1 "
-                   "Hermite, no stop point, loose bounds ~1e3): the default is +4.55e-3 "
-                   "(toppra) / +5.2e-3 (casadi) over the exact time, n=400 toppra +3.35 % "
+                   "Hermite, no stop point, loose bounds ~1e3): the default is +3.06e-3 "
+                   "(toppra; +4.55e-3 before the midpoint bulge of the adaptive "
+                   "indicator) / +5.13e-3 (casadi) over the exact time, n=400 toppra +3.35 % "
                    "(over TOL): first order in h with a large constant, not a repair "
-                   "defect (toppra raw +4.54e-3)")
+                   "defect (toppra raw +4.54e-3 before the bulge)")
 def test_toppra_default_on_a_stiff_hermite_without_stops():
-    # measured in session 8: the time is lost on the decel arc [0.677, 0.7265] before the
+    # measured in session 8 (before the adaptive indicator counted the bulge, which took the
+    # default to +3.06e-3): the time is lost on the decel arc [0.677, 0.7265] before the
     # knot at s = 0.7268 (q'' jumps from -366 to +15 with |q'| ~ 2 on joint 0): the
     # acceleration band there is narrow and forced positive (a in [988, 1652] at s =
     # 0.7264), the exact b = sdot^2 is strongly curved, and the default grid's b is up to
@@ -421,6 +423,23 @@ def test_toppra_default_on_a_stiff_hermite_without_stops():
     # it made the 7-DoF Hermites s5_6 / s5_22 +7.0e-4 -> +4.9e-3 / +1.4e-3 -> +5.5e-3
     from planning.references.phase_plane import phase_plane
     pb = next(p for p in random_problems(10, 30) if p.name == "s10_6_hermite_dof2")
+    b = _bounds(pb)
+    exact = phase_plane(pb.path, b).T
+    r = toppra_min_time(pb.path, b)
+    assert r.ok and verify(r.trajectory, b).feasible
+    assert exact * (1 - 1e-6) <= r.T <= exact * (1 + 1e-3), r.T / exact - 1
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="blind set random_problems(11, 30) s11_29 (6-DoF C^1 "
+                   "Hermite, shifted range, no stop point): toppra's default +1.12e-3 "
+                   "(+1.86e-3 before the midpoint bulge of the adaptive indicator; the "
+                   "Chebyshev grid of 2500 +9.6e-4), casadi's +1.70e-3 over the exact time "
+                   "(the oracle agrees to 2.4e-7): first order in h before the knots where "
+                   "q'' jumps, as s10_6; verified")
+def test_toppra_default_on_a_6dof_hermite_blind():
+    from planning.references.phase_plane import phase_plane
+    pb = next(p for p in random_problems(11, 30) if p.name == "s11_29_hermite_dof6")
     b = _bounds(pb)
     exact = phase_plane(pb.path, b).T
     r = toppra_min_time(pb.path, b)
