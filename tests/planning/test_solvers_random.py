@@ -445,3 +445,22 @@ def test_toppra_default_on_a_6dof_hermite_blind():
     r = toppra_min_time(pb.path, b)
     assert r.ok and verify(r.trajectory, b).feasible
     assert exact * (1 - 1e-6) <= r.T <= exact * (1 + 1e-3), r.T / exact - 1
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="blind set random_problems(11, 30), casadi's default "
+                   "(V+A, adaptive grid of 2500): s11_22 (7-DoF C^1 Hermite, one joint "
+                   "without a velocity bound, a constant joint) +1.31e-3 (toppra +6.9e-4) and "
+                   "s11_29 (6-DoF C^1 Hermite) +1.70e-3 over the exact time (the oracle "
+                   "agrees to 2.1e-6 / 2.4e-7), both verified: "
+                   "the repaired constant-u'' profile is first order in h where q'' jumps "
+                   "at knots (as s10_6); 20 s of CPU each")
+@pytest.mark.parametrize("name", ["s11_22_hermite_dof7", "s11_29_hermite_dof6"])
+def test_casadi_default_on_hermites_blind(name):
+    from planning.references.phase_plane import phase_plane
+    pb = next(p for p in random_problems(11, 30) if p.name == name)
+    b = _bounds(pb)
+    exact = phase_plane(pb.path, b).T
+    r = fixed_path_min_time(pb.path, b)
+    assert r.ok and verify(r.trajectory, b).feasible
+    assert exact * (1 - 1e-6) <= r.T <= exact * (1 + 1e-3), r.T / exact - 1
