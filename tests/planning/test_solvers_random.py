@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from planning.bounds import JointBounds
-from planning.errors import InvalidInputError
+from planning.errors import InvalidInputError, SolverFailedError
 from planning.paths import CallablePath, PolynomialPath, cubic_hermite_path
 from planning.results import Status
 from planning.solvers.casadi_fixed_path import fixed_path_min_time
@@ -213,8 +213,8 @@ def test_arc_path_derivatives_and_nodes():
     P = solver_path(pb.path)
     Q = arc_path(P, b)
     assert isinstance(Q, ArcPath) and Q.ok
-    # q' = (s - .3)^2 (s - .7): a monotone stop at .3 and a reversal at .7: left alone (the
-    # trial solve in the map fails, 'not controllable': test_toppra_monotone_stop_and_rev...)
+    # q' = (s - .3)^2 (s - .7): a monotone stop at .3 and a reversal at .7: without a trial
+    # solve the map is not used on a path with reversals
     both = solver_path(PolynomialPath(np.array([[0.0], [-0.063], [0.255], [-1.3 / 3], [0.25]])))
     assert both.stops and not isinstance(arc_path(both, JointBounds((1.0,), (1.0,))), ArcPath)
     assert arc_path(P, JointBounds(tuple(pb.V))) is P              # velocity only
@@ -346,8 +346,9 @@ BOTH = PolynomialPath(np.array([[0.0], [-0.063], [0.255], [-1.3 / 3], [0.25]]))
 @pytest.mark.parametrize("solver,n", [("casadi", None), ("casadi", 200), ("toppra", None)])
 def test_repaired_output_is_verified_or_failed(solver, n):
     # the repaired output passes verify() or is FAILED with T None and verify's reasons:
-    # on this path casadi's repair sampled the singular window map (see below) and reported
-    # OPTIMAL with the acceleration 539 % (n=200: 3.9e3 %) over its bound before session 7
+    # on this path casadi's repair sampled the singular window map and reported OPTIMAL
+    # with the acceleration 539 % (n=200: 3.9e3 %) over its bound before session 7 (FAILED
+    # in session 7, verified since session 8: the window map along the stop's direction)
     b = JointBounds((1.0,), (1.0,))
     r = (fixed_path_min_time if solver == "casadi" else toppra_min_time)(BOTH, b, n=n)
     if r.ok:
@@ -358,39 +359,68 @@ def test_repaired_output_is_verified_or_failed(solver, n):
         assert not verify(r.details["unverified"], b).feasible
 
 
-@pytest.mark.xfail(strict=True, reason="the monotone stop's window map (SolverPath) of a "
-                   "quartic q has d2q/dsigma2 singular like |tau|^-2 at the stop (degree "
-                   "> m + 1): casadi's default solution has the acceleration 539 % over its "
-                   "bound (n=400: 1.6e3 %); since session 7 it is FAILED (rejected by "
-                   "verify()) instead of OPTIMAL; the same on main")
-def test_casadi_monotone_stop_and_reversal_verified():
-    b = JointBounds((1.0,), (1.0,))
-    r = fixed_path_min_time(BOTH, b)
-    assert r.ok and verify(r.trajectory, b).feasible
-
-
-@pytest.mark.xfail(strict=True, reason="the same path: toppra's default slows down at the "
-                   "monotone stop (singular window map; the arc-length map over it is 'not "
-                   "controllable', over the plain path it stops the motion there, "
-                   "delta > 0): T = 0.50028, +15.7 %, verified (INFEASIBLE on main)")
-def test_toppra_monotone_stop_and_reversal_accuracy():
+@pytest.mark.parametrize("solver", ["casadi", "toppra"])
+def test_monotone_stop_and_reversal_verified_and_accurate(solver):
+    # strict xfails until session 8: with the plain power map of the stop window
+    # (d2q/dsigma2 ~ |tau|^-2 at the stop: degree 4 > m + 1) casadi's default was FAILED
+    # (539 % over the acceleration bound between its nodes, rejected by verify()) and
+    # toppra's default T = 0.50028, +15.7 %; with the window map along the stop's
+    # direction (planning.solvers._common): casadi +3.4e-4, toppra +7.3e-4, both verified
     from planning.references.phase_plane import phase_plane
     b = JointBounds((1.0,), (1.0,))
     exact = 2 * (math.sqrt(float(-BOTH(np.array([0.7]))[0, 0]))
                  + math.sqrt(float(BOTH(np.array([1.0]))[0, 0] - BOTH(np.array([0.7]))[0, 0])))
     assert abs(phase_plane(BOTH, b).T / exact - 1) < 1e-9
-    r = toppra_min_time(BOTH, b)
-    assert r.ok and verify(r.trajectory, b).feasible               # holds since session 7
-    assert r.T <= exact * (1 + TOL["toppra"]), r.T / exact - 1      # the defect
+    r = (fixed_path_min_time if solver == "casadi" else toppra_min_time)(BOTH, b)
+    assert r.ok and verify(r.trajectory, b).feasible, r.message
+    assert exact * (1 - 1e-6) <= r.T <= exact * (1 + 2e-3), r.T / exact - 1
+
+
+def test_stop_window_map_bounded_along_its_direction():
+    # the window map of BOTH's monotone stop (quartic q): d2q/dsigma2 bounded (was
+    # ~|tau|^-2), derivatives consistent with the positions, the map invertible; on a cubic
+    # it is the power map sigma - sigma* = alpha sign(tau) |tau|^3
+    from planning.solvers._common import solver_path
+    S = solver_path(BOTH)
+    (sc, win), = S._win
+    assert not win.power and S.stops[0].s == pytest.approx(0.3)
+    us = sc / S.length
+    u = us + np.concatenate([-np.logspace(-12, -1.5, 200), np.logspace(-12, -1.5, 200)])
+    assert np.max(np.abs(S(u, 2))) < 2.0                       # bounded at the stop
+    v = np.random.default_rng(0).uniform(0.0, 1.0, 4000)
+    bp = np.array(S.breakpoints)
+    v = v[np.min(np.abs(v[:, None] - bp[None]), axis=1) > 1e-5]
+    e = 1e-7
+    for k in (1, 2):
+        fd = (S(v + e, k - 1) - S(v - e, k - 1)) / (2 * e)
+        assert np.max(np.abs(fd - S(v, k))) < 1e-5 * np.max(np.abs(S(v, k)))
+    s = S.s_of_u(v)
+    assert np.max(np.abs(np.array([S.u_of_s(x) for x in s]) - v)) < 1e-13
+    assert np.max(np.abs(S(v)[:, 0] - BOTH(s)[:, 0])) < 1e-14
+    (_, cub), = solver_path(MONO)._win
+    assert cub.power
 
 
 @pytest.mark.slow
 @pytest.mark.xfail(strict=True, reason="blind set random_problems(10, 30) s10_6 (2-DoF C^1 "
-                   "Hermite, no stop point, loose bounds ~1e3): the default is +4.55e-3 "
-                   "(toppra) / +5.2e-3 (casadi) over the exact time, n=400 toppra +3.35 % "
-                   "(over TOL); the arc-length map (not used without stop points) gives "
-                   "+2.25e-3 / +1.33 %: first order in h after the knots where q'' jumps")
+                   "Hermite, no stop point, loose bounds ~1e3): the default is +3.06e-3 "
+                   "(toppra; +4.55e-3 before the midpoint bulge of the adaptive "
+                   "indicator) / +5.13e-3 (casadi) over the exact time, n=400 toppra +3.35 % "
+                   "(over TOL): first order in h with a large constant, not a repair "
+                   "defect (toppra raw +4.54e-3 before the bulge)")
 def test_toppra_default_on_a_stiff_hermite_without_stops():
+    # measured in session 8 (before the adaptive indicator counted the bulge, which took the
+    # default to +3.06e-3): the time is lost on the decel arc [0.677, 0.7265] before the
+    # knot at s = 0.7268 (q'' jumps from -366 to +15 with |q'| ~ 2 on joint 0): the
+    # acceleration band there is narrow and forced positive (a in [988, 1652] at s =
+    # 0.7264), the exact b = sdot^2 is strongly curved, and the default grid's b is up to
+    # 17 % low at s = 0.7197 (loss 2.7e-3 in [0.70, 0.725] alone).  What was tried
+    # (toppra default grid, T / exact - 1): 16x the nodes on [0.70, 0.7268] +1.6e-3;
+    # bisection to h |q''/q'| <= 0.05 (6007 nodes) +1.6e-3; intervals split by a measured
+    # per-interval loss (a coarse solve against its bisection) +1.6e-3, and the optimal
+    # allocation of that model +1.36e-3 at 2379 nodes, +6.3e-4 at 4995 (first order); the
+    # arc-length map +2.25e-3 (casadi +1.6e-3), but chosen by trial on paths without stops
+    # it made the 7-DoF Hermites s5_6 / s5_22 +7.0e-4 -> +4.9e-3 / +1.4e-3 -> +5.5e-3
     from planning.references.phase_plane import phase_plane
     pb = next(p for p in random_problems(10, 30) if p.name == "s10_6_hermite_dof2")
     b = _bounds(pb)
@@ -398,3 +428,56 @@ def test_toppra_default_on_a_stiff_hermite_without_stops():
     r = toppra_min_time(pb.path, b)
     assert r.ok and verify(r.trajectory, b).feasible
     assert exact * (1 - 1e-6) <= r.T <= exact * (1 + 1e-3), r.T / exact - 1
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="blind set random_problems(11, 30) s11_29 (6-DoF C^1 "
+                   "Hermite, shifted range, no stop point): toppra's default +1.12e-3 "
+                   "(+1.86e-3 before the midpoint bulge of the adaptive indicator; the "
+                   "Chebyshev grid of 2500 +9.6e-4), casadi's +1.70e-3 over the exact time "
+                   "(the oracle agrees to 2.4e-7): first order in h before the knots where "
+                   "q'' jumps, as s10_6; verified")
+def test_toppra_default_on_a_6dof_hermite_blind():
+    from planning.references.phase_plane import phase_plane
+    pb = next(p for p in random_problems(11, 30) if p.name == "s11_29_hermite_dof6")
+    b = _bounds(pb)
+    exact = phase_plane(pb.path, b).T
+    r = toppra_min_time(pb.path, b)
+    assert r.ok and verify(r.trajectory, b).feasible
+    assert exact * (1 - 1e-6) <= r.T <= exact * (1 + 1e-3), r.T / exact - 1
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="blind set random_problems(11, 30), casadi's default "
+                   "(V+A, adaptive grid of 2500): s11_22 (7-DoF C^1 Hermite, one joint "
+                   "without a velocity bound, a constant joint) +1.31e-3 (toppra +6.9e-4) and "
+                   "s11_29 (6-DoF C^1 Hermite) +1.70e-3 over the exact time (the oracle "
+                   "agrees to 2.1e-6 / 2.4e-7), both verified: "
+                   "the repaired constant-u'' profile is first order in h where q'' jumps "
+                   "at knots (as s10_6); 20 s of CPU each")
+@pytest.mark.parametrize("name", ["s11_22_hermite_dof7", "s11_29_hermite_dof6"])
+def test_casadi_default_on_hermites_blind(name):
+    from planning.references.phase_plane import phase_plane
+    pb = next(p for p in random_problems(11, 30) if p.name == name)
+    b = _bounds(pb)
+    exact = phase_plane(pb.path, b).T
+    r = fixed_path_min_time(pb.path, b)
+    assert r.ok and verify(r.trajectory, b).feasible
+    assert exact * (1 - 1e-6) <= r.T <= exact * (1 + 1e-3), r.T / exact - 1
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, raises=SolverFailedError, reason="blind set random_problems(12, "
+                   "30) "
+                   "s12_23 (7-DoF C^1 Hermite): phase_plane raises SolverFailedError (its "
+                   "self-check rejects its profile: arc 30, velocity joint 0, joint 4's "
+                   "acceleration at its bound at s = 0.47709); the oracle gives a reference, "
+                   "against which toppra's default is +1.0e-4 and casadi's +6.1e-4 (both "
+                   "verified); phase_plane is "
+                   "another module (planning.references.phase_plane): reported, not fixed")
+def test_phase_plane_reference_on_a_7dof_hermite_blind():
+    from planning.references.phase_plane import phase_plane
+    pb = next(p for p in random_problems(12, 30) if p.name == "s12_23_hermite_dof7")
+    b = _bounds(pb)
+    T = phase_plane(pb.path, b).T
+    assert abs(T / _reference(pb) - 1) < 1e-5
