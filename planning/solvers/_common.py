@@ -26,7 +26,7 @@ along the stop's direction :math:`\hat e = e_{m+1}/|e_{m+1}|` divided by its lea
 term (:math:`f(0) = 1`), and :math:`\varphi = 1 + c(|\tau|/w)^{m+1}`, one c per side,
 makes :math:`ds/d\sigma = 1` at the window edges (the map is :math:`C^1`; the edges
 become breakpoints where :math:`d^2q/d\sigma^2` may jump);
-:class:`~planning.solvers._arc.StopWindow`.  :math:`dq/d\sigma = (q'/\tau^m) /
+:class:`~planning.solvers._window.StopWindow`.  :math:`dq/d\sigma = (q'/\tau^m) /
 (\alpha(m+1)f\varphi)` is finite and non-zero at :math:`\sigma^*`: the solvers see an
 ordinary point, and the trajectory :math:`q(s(\sigma(t)))` is the same motion.  Inside
 the window the path is evaluated from its exact Taylor expansion about :math:`s^*`, the
@@ -49,7 +49,7 @@ vanish (regularised) or its map singular there, so it is applied on top of this 
 For pieces of degree :math:`\le m + 1` (every cubic) f = 1, c = 0 and the map is the
 power map (closed forms, bit-identical): :math:`q(\sigma)` is linear near :math:`s^*`.
 The window is halved until f is within [1/2, 2] on it
-(:func:`~planning.solvers._arc.window_width`: the map is monotone).  At a reversal (odd
+(:func:`~planning.solvers._window.window_width`: the map is monotone).  At a reversal (odd
 :math:`m`) the motion has to stop and nothing is changed.  Stop points at a breakpoint
 are reparametrised only when both sides have the same even order and the same leading
 coefficient.
@@ -66,7 +66,7 @@ from ..errors import InvalidInputError
 from ..paths import as_path
 from ..results import MinTimeResult, Status
 from ..verify import verify
-from ._arc import StopWindow, window_width
+from ._window import StopWindow, window_width
 
 #: Relative size under which a Taylor coefficient of q' counts as zero (stop detection).
 STOP_TOL = 1e-7

@@ -393,15 +393,20 @@ def test_second_sweep_on_the_same_output_is_refused(tmp_path):
         # second one runs: on a loaded machine it could otherwise end before that starts
         os.killpg(proc.pid, signal.SIGSTOP)
         assert holder() == str(proc.pid), "the first sweep holds no lock"
+        out = tmp_path / "velocity-bounds.csv"
+        before = out.read_bytes() if out.exists() else None
         r = subprocess.run(sweep_cmd(tmp_path, 6, "--workers", "1"), cwd=ROOT, env=ENV,
                            capture_output=True, text=True, timeout=120)
         assert r.returncode == 2 and len(r.stderr.strip().splitlines()) == 1, r.stderr
         assert f"PID {proc.pid}" in r.stderr
+        # the refused sweep wrote nothing (no second header, no rows)
+        assert (out.read_bytes() if out.exists() else None) == before
     finally:
         os.killpg(proc.pid, signal.SIGKILL)
         proc.wait(timeout=30)
-    rows = list(csv.DictReader(open(tmp_path / "velocity-bounds.csv")))
-    assert all(r["point"] != "point" for r in rows)           # one header
+    if out.exists():
+        rows = list(csv.DictReader(open(out)))
+        assert all(r["point"] != "point" for r in rows)       # one header
 
 
 # ---------------------------------------------------------------- an external cluster
