@@ -436,7 +436,14 @@ SURVEY_C_FIXED = ((42, 9), (54, 12), (63, 12), (40, 15), (43, 3), (73, 3), (79, 
 #: polish may now move up to 1e-6 either way where the bound is exceeded at the event,
 #: beyond it only if no other event row of the curve vanishes in between
 #: (Solver._no_event).  The same fixed random_problems(13)[7] (test_scale_disparity_*).
-SURVEY_B_FIXED = ((32, 6), (69, 6), (89, 23), (93, 18), (105, 20), (107, 13), (37, 18))
+#: (12, 23) (blind random_problems(12, 30), s8-pp; 7-DoF Hermite, V_0 = 6.3e-4, bounds
+#: 1e3+ apart): self-check rejection, joint 4's acceleration 1.3e-7 over its bound at the
+#: start of a velocity arc of joint 0 (s = 0.47709): the event located 6.6e-11 late (in x,
+#: slope of a_4/A_4 2e3), within the late polish's reach; its secant reached -3.2e-13 in
+#: one step, then five noise-driven steps of ulps of x ended at 1.4e-12, beyond the 1e-12
+#: acceptance, and the polish was dropped.  The best iterate is kept (accel_events).
+SURVEY_B_FIXED = ((32, 6), (69, 6), (89, 23), (93, 18), (105, 20), (107, 13), (37, 18),
+                  (12, 23))
 
 
 #: Problems outside SURVEY_FAILURES that failed check() on main before session 6's fixes

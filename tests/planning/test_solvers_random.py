@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from planning.bounds import JointBounds
-from planning.errors import InvalidInputError, SolverFailedError
+from planning.errors import InvalidInputError
 from planning.paths import CallablePath, PolynomialPath, cubic_hermite_path
 from planning.results import Status
 from planning.solvers.casadi_fixed_path import fixed_path_min_time
@@ -467,16 +467,13 @@ def test_casadi_default_on_hermites_blind(name):
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, raises=SolverFailedError, reason="blind set random_problems(12, "
-                   "30) "
-                   "s12_23 (7-DoF C^1 Hermite): phase_plane raises SolverFailedError (its "
-                   "self-check rejects its profile: arc 30, velocity joint 0, joint 4's "
-                   "acceleration at its bound at s = 0.47709); the oracle gives a reference, "
-                   "against which toppra's default is +1.0e-4 and casadi's +6.1e-4 (both "
-                   "verified); phase_plane is "
-                   "another module (planning.references.phase_plane): reported, not fixed")
 def test_phase_plane_reference_on_a_7dof_hermite_blind():
     from planning.references.phase_plane import phase_plane
+    # blind set random_problems(12, 30) s12_23 (7-DoF C^1 Hermite): phase_plane raised
+    # SolverFailedError (strict xfail until s8-pp): its self-check rejected arc 30
+    # (velocity joint 0), joint 4's acceleration 1.3e-7 over its bound at s = 0.47709: the
+    # acceleration event located 6.6e-11 late (in x) and its polish's secant, converged
+    # after one step, walked on by ulps to 1.4e-12 (accel_events: the best iterate is kept)
     pb = next(p for p in random_problems(12, 30) if p.name == "s12_23_hermite_dof7")
     b = _bounds(pb)
     T = phase_plane(pb.path, b).T

@@ -64,7 +64,11 @@ def _polish_accel_event(pc, A, c, x, xn, d):
     the move may reach ACC_XLATE (in either direction: on a velocity curve the side
     already passed may be the one over the bound, 1.35e-5 at xn, the crossing 1.8e-9
     beyond), and the accurate form's noise there (5e-11 seen) is accepted up to 1e-6 of
-    the excess."""
+    the excess.  The iterate nearest the bound is kept, not the last: once the secant has
+    converged its steps are ulps of x, driven by the accurate form's noise, and can walk
+    away (a 7-DoF Hermite path with V_0 1e3 below the other bounds, the event 6.6e-11 late,
+    1.3e-7 over: the first step reached -3.2e-13, five more ended at 1.4e-12, beyond the
+    1e-12 acceptance, and the late event stayed: rejected by the self-check)."""
     acc = _joint_accels(pc, c, xn)
     if acc is None:
         return xn
@@ -77,6 +81,7 @@ def _polish_accel_event(pc, A, c, x, xn, d):
             continue
         sgn = math.copysign(1.0, acc[n])
         xm, gm = xn, g
+        best_m = None                        # the iterate nearest the bound (see below)
         h = -1e-9 * d if g > 0 else 1e-9 * d
         for _ in range(6 if g > 0 else 4):
             a2 = _joint_accels(pc, c, xm + h)
@@ -95,9 +100,13 @@ def _polish_accel_event(pc, A, c, x, xn, d):
                 xm = None
                 break
             gm = sgn * a1[n] / A[m] - 1.0
+            if best_m is None or abs(gm) < abs(best_m[1]):
+                best_m = (xm, gm)
             h = -step if step != 0.0 else h
             if abs(gm) <= 1e-13 or step == 0.0:
                 break
+        if xm is not None and best_m is not None:
+            xm, gm = best_m
         if xm is None or abs(gm) > max(1e-12, 1e-6 * g) or d * (xm - x) <= 0.0 or \
                 not pc.x_lo <= xm <= pc.x_hi:
             continue
