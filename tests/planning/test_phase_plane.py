@@ -310,6 +310,27 @@ def test_scale_disparity_verified():
     check(phase_plane(pb.path, b), b)
 
 
+@pytest.mark.parametrize("seed,idx", [(13, 7), (12, 23), (12, 0)])
+def test_accel_events_at_their_crossing(seed, idx):
+    # where U leaves a velocity curve of joint j onto a decel arc of joint m (read forward:
+    # decel m, then velocity j), joint m's acceleration along the velocity curve,
+    # V_j^2 (q_m'' q_j' - q_j'' q_m') / q_j'^3 from the path's own derivatives, is at its
+    # bound.  On main before s8-pp: (13, 7) 1.45e-5 and 2.3e-6 below it (events located
+    # 1.0e-9 and 7.5e-10 early in x, left there), (12, 23) a self-check failure (1.3e-7
+    # over: an event 6.6e-11 late whose polish was dropped); now <= 3e-12
+    pb = list(random_problems(seed, idx + 1))[idx]
+    r = phase_plane(pb.path, JointBounds(pb.V, pb.A))
+    g = []
+    for a, c in zip(r.arcs[:-1], r.arcs[1:]):
+        if a.kind == "decel" and c.kind == "velocity" and a.pc is c.pc:
+            s = np.array([c.s_a])
+            d1, d2 = pb.path(s, 1)[0], pb.path(s, 2)[0]
+            j, m = c.joint, a.joint
+            acc = pb.V[j] ** 2 * (d2[m] * d1[j] - d2[j] * d1[m]) / d1[j] ** 3
+            g.append(abs(acc) / pb.A[m] - 1.0)
+    assert g and max(abs(v) for v in g) <= 1e-9, g
+
+
 #: Problems of random_problems(seed) (seeds 30-69, 837 with acceleration bounds, surveyed
 #: by s5-phase with check()'s criterion) on which phase_plane fails, by category (s5-survey;
 #: (60, 14) and (61, 23), the sqrt(2) velocity excess at the end of straight paths, are

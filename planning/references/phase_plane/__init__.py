@@ -69,7 +69,9 @@ joint speed limit at the stop) are treated as rest points (slightly conservative
 joints that move on one side of a stop breakpoint only force rest.  Next to a pole of a
 velocity curve (a zero of q_j' with V_j 1e3 below the other bounds) an acceleration
 event is located by the expanded event rows to ~1e-8 only; it is polished on the
-accurate form (``accel_events``), also where the bound is already exceeded there.
+accurate form (``accel_events``), also where the bound is already exceeded there, and
+moved ahead onto the crossing where it was located early (if following the curve there is
+admissible).
 
 Self-check
 ----------

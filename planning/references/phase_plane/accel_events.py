@@ -79,37 +79,87 @@ def _polish_accel_event(pc, A, c, x, xn, d):
             continue                         # (a free arc's own joint is at its bound)
         if not 1e-12 < abs(g) <= (ACC_LATE if g > 0 else ACC_NEAR):
             continue
-        sgn = math.copysign(1.0, acc[n])
-        xm, gm = xn, g
-        best_m = None                        # the iterate nearest the bound (see below)
-        h = -1e-9 * d if g > 0 else 1e-9 * d
-        for _ in range(6 if g > 0 else 4):
-            a2 = _joint_accels(pc, c, xm + h)
-            if a2 is None:
-                break
-            g2 = sgn * a2[n] / A[m] - 1.0
-            if g2 == gm:
-                break
-            step = -gm * h / (g2 - gm)
-            if not math.isfinite(step) or abs(xm + step - xn) > (ACC_XLATE if g > 0 else ACC_XMAX):
-                xm = None
-                break
-            xm += step
-            a1 = _joint_accels(pc, c, xm)
-            if a1 is None:
-                xm = None
-                break
-            gm = sgn * a1[n] / A[m] - 1.0
-            if best_m is None or abs(gm) < abs(best_m[1]):
-                best_m = (xm, gm)
-            h = -step if step != 0.0 else h
-            if abs(gm) <= 1e-13 or step == 0.0:
-                break
-        if xm is not None and best_m is not None:
-            xm, gm = best_m
-        if xm is None or abs(gm) > max(1e-12, 1e-6 * g) or d * (xm - x) <= 0.0 or \
+        got = _secant(pc, A, c, n, m, math.copysign(1.0, acc[n]), xn, g,
+                      -1e-9 * d if g > 0 else 1e-9 * d,
+                      ACC_XLATE if g > 0 else ACC_XMAX, 6 if g > 0 else 4)
+        if got is None:
+            continue
+        xm, gm = got
+        if abs(gm) > max(1e-12, 1e-6 * g) or d * (xm - x) <= 0.0 or \
                 not pc.x_lo <= xm <= pc.x_hi:
             continue
         if best is None or abs(xm - xn) < abs(best - xn):
             best = xm
     return xn if best is None else best
+
+
+def _secant(pc, A, c, n, m, sgn, xn, g, h, reach, iters):
+    """Secant steps from xn (where joint m's signed acceleration ratio minus 1 is g) onto
+    its bound along c, first step h, within ``reach`` of xn: (x, ratio - 1) of the iterate
+    nearest the bound, or None (left the reach, slope undefined, no iterate)."""
+    xm, gm = xn, g
+    best_m = None                            # the iterate nearest the bound (see above)
+    for _ in range(iters):
+        a2 = _joint_accels(pc, c, xm + h)
+        if a2 is None:
+            break
+        g2 = sgn * a2[n] / A[m] - 1.0
+        if g2 == gm:
+            break
+        step = -gm * h / (g2 - gm)
+        if not math.isfinite(step) or abs(xm + step - xn) > reach:
+            return None
+        xm += step
+        a1 = _joint_accels(pc, c, xm)
+        if a1 is None:
+            return None
+        gm = sgn * a1[n] / A[m] - 1.0
+        if best_m is None or abs(gm) < abs(best_m[1]):
+            best_m = (xm, gm)
+        h = -step if step != 0.0 else h
+        if abs(gm) <= 1e-13 or step == 0.0:
+            break
+    return best_m
+
+
+def _reach_early_crossing(pc, A, c, x, xn, d):
+    """Where :func:`_polish_accel_event` leaves the event point xn of the backward pass
+    along c: the nearest point ahead of xn (direction d, within ACC_XLATE) where a joint
+    whose acceleration along c is below its bound at xn (by up to ACC_LATE, relative)
+    reaches it, or xn.  The event rows' root can fall short of the crossing as
+    well as beyond it (next to a pole of a velocity curve, 1.6e-8 early in x, 2.4e-4 below
+    the bound, seen); the curve's next step then starts 1.6e-8 before the crossing, where
+    the cancelling row's leading coefficient reads as a zero at the point and is divided
+    out: the crossing is lost and c followed on to 7.9 times the bound.  The caller keeps
+    the move only if following c there is admissible: no event row of c vanishes in
+    between (``Solver._no_event``) and :func:`admissible_at` the new point."""
+    acc = _joint_accels(pc, c, xn)
+    if acc is None:
+        return xn
+    best = None
+    for n, m in enumerate(pc.act):
+        g = abs(acc[n]) / A[m] - 1.0
+        if m == c.joint and c.kind != "velocity" or not -ACC_LATE <= g < -1e-12:
+            continue
+        got = _secant(pc, A, c, n, m, math.copysign(1.0, acc[n]), xn, g, 1e-9 * d,
+                      ACC_XLATE, 8)
+        if got is None or abs(got[1]) > 1e-12 or d * (got[0] - xn) <= 0.0 or \
+                not pc.x_lo <= got[0] <= pc.x_hi:
+            continue
+        if best is None or abs(got[0] - xn) < abs(best - xn):
+            best = got[0]
+    return xn if best is None else best
+
+
+def admissible_at(pc, A, c, cset, xp, match_rel):
+    """c may be followed to xp: every joint's acceleration along c within its bound there
+    (to 1e-9; a free arc's own joint excepted) and no maximum-velocity-curve candidate of
+    ``cset`` below c there by more than ``match_rel`` (relative)."""
+    acc = _joint_accels(pc, c, xp)
+    bc = curve_value(c, xp)
+    if acc is None or not (math.isfinite(bc) and bc > 0):
+        return False
+    if any(abs(a) > A[m] * (1 + 1e-9) for a, m in zip(acc, pc.act)
+           if not (m == c.joint and c.kind != "velocity")):
+        return False
+    return all(not v < bc * (1 - match_rel) for v in cset.values(xp) if math.isfinite(v))

@@ -27,7 +27,13 @@ import math
 import numpy as np
 
 from ...errors import SolverFailedError
-from .accel_events import ACC_XMAX, _polish_accel_event, _slope
+from .accel_events import (
+    ACC_XMAX,
+    _polish_accel_event,
+    _reach_early_crossing,
+    _slope,
+    admissible_at,
+)
 from .arcs import (
     D_ZERO,
     CandidateSet,
@@ -548,7 +554,12 @@ class Solver:
                     # (an event moved onto a meet is a meet: no acceleration polish there)
                     if xm == xn:
                         xp = _polish_accel_event(pc, self.A, c, x, xn, d)
-                        if d * (xp - xn) <= ACC_XMAX or self._no_event(pc, c, cset, xn, xp, d):
+                        if xp == xn:         # an acceleration event located early?
+                            xp = _reach_early_crossing(pc, self.A, c, x, xn, d)
+                            if xp != xn and self._no_event(pc, c, cset, xn, xp, d) and \
+                                    admissible_at(pc, self.A, c, cset, xp, MATCH_REL):
+                                xm = xp
+                        elif d * (xp - xn) <= ACC_XMAX or self._no_event(pc, c, cset, xn, xp, d):
                             xm = xp
                     if xm != xn:
                         srows = ()            # a meet or an acceleration event there
