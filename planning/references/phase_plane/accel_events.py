@@ -45,7 +45,7 @@ def _joint_accels(pc, c, x):
     return [pval(pc.R[m], x) * b + pval(pc.P[m], x) * h for m in pc.act]
 
 
-def _polish_accel_event(pc, A, c, x, xn, d):
+def _polish_accel_event(pc, A, c, x, xn, d, acc=None):
     """The event point xn of the backward pass along a member c of the maximum velocity
     curve, moved onto the nearby point where a joint's acceleration along c reaches its
     bound (secant steps on |q_m_ddot| - A_m evaluated from the accurate forms, within
@@ -68,8 +68,9 @@ def _polish_accel_event(pc, A, c, x, xn, d):
     converged its steps are ulps of x, driven by the accurate form's noise, and can walk
     away (a 7-DoF Hermite path with V_0 1e3 below the other bounds, the event 6.6e-11 late,
     1.3e-7 over: the first step reached -3.2e-13, five more ended at 1.4e-12, beyond the
-    1e-12 acceptance, and the late event stayed: rejected by the self-check)."""
-    acc = _joint_accels(pc, c, xn)
+    1e-12 acceptance, and the late event stayed: rejected by the self-check).  ``acc``:
+    the joint accelerations along c at xn, if computed already."""
+    acc = _joint_accels(pc, c, xn) if acc is None else acc
     if acc is None:
         return xn
     best = None
@@ -122,7 +123,7 @@ def _secant(pc, A, c, n, m, sgn, xn, g, h, reach, iters):
     return best_m
 
 
-def _reach_early_crossing(pc, A, c, x, xn, d):
+def _reach_early_crossing(pc, A, c, xn, d, acc=None):
     """Where :func:`_polish_accel_event` leaves the event point xn of the backward pass
     along c: the nearest point ahead of xn (direction d, within ACC_XLATE) where a joint
     whose acceleration along c is below its bound at xn (by up to ACC_LATE, relative)
@@ -133,7 +134,7 @@ def _reach_early_crossing(pc, A, c, x, xn, d):
     out: the crossing is lost and c followed on to 7.9 times the bound.  The caller keeps
     the move only if following c there is admissible: no event row of c vanishes in
     between (``Solver._no_event``) and :func:`admissible_at` the new point."""
-    acc = _joint_accels(pc, c, xn)
+    acc = _joint_accels(pc, c, xn) if acc is None else acc
     if acc is None:
         return xn
     best = None
@@ -149,6 +150,16 @@ def _reach_early_crossing(pc, A, c, x, xn, d):
         if best is None or abs(got[0] - xn) < abs(best - xn):
             best = got[0]
     return xn if best is None else best
+
+
+def accel_event_points(pc, A, c, x, xn, d):
+    """(:func:`_polish_accel_event`, :func:`_reach_early_crossing` where the polish leaves
+    xn, else xn) from one evaluation of the joint accelerations at xn."""
+    acc = _joint_accels(pc, c, xn)
+    if acc is None:
+        return xn, xn
+    xp = _polish_accel_event(pc, A, c, x, xn, d, acc)
+    return (xp, xn) if xp != xn else (xn, _reach_early_crossing(pc, A, c, xn, d, acc))
 
 
 def admissible_at(pc, A, c, cset, xp, match_rel):

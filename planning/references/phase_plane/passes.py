@@ -27,13 +27,7 @@ import math
 import numpy as np
 
 from ...errors import SolverFailedError
-from .accel_events import (
-    ACC_XMAX,
-    _polish_accel_event,
-    _reach_early_crossing,
-    _slope,
-    admissible_at,
-)
+from .accel_events import ACC_XMAX, _slope, accel_event_points, admissible_at
 from .arcs import (
     D_ZERO,
     CandidateSet,
@@ -553,12 +547,11 @@ class Solver:
                     xm = _polish_member_meet(c, cset, x, xn, d)
                     # (an event moved onto a meet is a meet: no acceleration polish there)
                     if xm == xn:
-                        xp = _polish_accel_event(pc, self.A, c, x, xn, d)
+                        xp, xr = accel_event_points(pc, self.A, c, x, xn, d)
                         if xp == xn:         # an acceleration event located early?
-                            xp = _reach_early_crossing(pc, self.A, c, x, xn, d)
-                            if xp != xn and self._no_event(pc, c, cset, xn, xp, d) and \
-                                    admissible_at(pc, self.A, c, cset, xp, MATCH_REL):
-                                xm = xp
+                            if xr != xn and self._no_event(pc, c, cset, xn, xr, d) and \
+                                    admissible_at(pc, self.A, c, cset, xr, MATCH_REL):
+                                xm = xr
                         elif d * (xp - xn) <= ACC_XMAX or self._no_event(pc, c, cset, xn, xp, d):
                             xm = xp
                     if xm != xn:
