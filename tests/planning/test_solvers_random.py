@@ -58,6 +58,19 @@ def _reference(pb):
     return reference_time(pb, tol=1e-5, max_nodes=40_000).T   # cached: shared by both solvers
 
 
+def _default_within_1e3(seed, name, solve):
+    """``solve``'s default on problem ``name`` of random_problems(seed, 30): verified, and
+    within 1e-3 above the exact time (never more than 1e-6 below it)."""
+    from planning.references.phase_plane import phase_plane
+    pb = next(p for p in random_problems(seed, 30) if p.name == name)
+    b = _bounds(pb)
+    exact = phase_plane(pb.path, b).T
+    r = solve(pb.path, b)
+    assert r.ok and verify(r.trajectory, b).feasible
+    assert exact * (1 - 1e-6) <= r.T <= exact * (1 + 1e-3), r.T / exact - 1
+
+
+
 def _run(pb, solver):
     b = _bounds(pb)
     if solver == "toppra":
@@ -421,13 +434,7 @@ def test_toppra_default_on_a_stiff_hermite_without_stops():
     # allocation of that model +1.36e-3 at 2379 nodes, +6.3e-4 at 4995 (first order); the
     # arc-length map +2.25e-3 (casadi +1.6e-3), but chosen by trial on paths without stops
     # it made the 7-DoF Hermites s5_6 / s5_22 +7.0e-4 -> +4.9e-3 / +1.4e-3 -> +5.5e-3
-    from planning.references.phase_plane import phase_plane
-    pb = next(p for p in random_problems(10, 30) if p.name == "s10_6_hermite_dof2")
-    b = _bounds(pb)
-    exact = phase_plane(pb.path, b).T
-    r = toppra_min_time(pb.path, b)
-    assert r.ok and verify(r.trajectory, b).feasible
-    assert exact * (1 - 1e-6) <= r.T <= exact * (1 + 1e-3), r.T / exact - 1
+    _default_within_1e3(10, "s10_6_hermite_dof2", toppra_min_time)
 
 
 @pytest.mark.slow
@@ -438,13 +445,7 @@ def test_toppra_default_on_a_stiff_hermite_without_stops():
                    "(the oracle agrees to 2.4e-7): first order in h before the knots where "
                    "q'' jumps, as s10_6; verified")
 def test_toppra_default_on_a_6dof_hermite_blind():
-    from planning.references.phase_plane import phase_plane
-    pb = next(p for p in random_problems(11, 30) if p.name == "s11_29_hermite_dof6")
-    b = _bounds(pb)
-    exact = phase_plane(pb.path, b).T
-    r = toppra_min_time(pb.path, b)
-    assert r.ok and verify(r.trajectory, b).feasible
-    assert exact * (1 - 1e-6) <= r.T <= exact * (1 + 1e-3), r.T / exact - 1
+    _default_within_1e3(11, "s11_29_hermite_dof6", toppra_min_time)
 
 
 @pytest.mark.slow
@@ -457,13 +458,7 @@ def test_toppra_default_on_a_6dof_hermite_blind():
                    "at knots (as s10_6); 20 s of CPU each")
 @pytest.mark.parametrize("name", ["s11_22_hermite_dof7", "s11_29_hermite_dof6"])
 def test_casadi_default_on_hermites_blind(name):
-    from planning.references.phase_plane import phase_plane
-    pb = next(p for p in random_problems(11, 30) if p.name == name)
-    b = _bounds(pb)
-    exact = phase_plane(pb.path, b).T
-    r = fixed_path_min_time(pb.path, b)
-    assert r.ok and verify(r.trajectory, b).feasible
-    assert exact * (1 - 1e-6) <= r.T <= exact * (1 + 1e-3), r.T / exact - 1
+    _default_within_1e3(11, name, fixed_path_min_time)
 
 
 @pytest.mark.slow
