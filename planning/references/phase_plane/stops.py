@@ -56,7 +56,10 @@ class Piece:
     per joint, the moving joints ``act`` and the curved joint pairs with their cross
     term :math:`q_i'' q_j' - q_j'' q_i'` (``pairs``), plus caches used by the passes."""
 
-    def __init__(self, s_a, s_b, coef_u, A, V, origin: int = 0, stop: bool = False):
+    def __init__(self, s_a, s_b, coef_u, A, V, origin: int = 0, stop: bool = False,
+                 light: bool = False):
+        # light: Q, P and the moving joints only (what interior_stops reads; preprocess
+        # builds the full pieces, whose pair cross terms are most of its cost)
         self.cache = {}
         self.s_a, self.s_b = float(s_a), float(s_b)
         L = self.s_b - self.s_a
@@ -81,24 +84,49 @@ class Piece:
                     if len(q) > 1 and amax(q[1:]) > MOVE_TOL * max(amax(q), 1e-300)]
         if stop:
             self._exact_stop()
+        if light:
+            return
         self.R = [pder(p) / L for p in self.P]
         self.D = [conv(p, p) for p in self.P]
         self.A, self.V = A, V
         self.vfin = [j for j in self.act if np.isfinite(V[j])]
-        self.pairs = []
-        rmax = {j: amax(self.R[j]) for j in self.act}
-        pmax = {j: amax(self.P[j]) for j in self.act}
-        for a_ in range(len(self.act)):
-            for b_ in range(a_ + 1, len(self.act)):
-                i, j = self.act[a_], self.act[b_]
-                den = self.cross(i, j)
-                sc1 = rmax[i] * pmax[j] + rmax[j] * pmax[i]
-                if amax(den) > PAIR_ZERO * sc1:
-                    self.pairs.append((i, j, den))
+        self.pairs = self._pairs()
         # batches for the vectorised sign tests: moving joints' q', then pair cross terms
         polys = [self.P[j] for j in self.act] + [den for (_, _, den) in self.pairs]
         self.sign_batch = stack(polys)
         self.sign_bound = (np.abs(self.sign_batch) @ _POW2[:self.sign_batch.shape[1]]).tolist()
+
+    def _pairs(self):
+        """The curved pairs (i, j, cross term), i < j among the moving joints.  With more
+        than 3 moving joints all cross terms are formed in one batch (one product per
+        coefficient of q'', summed as conv sums them: the same values on the 186-problem
+        baseline) and put into the cache that :meth:`cross` reads; 0.9 -> 0.45 ms of the
+        7-DoF cubic's pre-processing (CPU), slower than the loop below with 2 joints."""
+        act = self.act
+        n = len(act)
+        idx = [(a_, b_) for a_ in range(n) for b_ in range(a_ + 1, n)]
+        if n > 3:
+            Pm, Rm = stack([self.P[j] for j in act]), stack([self.R[j] for j in act])
+            nr, npp = Rm.shape[1], Pm.shape[1]
+            C = np.zeros((n, n, nr + npp - 1))
+            for a in range(nr):               # C[i, j] = conv(R_i, P_j)
+                C[:, :, a:a + npp] += Rm[:, a, None, None] * Pm[None, :, :]
+            X = C - C.transpose(1, 0, 2)      # R_i P_j - R_j P_i
+            rmax, pmax = np.abs(Rm).max(axis=1), np.abs(Pm).max(axis=1)
+            sc1 = rmax[:, None] * pmax[None, :] + rmax[None, :] * pmax[:, None]
+            big = (np.abs(X).max(axis=2) > PAIR_ZERO * sc1).tolist()
+            dens = []
+            for a_, b_ in idx:
+                d = self.cache[("cross", act[a_], act[b_])] = X[a_, b_].copy()
+                dens.append(d)
+            big = [big[a_][b_] for a_, b_ in idx]
+        else:
+            rmax = [amax(self.R[j]) for j in act]
+            pmax = [amax(self.P[j]) for j in act]
+            dens = [self.cross(act[a_], act[b_]) for a_, b_ in idx]
+            big = [amax(d) > PAIR_ZERO * (rmax[a_] * pmax[b_] + rmax[b_] * pmax[a_])
+                   for (a_, b_), d in zip(idx, dens)]
+        return [(act[a_], act[b_], d) for (a_, b_), d, g in zip(idx, dens, big) if g]
 
     def _exact_stop(self):
         r"""Make the zeros of the moving joints' :math:`q_j'` at the origin exact where
@@ -314,7 +342,7 @@ def preprocess(pieces, A, V, corner: str):
             coef = coef[:, None]
         if not sb > sa:
             continue
-        pc = Piece(sa, sb, coef, A, V)
+        pc = Piece(sa, sb, coef, A, V, light=True)
         if not pc.act:
             continue
         cuts = interior_stops(pc)
@@ -336,7 +364,7 @@ def preprocess(pieces, A, V, corner: str):
         # x = 1 is placed only to ulp(1)/dx relative in b (5e-8 at dx = 2e-9: a velocity
         # bound exceeded by 1.3e-7 at the junction on a straight path)
         if pc is None:
-            pc = Piece(sa, sb, cs, A, V)
+            pc = Piece(sa, sb, cs, A, V, light=True)
         if not pc.act:
             continue
         last = n_ == len(parts) - 1
@@ -349,7 +377,7 @@ def preprocess(pieces, A, V, corner: str):
             zr = True                        # the final rest, a stop at the left
         # (the zeros of q' at a stop or rest point at the origin made exact: Piece(stop=))
         if not zr:
-            split.append(Piece(sa, sb, cs, A, V, 0, True) if zl else pc)
+            split.append(Piece(sa, sb, cs, A, V, 0, zl))
             continue
         if not zl:
             split.append(Piece(sa, sb, cs, A, V, 1, True))
