@@ -111,6 +111,11 @@ def _interval_polynomials(P: SolverPath, u: np.ndarray, parts: int):
     return pc, pmax, prods
 
 
+#: Largest ratio of a chord's end values in :func:`velocity_caps` (the limit at an end
+#: clipped to this times the other end's).
+CHORD_RATIO = 4.0
+
+
 def velocity_caps(P: SolverPath, u: np.ndarray, v: np.ndarray,
                   parts: int = CAP_PARTS) -> np.ndarray | None:
     r"""Upper bounds on :math:`b = \dot u^2` at the nodes ``u`` under which the
@@ -160,6 +165,13 @@ def velocity_caps(P: SolverPath, u: np.ndarray, v: np.ndarray,
                                    np.inf), axis=1)
 
     L0, L1 = lim(pc[..., 0]), lim(np.sum(pc, axis=2))
+    # the chord's ends at most CHORD_RATIO times the other end's limit: next to a zero of
+    # the binding q_i' the limit spikes, and a chord up to the spike makes rho, and the cap
+    # of the interval's other end, collapse (random_problems(146, 30) s146_24, a clamped
+    # end where q' is 1.8e-15 by rounding: L1 = 1e30, rho = 6e-24, the node before it
+    # capped at 6e-18 instead of 1e6, T 1.2e4 times the closed form).  Any lower chord is
+    # as safe (rho is computed for it)
+    L0, L1 = np.minimum(L0, CHORD_RATIO * L1), np.minimum(L1, CHORD_RATIO * L0)
     ok = np.isfinite(L0) & np.isfinite(L1)
     A, D = np.where(ok, L0, 0.0), np.where(ok, L1 - L0, 0.0)
     G = np.zeros((n, P.dof, 2 * dp + 2))                         # p_i^2 (A + D theta)

@@ -286,3 +286,23 @@ def test_embedded_cluster_runs_its_periodic_chores_less_often():
         "'distributed.worker.memory.monitor-interval')]\n")
     # the workers' settings, no stealing on the scheduler; this process keeps dask's own
     assert last == "['1s', '1s'] False 20ms", last
+
+
+@pytest.mark.parametrize("seed,idx,name", [(146, 24, "s146_24_spline_dof1"),
+                                           (146, 21, "s146_21_spline_dof2")])
+def test_caps_next_to_a_clamped_end(seed, idx, name):
+    # blind set random_problems(146, 30): clamped splines (q' = 0 at both ends; at the end
+    # 1.8e-15 by rounding).  The chord between the last interval's end limits (1e6 and
+    # 1e30) made its rho 6e-24 and capped the node before the end at 6e-18: casadi
+    # +1.2e4 (s146_24) and +537 (s146_21) times the closed form, reported optimal; toppra
+    # failed on both.  Now the chord's ends are clipped (CHORD_RATIO)
+    from tests.oracle.problems import random_problems
+    pb = list(random_problems(seed, idx + 1))[idx]
+    assert pb.name == name and pb.A is None
+    b = JointBounds(tuple(pb.V))
+    ref = min_time_velocity(pb.path, b.v).T
+    for fn in (toppra_min_time_velocity, fixed_path_min_time_velocity):
+        r = fn(pb.path, b, n=400)
+        assert r.ok and r.details["between"] == "caps", (fn.__name__, r.message)
+        assert verify(r.trajectory, b).feasible
+        assert ref < r.T <= ref * (1 + 5e-3), (fn.__name__, r.T / ref - 1)
