@@ -20,10 +20,13 @@ What the adapter adds to toppra
   more where the velocity limit curve has a kink).  The overshoot is measured
   in every interval (sampled just inside both ends) and toppra is re-run with
   the bounds of the offending intervals' nodes tightened by the measured ratio,
-  until every interval holds.  Only where it overshoots is the motion slowed;
-  ``details["T_raw"]``, ``details["raw"]`` (the unrepaired result) and
-  ``details["repair_cost"]`` show the price.  ``repair=False`` returns the raw
-  output.
+  until every interval holds; a velocity overshoot above ``CUT_OVER`` (1 %: a spike
+  of the limit curve between two nodes) gets a cutting plane instead, the exact
+  velocity bound at the interval's worst point as a row of toppra's stage
+  (``CutConstraint``, up to ``CUTS`` per interval), as casadi's repair does.  Only
+  where it overshoots is the motion slowed; ``details["T_raw"]``,
+  ``details["raw"]`` (the unrepaired result) and ``details["repair_cost"]`` show the
+  price.  ``repair=False`` returns the raw output.
 * Infinite bounds are dropped from toppra's constraints (never a huge number).
 
 Grid strategy: Chebyshev spacing :math:`s_k = (1 - \cos(\pi k/N))/2` clusters
@@ -58,6 +61,7 @@ from ._caps import (
 )
 from ._common import (
     CALLABLE_NOTE,
+    REPAIR_MARGIN,
     RESIDUAL_TOL,
     check_inputs,
     grid_with_breakpoints,
@@ -68,6 +72,7 @@ from ._common import (
     tighten,
     time_scale,
     verified_or_failed,
+    worst_rows,
 )
 from ._grids import (
     coarse_grid,
@@ -231,8 +236,27 @@ def _classes():
             xb = np.stack([np.zeros_like(self.caps), self.caps], axis=1)
             return None, None, None, None, None, None, xb
 
+    class CutConstraint(LinearConstraint):
+        r"""Repair's velocity cuts: :math:`|a_{kr} u + b_{kr} x| \le 1` at stage k (rows r),
+        each the exact velocity bound of interval k at its worst point (linear in the
+        stage's variables, :math:`x_{k+1} = x_k + 2 \Delta_k u`; the row is never
+        negative there, so only its upper side can bind); unused slots are zero rows
+        (dropped by unit_rows)."""
+
+        def __init__(self, a, b, dof):
+            super().__init__()
+            self.a, self.b, self.dof = np.asarray(a, float), np.asarray(b, float), dof
+            self.identical = True
+            self.set_discretization_type(DiscretizationType.Collocation)
+
+        def get_dof(self):
+            return self.dof
+
+        def compute_constraint_params(self, path, gridpoints, *args, **kwargs):
+            return unit_rows(self.a, self.b)
+
     _CLASSES.update(path=ToolkitPath, vel=VelocityConstraint, acc=AccelerationConstraint,
-                    cap=CapConstraint)
+                    cap=CapConstraint, cut=CutConstraint)
     return _CLASSES
 
 
@@ -244,6 +268,16 @@ _CLASSES: dict = {}
 MAX_REPAIRS = 16
 #: Default grid intervals with acceleration bounds (adaptive grid).
 N_ACC = 2500
+#: Velocity cutting planes per interval that repair may add (then it tightens the
+#: interval's velocity bounds).
+CUTS = 3
+#: A velocity overshoot (peak/bound - 1) above this gets a cutting plane, a smaller one
+#: a tightened bound.  Tightening by the squared ratio (``tighten``) costs about the
+#: overshoot and converges in one re-solve where it is small (the exam path, V+A: 405
+#: intervals up to 1.6e-5 over); where the limit curve spikes between two nodes (a joint
+#: with q' ~ 0 and a bound 1e3 smaller than the others': 24x over on random_problems(144,
+#: 30) s144_24, velocity only) it slowed the motion by 4 %, a cut there by 0.3 %.
+CUT_OVER = 1e-2
 
 
 #: Why a failed toppra solve is FAILED, never INFEASIBLE: its "not controllable" is a
@@ -259,13 +293,15 @@ def toppra_path(path, lam: float = 1.0):
     return _classes()["path"](P, lam)
 
 
-def _solve_once(tp, g_w, bounds: JointBounds, fv_nodes, fa_nodes, mid=None):
+def _solve_once(tp, g_w, bounds: JointBounds, fv_nodes, fa_nodes, mid=None, cuts=None):
     import toppra.algorithm as algo
 
     C = _classes()
     cons = [C["vel"](bounds.v, fv_nodes)]
     if bounds.has_acceleration:
         cons.append(C["acc"](bounds.a, fa_nodes, mid))
+    if cuts is not None:
+        cons.append(C["cut"](*cuts, bounds.n))
     inst = algo.TOPPRA(cons, tp, gridpoints=g_w)
     _, sd, _ = inst.compute_parameterization(0.0, 0.0)
     return sd, str(getattr(inst.problem_data, "return_code", ""))
@@ -397,6 +433,8 @@ def toppra_min_time(path, bounds: JointBounds, *, n: int | None = None,
     ni = g.size - 1
     fv, fa = np.ones(ni), np.ones(ni)
     mid = np.full(ni, acc_at == "midpoint")
+    used = np.zeros(ni, int)                    # repair's velocity cuts per interval
+    cut_a, cut_b = np.zeros((ni, CUTS)), np.zeros((ni, CUTS))
     base = {"n": ni, "grid": grid, "gridpoints": g, "time_scale": lam,
             "stop_points": tuple(st.s for st in P.stops), "s_of_u": P.s_of_u}
     if not P.exact:
@@ -409,9 +447,15 @@ def toppra_min_time(path, bounds: JointBounds, *, n: int | None = None,
     raw = None
     code = ""
     for it in range(max_repairs + 1):  # noqa: B007 - it is reported after the loop
+        # the cuts in use, at 1 - REPAIR_MARGIN of their bound, tightened with their
+        # interval's velocity bounds
+        m = int(used.max())
+        fk = (fv[:, None] ** 2) * (1.0 - REPAIR_MARGIN)
+        cuts = (np.vstack([cut_a[:, :m] / fk, np.zeros((1, m))]),
+                np.vstack([cut_b[:, :m] / fk, np.zeros((1, m))])) if m else None
         try:
             sd, code = _solve_once(tp, lam * g, bounds, node_factors(fv), node_factors(fa),
-                                   mid)
+                                   mid, cuts)
         except Exception as exc:  # noqa: BLE001 - toppra raises assorted errors
             return fail(Status.FAILED, f"toppra raised {type(exc).__name__}: {exc}")
         if sd is None or not np.all(np.isfinite(sd)) or np.any((sd[1:] + sd[:-1]) <= 0):
@@ -436,13 +480,27 @@ def toppra_min_time(path, bounds: JointBounds, *, n: int | None = None,
             if not repair:
                 break
         # an interval with midpoint rows that overshoots gets the rows at both ends (as do
-        # its neighbours); one that already has them gets its bounds tightened
+        # its neighbours); one that already has them gets its acceleration bounds
+        # tightened.  A velocity overshoot above CUT_OVER gets a cutting plane: the exact
+        # bound at the interval's worst point (as casadi's repair); a smaller one, or one
+        # on an interval whose CUTS slots are used, gets its velocity bounds tightened
         switch = (ra > 1.0 + SWITCH_TO_ENDS) & mid
         if np.any(switch):
             mid[switch] = False
             mid[1:] &= ~switch[:-1]
             mid[:-1] &= ~switch[1:]
-        if not (tighten(fv, fa, rv, np.where(switch, 0.0, ra)) or np.any(switch)):
+        cut = (rv > 1.0 + CUT_OVER) & (used < CUTS)
+        idx = np.flatnonzero(cut)
+        if idx.size:
+            _, be, ga = worst_rows(P, g, sdot, bounds, idx, "v")
+            # in toppra's stage variables (w = lam u): u_k = d(b_w)/(2 dw), x_k = b_w at
+            # node k, b_w at node k + 1 = x_k + 2 dw_k u_k
+            dw = lam * (g[idx + 1] - g[idx])
+            cut_a[idx, used[idx]] = 2.0 * dw * ga / lam ** 2
+            cut_b[idx, used[idx]] = (be + ga) / lam ** 2
+            used[idx] += 1
+        if not (tighten(fv, fa, np.where(cut, 0.0, rv), np.where(switch, 0.0, ra))
+                or np.any(switch) or idx.size):
             break
         spread_to_neighbours(fv)
         spread_to_neighbours(fa)

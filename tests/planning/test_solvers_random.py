@@ -267,12 +267,14 @@ def test_default_outputs(pb, solver):
 @pytest.mark.slow
 def test_toppra_default_repair_converges_on_a_7dof_hermite():
     # blind set random_problems(8, 30): with 6 re-solves (the old default) toppra's default
-    # was FAILED here (still 0.153 % over a bound); MAX_REPAIRS = 16 converges (+1.1e-4)
+    # was FAILED here (still 0.153 % over a bound); MAX_REPAIRS = 16 converged (+1.1e-4,
+    # all 16 used, 5.4 s).  With velocity cutting planes for overshoots above CUT_OVER
+    # (session 9) it converges in 3 (+1.03e-4, 2.0 s)
     pb = next(p for p in random_problems(8, 30) if p.name == "s8_26_hermite_dof7")
     b = _bounds(pb)
-    assert not toppra_min_time(pb.path, b, max_repairs=6).ok
     r = toppra_min_time(pb.path, b)
     assert r.ok and verify(r.trajectory, b).feasible, r.message
+    assert r.details["repair_iterations"] <= 6
     ref = _reference(pb)
     assert ref * (1 - 1e-6) <= r.T <= ref * (1 + 1e-3), r.T / ref - 1
 
@@ -473,3 +475,23 @@ def test_phase_plane_reference_on_a_7dof_hermite_blind():
     b = _bounds(pb)
     T = phase_plane(pb.path, b).T
     assert abs(T / _reference(pb) - 1) < 1e-5
+
+
+@pytest.mark.parametrize("seed,idx,n,tol", [(144, 24, None, 5e-3), (143, 10, None, 1e-2),
+                                            (141, 7, 1000, 1e-3), (146, 14, 1000, 1e-3)])
+def test_toppra_velocity_only_repair_cuts_the_spikes(seed, idx, n, tol):
+    # blind set random_problems(141..146, 30), velocity bounds only.  Where a joint with a
+    # bound 1e3 below the others' has q' ~ 0 at a node, the velocity limit spikes there and
+    # the raw profile is up to 24 times over between the nodes (s144_24).  Tightening both
+    # nodes by the squared ratio cost 4.1 % (s144_24) and 2.1 % (s143_10) at the default
+    # (over TOL), and at n = 1000 the repair did not converge in 16 re-solves (s141_7,
+    # s146_14: FAILED).  A cutting plane at the interval's worst point (CUT_OVER): +3.4e-3,
+    # +7.1e-3, +6.3e-5, +6.0e-4
+    from planning.references.velocity import min_time_velocity
+    pb = list(random_problems(seed, idx + 1))[idx]
+    assert pb.A is None
+    b = _bounds(pb)
+    r = toppra_min_time(pb.path, b) if n is None else toppra_min_time(pb.path, b, n=n)
+    assert r.ok and verify(r.trajectory, b).feasible, (pb.name, r.message)
+    ref = min_time_velocity(pb.path, b.v).T
+    assert ref <= r.T <= ref * (1 + tol), (pb.name, r.T / ref - 1)
