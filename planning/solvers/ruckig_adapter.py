@@ -47,10 +47,12 @@ from kinematics.validation import as_array
 
 from ..bounds import JointBounds
 from ..errors import InvalidInputError, SolverFailedError
+from ..knots import split_at, stop_knots
 from ..paths import exact_pieces, real_roots
 from ..results import MinTimeResult, Status
-from ..trajectory import FunctionTrajectory, ppoly_trajectory
-from ._common import check_inputs
+from ..trajectory import ppoly_trajectory
+from ._common import check_inputs, verified_or_failed
+from ._timed_path import _PPolyTiming, _TimedPath
 
 
 def _ruckig():
@@ -174,8 +176,16 @@ def path_limits(path, bounds: JointBounds, fraction: float, maxima=None):
     M1, M2, M3 = _cell_maxima(path) if maxima is None else maxima
     v, a, j = bounds.v, bounds.a, bounds.j
     with np.errstate(divide="ignore", invalid="ignore"):
-        vmax = np.where(M1 > 0, v / M1, np.inf)
-        sd = fraction * float(np.min(vmax))
+        vmax = float(np.min(np.where(M1 > 0, v / M1, np.inf)))
+        if not np.isfinite(vmax):
+            # no velocity bound binds (V = inf on every moving joint): the fraction is of
+            # the speed at which the acceleration or jerk term alone uses the whole budget,
+            # min(sqrt(A_i/max|q_i''|), cbrt(J_i/max|q_i'''|)) (blind random_problems(140,
+            # 30) s140_15: inf * fraction left no positive limits: "infeasible")
+            vmax = float(np.min(np.concatenate([
+                np.where(M2 > 0, np.sqrt(a / M2), np.inf).ravel(),
+                np.where(M3 > 0, np.cbrt(j / M3), np.inf).ravel()])))
+        sd = fraction * vmax
         need_a = M2 * sd ** 2
         ra = np.where(M1 > 0, (a - need_a) / M1, np.where(need_a <= a, np.inf, -np.inf))
         sdd = float(np.min(ra))
@@ -193,8 +203,6 @@ CERT_DEPTH = 10
 CERT_TOL = 1e-9
 #: Relative widening of the per-segment ruckig limits beyond the reference's ranges.
 LIMIT_MARGIN = 1e-3
-#: Smallest gap (relative to the duration) between two declared knots of a timed path.
-KNOT_GAP = 1e-9
 #: Samples of the reference motion (boundary states and per-segment ranges).
 REF_SAMPLES = 20001
 
@@ -473,6 +481,39 @@ def _piecewise(path, bounds, ref, segments):
                                    "attempts": len(tried)}
 
 
+def _stopping_at_knots(path, bounds, knots, t0):
+    r"""The one-profile timing of each part of ``path`` between its stop knots
+    (:func:`planning.knots.stop_knots`), at rest at every knot, composed into one s(t)."""
+    cs, xs, T, parts, at = [], [0.0], 0.0, [], {}
+    for sub in split_at(path, knots, "ruckig along the path")[0]:
+        r = ruckig_path_timing(sub, bounds)
+        parts.append({"s_range": sub.s_range, "T": r.T, "status": str(r.status),
+                      "speed_fraction": r.details.get("speed_fraction")})
+        if not r.ok:
+            return MinTimeResult("ruckig-path", r.status, None,
+                                 solve_time_s=time.perf_counter() - t0,
+                                 message=f"part s in [{sub.s_range[0]:.6g}, "
+                                         f"{sub.s_range[1]:.6g}] (between stop knots): "
+                                         f"{r.message}",
+                                 details={"stop_knots": knots, "parts": parts})
+        pp = r.trajectory.timing.pp
+        cs.append(pp.c)
+        xs.extend(float(x) + T for x in pp.x[1:])
+        T += r.T
+        at[sub.s_range[1]] = xs[-1]
+    xs[-1] = T
+    s_t = PPoly(np.concatenate(cs, axis=1), np.array(xs))
+    details = {"candidate": "one profile per part, at rest at the stop knots",
+               "stop_knots": knots, "parts": parts, "T_one_profile": T,
+               "piecewise": {"note": "not used on a path with stop knots"}}
+    out = _TimedPath(path, _PPolyTiming(s_t), T, crossings=at)
+    res = MinTimeResult("ruckig-path", Status.SUCCESS, T, out, time.perf_counter() - t0,
+                        None, f"ruckig jerk-limited s(t), at rest at {len(knots)} stop "
+                        f"knot(s) where q' or q'' jumps (one profile per part, path limits "
+                        f"implied by the joint bounds)", details)
+    return verified_or_failed(res, bounds)
+
+
 def ruckig_path_timing(path, bounds: JointBounds, *, reference=None,
                        segments: int = DEFAULT_SEGMENTS) -> MinTimeResult:
     r"""Jerk-limited timing law along ``path`` whose joint bounds provably hold.
@@ -502,6 +543,9 @@ def ruckig_path_timing(path, bounds: JointBounds, *, reference=None,
     exact_pieces(path, "ruckig along the path")
     s0, s1 = path.s_range
     t0 = time.perf_counter()
+    knots = stop_knots(path, bounds, "ruckig along the path")
+    if knots:
+        return _stopping_at_knots(path, bounds, knots, t0)
     maxima = _cell_maxima(path)
     cache = {}
 
@@ -562,7 +606,8 @@ def ruckig_path_timing(path, bounds: JointBounds, *, reference=None,
                              message="no positive path limits satisfy the joint bounds",
                              details=details)
     out = _TimedPath(path, _PPolyTiming(s_t), T)
-    return MinTimeResult("ruckig-path", Status.SUCCESS, T, out, dt, None, note, details)
+    return verified_or_failed(MinTimeResult("ruckig-path", Status.SUCCESS, T, out, dt, None,
+                                            note, details), bounds)
 
 
 def _try_piecewise(path, bounds, reference, segments):
@@ -578,50 +623,6 @@ def _try_piecewise(path, bounds, reference, segments):
     if res is None:
         return {"note": "no certified slowdown up to 8x"}, None
     return {**res[2], "T": res[0]}, res[:2]
-
-
-class _PPolyTiming:
-    """Adapter: a ruckig s(t) as a function of t (not normalised)."""
-
-    def __init__(self, pp: PPoly):
-        self.pp = pp
-        self.d = [pp] + [pp.derivative(k) for k in (1, 2, 3)]
-
-
-class _TimedPath(FunctionTrajectory):
-    """Path composed with a ruckig s(t), exact derivatives up to jerk."""
-
-    def __init__(self, path, timing: _PPolyTiming, T: float):
-        def f(t, order):
-            s = np.clip(timing.d[0](t).reshape(-1), *path.s_range)
-            sd, sdd, sddd = (timing.d[k](t).reshape(-1)[:, None] for k in (1, 2, 3))
-            if order == 0:
-                return path(s)
-            if order == 1:
-                return path(s, 1) * sd
-            if order == 2:
-                return path(s, 2) * sd**2 + path(s, 1) * sdd
-            return path(s, 3) * sd**3 + 3 * path(s, 2) * sd * sdd + path(s, 1) * sddd
-
-        # the joint acceleration and jerk may jump where ruckig's jerk switches (the knots
-        # of s(t)) and where s(t) crosses a breakpoint of the path (the path's q'' or q'''
-        # jumps there): both are declared, so that the verifier's peak search and its
-        # consistency check work piece by piece
-        times = {float(x) for x in timing.pp.x[1:-1]}
-        s_t = PPoly(timing.pp.c.reshape(timing.pp.c.shape[:2]), timing.pp.x)
-        for bp in path.breakpoints[1:-1]:
-            r = np.asarray(s_t.solve(bp, extrapolate=False), float)
-            r = r[np.isfinite(r) & (r > 0) & (r < T)]
-            if r.size:
-                times.add(float(r[0]))
-        # knots closer than KNOT_GAP * T to the previous one are not declared: ruckig's
-        # zero-order phases of ~1e-11 s would make the verifier's consistency integral
-        # divide position rounding (1e-16) by their length
-        kept = []
-        for x in sorted(times):
-            if x - (kept[-1] if kept else 0.0) > KNOT_GAP * T and T - x > KNOT_GAP * T:
-                kept.append(x)
-        super().__init__(f, T, path.dof, 3, tuple(kept))
 
 
 __all__ = ["ruckig_joint_space", "ruckig_path_timing", "path_limits", "certify_timing",

@@ -273,7 +273,7 @@ N_ACC = 2500
 CUTS = 3
 #: A velocity overshoot (peak/bound - 1) above this gets a cutting plane, a smaller one
 #: a tightened bound.  Tightening by the squared ratio (``tighten``) costs about the
-#: overshoot and converges in one re-solve where it is small (the exam path, V+A: 405
+#: overshoot and converges in one re-solve where it is small (the 2-DoF test cubic, V+A: 405
 #: intervals up to 1.6e-5 over); where the limit curve spikes between two nodes (a joint
 #: with q' ~ 0 and a bound 1e3 smaller than the others': 24x over on random_problems(144,
 #: 30) s144_24, velocity only) it slowed the motion by 4 %, a cut there by 0.3 %.

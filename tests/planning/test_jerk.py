@@ -271,3 +271,46 @@ def test_refined_grid_iterations_like_uniform(exam_warm):
         ref = fixed_path_jerk(EXAM, B_EXAM, warm=warm, refine=1.0)
         assert uni.ok and ref.ok and uni.details["n"] == ref.details["n"] == DEFAULT_N
         assert ref.iterations <= 1.25 * uni.iterations
+
+
+def _blind(seed, name):
+    from tests.oracle.problems import random_problems
+    return next(p for p in random_problems(seed, 30) if p.name == name)
+
+
+@pytest.mark.parametrize("seed,name", [(140, "s140_22_hermite_dof1"),
+                                       (140, "s140_9_hermite_dof2")])
+def test_jerk_methods_stop_where_q2_jumps(seed, name):
+    # blind set random_problems(140, 30), C^1 Hermite paths (q'' jumps at the knots):
+    # fixed-path-jerk returned OPTIMAL with the joint acceleration jumping at a knot
+    # (verify: jerk disagrees with the positions, 680 / 73 times the bound) and ruckig-path
+    # SUCCESS likewise.  A finite jerk needs qdot = 0 there (planning.knots): both solve
+    # the parts between the knots rest to rest now
+    from planning.knots import stop_knots
+    from planning.references.phase_plane import phase_plane
+    pb = _blind(seed, name)
+    b = JointBounds(tuple(pb.V), tuple(pb.A), tuple(10 * np.asarray(pb.A)))
+    knots = stop_knots(pb.path, b)
+    assert knots and set(knots) <= set(pb.path.breakpoints[1:-1])
+    r = fixed_path_jerk(pb.path, b)
+    assert r.status == Status.OPTIMAL and verify(r.trajectory, b).feasible, r.message
+    assert r.details["stop_knots"] == tuple(knots)
+    k, s, sd, sdd, _ = r.trajectory.states(r.trajectory.t)
+    at = np.isin(s, knots)
+    assert at.sum() == len(knots) and np.all(sd[at] == 0) and np.all(sdd[at] == 0)
+    assert r.T > phase_plane(pb.path, JointBounds(tuple(pb.V), tuple(pb.A))).T
+    rk = ruckig_path_timing(pb.path, b, reference=r)
+    assert rk.ok and verify(rk.trajectory, b).feasible and rk.T >= r.T * (1 - 1e-6)
+
+
+def test_jerk_methods_without_velocity_bounds():
+    # blind set random_problems(140, 30) s140_15 (monotone stop, V = inf on its only
+    # moving joint): fixed-path-jerk FAILED (IPOPT "Invalid_Number_Detected": a variable
+    # scale of 1e300) and ruckig-path INFEASIBLE ("no positive path limits": inf * the
+    # speed fraction); the same on any path with V = inf on every moving joint
+    pb = _blind(140, "s140_15_stop_monotone_dof2")
+    for path, A in ((pb.path, tuple(pb.A)), (PolynomialPath([[0., 0], [1, 2], [.5, -.3],
+                                                             [.2, .1]]), (2.0, 2.0))):
+        b = JointBounds((np.inf,) * path.dof, A, tuple(10 * np.asarray(A)))
+        for r in (fixed_path_jerk(path, b), ruckig_path_timing(path, b)):
+            assert r.ok and verify(r.trajectory, b).feasible, (r.method, r.message)

@@ -60,8 +60,10 @@ import numpy as np
 
 from ...bounds import JointBounds
 from ...errors import InvalidInputError
+from ...knots import split_at, stop_knots
 from ...paths import as_path, derivative_coefficients, exact_pieces
 from ...results import MinTimeResult, Status
+from ...verify import verify
 from . import nlp
 from .trajectory import JerkTrajectory
 from .warm import Profile, quintic_profile, upper_time, va_reference
@@ -69,6 +71,10 @@ from .warm import Profile, quintic_profile, upper_time, va_reference
 METHOD = "fixed-path-jerk"
 #: Default number of intervals: within 0.2 % of the converged optimum on the 2R benchmark path.
 DEFAULT_N = 100
+#: Largest variable scale of the NLP (dimensionless speed, acceleration, jerk; the optimum's
+#: are O(1)): a bound far above what the motion uses does not set the scale.  The 2-DoF test cubic
+#: at J = 100: (0.12, 0.95, 22), none clipped.
+SCALE_CAP = 1e3
 #: Largest relative bound excess of the dense check for an OPTIMAL status.
 CHECK_TOL = 1e-6
 #: IPOPT options.  The barrier update is adaptive (Nocedal, Waechter & Waltz 2009) and MUMPS
@@ -240,7 +246,11 @@ def fixed_path_jerk(path, bounds: JointBounds, *, n: int | None = None, warm=Non
         A path without polynomial pieces, bounds of another joint count, or bounds
         without acceleration or jerk (the message names ``bounds``).
     """
-    res = _solve(path, bounds, n, warm, ipopt, nsub, jerk_order, refine)
+    knots = stop_knots(_check(path, bounds)[0], bounds, METHOD)
+    if knots:
+        return _stopping_at_knots(as_path(path), bounds, knots, n, dict(
+            ipopt=ipopt, nsub=nsub, jerk_order=jerk_order, refine=refine, retry=retry))
+    res = _verified(_solve(path, bounds, n, warm, ipopt, nsub, jerk_order, refine), bounds)
     if res.status != Status.FAILED or not retry:
         return res
     failed = [res]
@@ -248,13 +258,14 @@ def fixed_path_jerk(path, bounds: JointBounds, *, n: int | None = None, warm=Non
     # erratic on this degenerate NLP, and one update may fail where the other converges
     first = {**IPOPT_DEFAULTS, **(ipopt or {})}.get("ipopt.mu_strategy")
     other = RETRY_OPTIONS.get(first, RETRY_OPTIONS["adaptive"])
-    res = _solve(path, bounds, n, warm, {**(ipopt or {}), **other}, nsub, jerk_order, refine)
+    res = _verified(_solve(path, bounds, n, warm, {**(ipopt or {}), **other}, nsub, jerk_order,
+                           refine), bounds)
     if res.status == Status.FAILED:
         failed.append(res)
     if res.status == Status.FAILED and "quintic" not in failed[0].details.get("warm", ""):
-        res = _solve(path, bounds, n, WarmStart(failed[0].details.get("T_va"), None,
-                                                f"retry after {failed[0].message}"),
-                     ipopt, nsub, jerk_order, refine)
+        res = _verified(_solve(path, bounds, n, WarmStart(failed[0].details.get("T_va"), None,
+                                                          f"retry after {failed[0].message}"),
+                               ipopt, nsub, jerk_order, refine), bounds)
         if res.status == Status.FAILED:
             failed.append(res)
     details = dict(res.details)
@@ -267,6 +278,66 @@ def fixed_path_jerk(path, bounds: JointBounds, *, n: int | None = None, warm=Non
     return replace(res, details=details,
                    solve_time_s=sum(f.solve_time_s for f in tried),
                    iterations=sum(f.iterations or 0 for f in tried))
+
+
+def _verified(res: MinTimeResult, bounds: JointBounds) -> MinTimeResult:
+    r"""An OPTIMAL result checked by :func:`planning.verify.verify` (exact peaks and the
+    derivatives' consistency with the positions) too: FAILED, with verify's reasons, if
+    it is rejected (the trajectory kept in ``details["unverified"]``)."""
+    if res.status != Status.OPTIMAL:
+        return res
+    rep = verify(res.trajectory, bounds)
+    if rep.feasible:
+        return res
+    return replace(res, status=Status.FAILED, T=None, trajectory=None,
+                   message=f"{res.message}, but verify() rejects it: {'; '.join(rep.reasons)}",
+                   details={**res.details, "unverified": res.trajectory})
+
+
+def _stopping_at_knots(path, bounds, knots, n, kw) -> MinTimeResult:
+    r"""Rest-to-rest on each part of ``path`` between its stop knots
+    (:func:`planning.knots.stop_knots`: q'' jumps there, so the joint acceleration would
+    jump unless the motion is at rest), the parts' optimal motions one after the other:
+    the optimum of the whole path, since it has to be at rest at every knot.  ``n`` (or
+    ``DEFAULT_N``) is shared by the parts in proportion to their pieces."""
+    subs, first = split_at(path, knots, METHOD)
+    N0, P = DEFAULT_N if n is None else int(n), len(path.pieces)
+    parts = [fixed_path_jerk(sub, bounds, n=max(4, round(N0 * len(sub.pieces) / P)), **kw)
+             for sub in subs]
+    info = [{"s_range": sub.s_range, "status": str(r.status), "T": r.T, "n": r.details.get("n"),
+             "message": r.message} for sub, r in zip(subs, parts)]
+    details = {"stop_knots": tuple(knots), "parts": info,
+               "n": sum(r.details.get("n") or 0 for r in parts),
+               "T_va": sum(r.details.get("T_va") or 0.0 for r in parts),
+               "T_upper": sum(r.details.get("T_upper") or 0.0 for r in parts),
+               "warm": "per part (the path is at rest at its stop knots)"}
+    its = sum(r.iterations or 0 for r in parts)
+    dt = sum(r.solve_time_s for r in parts)
+    bad = next((r for r in parts if r.status != Status.OPTIMAL), None)
+    if bad is not None:
+        k = parts.index(bad)
+        return MinTimeResult(METHOD, bad.status, None, None, dt, its,
+                             f"part {k} (s in [{subs[k].s_range[0]:.6g}, "
+                             f"{subs[k].s_range[1]:.6g}], between stop knots): {bad.message}",
+                             details)
+    trs, t0 = [r.trajectory for r in parts], 0.0
+    t, cols = [np.zeros(1)], {f: [trs[0].__dict__[f][:1]] for f in ("s", "sd", "sdd")}
+    u, u1, piece = [], [], []
+    for tr, k0 in zip(trs, first):
+        t.append(tr.t[1:] + t0)
+        for f in cols:
+            cols[f].append(tr.__dict__[f][1:])
+        u.append(tr.u)
+        u1.append(tr.u1)
+        piece.append(tr.piece + k0)
+        t0 += tr.duration
+    traj = JerkTrajectory(path, np.concatenate(t), *(np.concatenate(cols[f]) for f in cols),
+                          np.concatenate(u), np.concatenate(u1), np.concatenate(piece))
+    details["check"] = dense_check(traj, bounds)
+    res = MinTimeResult(METHOD, Status.OPTIMAL, traj.duration, traj, dt, its,
+                        f"{parts[0].message}; at rest at {len(knots)} stop knot(s) where "
+                        f"q' or q'' jumps, {len(parts)} parts", details)
+    return _verified(res, bounds)
 
 
 def _solve(path, bounds, n, warm, ipopt, nsub, jerk_order, refine) -> MinTimeResult:
@@ -307,8 +378,13 @@ def _solve(path, bounds, n, warm, ipopt, nsub, jerk_order, refine) -> MinTimeRes
     with np.errstate(divide="ignore"):
         sc = np.concatenate([1 / (V * T0), 1 / (A * T0**2), 1 / (J * T0**3)])
     d1 = np.max([np.abs(derivative_coefficients(c, 1)).sum(axis=0) for c in coefs], axis=0)
-    xv, xa, xu = (1.0 / max(float(np.max(d1 * sc[k * dof:(k + 1) * dof])), 1e-300)
-                  for k in range(3))
+    # variable scales: the largest dimensionless speed, acceleration, jerk the bounds
+    # allow, at most SCALE_CAP; 1 where no joint's bound of that order is finite (the warm
+    # start's time T0 makes them O(1)).  Unclipped, 1e300 made IPOPT stop at
+    # "Invalid_Number_Detected" on every path with V = inf on all moving joints (blind
+    # random_problems(140, 30) s140_15), and V = 1e6 on a 2-DoF cubic took 361 iterations
+    mx = [float(np.max(d1 * sc[k * dof:(k + 1) * dof])) for k in range(3)]
+    xv, xa, xu = (min(1.0 / m, SCALE_CAP) if m > 0 else 1.0 for m in mx)
     # node times of the warm start: per phase, equidistributed in the mesh density
     tn = _node_times(prof, alpha, t_bp, Ni, refine)
     # duration weights (sum ~ 1); a uniform phase gets exactly equal ones, so that its
