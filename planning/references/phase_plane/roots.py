@@ -16,6 +16,7 @@ import numpy as np
 from numpy._core._multiarray_umath import c_einsum
 from numpy.linalg import _umath_linalg
 
+from .bracket_roots import first_root as _bracket_first
 from .polynomials import _EXP, _EXPF, IMAG_TOL, SIGN_ZERO, T_MIN, lead_zeros, shift_rows
 
 
@@ -211,7 +212,7 @@ def _first_root_batch(C: np.ndarray, off: float, hi_t: float) -> float:
     lie far apart on the interval and the next event is near)."""
     m = C.shape[0]
     if m <= STAGE_ROWS and off == 0.0:         # a few rows: the plain-float route
-        return _first_root_small(C.tolist(), C.shape[1], hi_t)
+        return _first_root_small(C.tolist(), C.shape[1], hi_t, _bernstein(C, hi_t))
     if off != 0.0:
         got = _real_roots(C, off, hi_t)
         return math.inf if got is None else _polish_min([got], off, hi_t)
@@ -221,6 +222,7 @@ def _first_root_batch(C: np.ndarray, off: float, hi_t: float) -> float:
     C = C[:, :n]                              # the width one call would use (padding D)
     done = np.zeros(m, bool)
     cands = []
+    sure = math.inf                           # roots certain by the bracket search
     for frac in STAGES:
         h = hi_t * frac
         live = ~done
@@ -229,14 +231,19 @@ def _first_root_batch(C: np.ndarray, off: float, hi_t: float) -> float:
         idx = live.nonzero()[0]
         if idx.size:
             if idx.size <= STAGE_ROWS:
-                cands += _cands_small(C[idx].tolist(), hi_t, width=n)
+                Ci = C[idx]
+                r = _bracket_first(Ci.tolist(), _bernstein(Ci, hi_t), hi_t)
+                if r is None:
+                    cands += _cands_small(Ci.tolist(), hi_t, width=n)
+                else:
+                    sure = min(sure, r)
             else:
                 got = _real_roots(C[idx], 0.0, hi_t, width=n)
                 if got is not None:
                     cands += list(zip(got[0].tolist(), got[1].tolist()))
             done[idx] = True
-        if cands:
-            best = _polish_lists(list(cands), hi_t)
+        if cands or sure < math.inf:
+            best = min(_polish_lists(list(cands), hi_t), sure)
             if best <= h or frac == 1.0:
                 return best
     return math.inf
@@ -256,6 +263,11 @@ def _bernstein_matrix(n: int) -> np.ndarray:
 
 
 _BERN: dict = {}
+
+
+def _bernstein(C: np.ndarray, span: float) -> list:
+    """Bernstein coefficients of the rows of ``C`` on [0, span], as lists."""
+    return ((C * span ** _EXPF[:C.shape[1]]) @ _bernstein_matrix(C.shape[1])).tolist()
 
 
 def _no_root_screen(C: np.ndarray, span: float) -> np.ndarray:
@@ -384,23 +396,30 @@ def _earliest_small(rows: list, n: int, d: int, span: float, nonzero=None) -> fl
         return math.inf
     hi_t = span * (1 + 1e-12) + 1e-14
     B = ((np.array(out) * hi_t ** _EXPF[:n]) @ _bernstein_matrix(n)).tolist()
-    live = []
+    live, liveB = [], []
     for r, b in zip(out, B):                  # the Bernstein screen (_no_root_screen)
         mn, mx = min(b), max(b)
         tol = 1e-14 * max(mx, -mn)
         if not (mn > tol or mx < -tol):
             live.append(r)
+            liveB.append(b)
     if not live:
         return math.inf
     if len(live) > STAGE_ROWS:
         best = _first_root_batch(np.array(live), 0.0, hi_t)
     else:
-        best = _first_root_small(live, n, hi_t)
+        best = _first_root_small(live, n, hi_t, liveB)
     return min(best, span) if best < math.inf else math.inf
 
 
-def _first_root_small(rows: list, n: int, hi_t: float) -> float:
-    """:func:`_real_roots` and :func:`_polish_min` (offset 0) on a few rows, as lists."""
+def _first_root_small(rows: list, n: int, hi_t: float, B=None) -> float:
+    """:func:`_real_roots` and :func:`_polish_min` (offset 0) on a few rows, as lists;
+    first the bracket search of :mod:`.bracket_roots` where their Bernstein coefficients
+    on [0, hi_t] ``B`` are given (its root where it is certain)."""
+    if B is not None:
+        r = _bracket_first(rows, B, hi_t)
+        if r is not None:
+            return r
     return _polish_lists(_cands_small(rows, hi_t), hi_t)
 
 
