@@ -38,7 +38,9 @@ from __future__ import annotations
 
 import math
 
-from .polynomials import T_MIN
+import numpy as np
+
+from .polynomials import _EXPF, T_MIN
 
 #: An interval is free of roots if all its Bernstein coefficients have one sign and are
 #: larger than this (relative to the largest): see the module docstring.
@@ -47,8 +49,14 @@ EXCLUDE_REL = 1e-7
 #: Bernstein coefficients exceed this relative to the largest coefficient, with one sign,
 #: and the end values too (rounding of the coefficients is ~1e-15 relative).
 MONO_REL = 1e-10
+#: Every threshold is at least this times sum_k |c_k| H^k, the size of the terms the
+#: Bernstein coefficients are made of (their rounding is ~1e-15 of it).
+FLOOR_REL = 1e-12
 #: Subdivision levels (the narrowest interval is 2^-MAX_DEPTH of the step).
 MAX_DEPTH = 8
+#: A Newton step below this (relative) is the last: the root is at rounding level
+#: (the step is rounding noise, a few ulp).
+CONVERGED = 2e-15
 #: Newton iterations in a bracket before giving up (the general route takes over).
 MAX_ITER = 100
 
@@ -66,12 +74,13 @@ def _split(B):
     return L, R
 
 
-def _classify(B):
-    """0: no root on the interval; 1: one simple root (certain); 2: undecided."""
+def _classify(B, floor):
+    """0: no root on the interval; 1: one simple root (certain); 2: undecided (``floor``:
+    the rounding floor of the row's coefficients, see FLOOR_REL)."""
     mx = max(map(abs, B))
     if mx == 0.0:
         return 2
-    tol = EXCLUDE_REL * mx
+    tol = max(EXCLUDE_REL * mx, floor)
     b0 = B[0]
     if b0 > tol:
         if min(B) > tol:
@@ -79,7 +88,7 @@ def _classify(B):
     elif b0 < -tol:
         if max(B) < -tol:
             return 0
-    mt = MONO_REL * mx
+    mt = max(MONO_REL * mx, floor)
     bn = B[-1]
     if not ((b0 > mt and bn < -mt) or (b0 < -mt and bn > mt)):
         return 2
@@ -89,25 +98,36 @@ def _classify(B):
     return 1 if max(dif) < -mt else 2
 
 
-def _polish(c, lo, hi, flo, fhi):
+def _hval(top, rc, t):
+    """Value at t of the row with top coefficient ``top`` and the others reversed."""
+    f = top
+    for v in rc:
+        f = f * t + v
+    return f
+
+
+def _polish(c, lo, hi):
     """The root of row c (Taylor coefficients, ascending) in the bracket [lo, hi], where
-    c is strictly monotone and c(lo) has the sign of ``flo`` (``flo``, ``fhi``: the end
-    values, for the first point, by regula falsi): Newton steps, bisection
-    where a step leaves the bracket, until the step is below the last bits; None if it
-    does not converge."""
-    rc = c[::-1]
-    dc = [k * v for k, v in enumerate(c)][:0:-1]
-    pos = flo > 0
-    t = 0.5 * (lo + hi) if fhi == flo else lo - flo * (hi - lo) / (fhi - flo)
+    c is strictly monotone with end values of opposite signs: Newton steps from the
+    regula falsi point, bisection where a step leaves the bracket, until the step is
+    rounding noise; None if the end values do not have opposite signs or it does not
+    converge.  A function of (c, lo, hi) alone: every route through the search that
+    finds the same bracket gives the same root, bit for bit."""
+    top = c[-1]
+    rc = c[-2::-1]
+    flo, fhi = _hval(top, rc, lo), _hval(top, rc, hi)
+    if not ((flo > 0.0 and fhi < 0.0) or (flo < 0.0 and fhi > 0.0)):
+        return None
+    pos = flo > 0.0
+    t = lo - flo * (hi - lo) / (fhi - flo)
     if not lo < t < hi:
         t = 0.5 * (lo + hi)
     for _ in range(MAX_ITER):
-        f = 0.0
-        for v in rc:
-            f = f * t + v
+        f = top                               # value and derivative (Horner)
         g = 0.0
-        for v in dc:
-            g = g * t + v
+        for v in rc:
+            g = g * t + f
+            f = f * t + v
         if f == 0.0:
             return t
         if (f > 0.0) == pos:
@@ -116,41 +136,102 @@ def _polish(c, lo, hi, flo, fhi):
             hi = t
         step = f / g if g != 0.0 else math.inf
         tn = t - step
-        if abs(step) <= 4e-16 * abs(t):
+        if abs(step) <= CONVERGED * abs(t):
             return tn if lo <= tn <= hi else t
         if not lo < tn < hi:
             tn = 0.5 * (lo + hi)
-            if tn == lo or tn == hi:
-                return t
+            if tn == lo or tn == hi or tn == t:
+                return t                      # the bracket is down to adjacent floats
         t = tn
     return None
+
+
+def _row_first(c, stack, H, floor, best):
+    """Search of one row over the intervals ``stack`` ([(k, level, Bernstein
+    coefficients)]: the interval [k, k + 1] H / 2^level, the leftmost last), left to
+    right: ``(first root or inf, start of an undecided interval or inf)``, the search
+    stopping at the first of the two and at intervals starting at or beyond ``best``."""
+    while stack:
+        k, lev, bb = stack.pop()
+        w = H * 2.0 ** -lev
+        a = k * w
+        if a >= best:
+            break                              # left to right: the rest lie beyond
+        kind = _classify(bb, floor)
+        if kind == 0:
+            continue
+        if kind == 1:
+            r = _polish(c, a, (k + 1) * w)
+            if r is None or r <= 1e3 * T_MIN:
+                return math.inf, a
+            return r, math.inf                 # the row's first root
+        if lev >= MAX_DEPTH:
+            return math.inf, a
+        L, R = _split(bb)
+        stack.append((2 * k + 1, lev + 1, R))
+        stack.append((2 * k, lev + 1, L))
+    return math.inf, math.inf
 
 
 def first_root(rows, B, H):
     """The smallest root in (T_MIN, H] of the rows (lists of ascending Taylor
     coefficients in t) given their Bernstein coefficients ``B`` on [0, H]; ``inf`` if
-    none; None where the subdivision leaves it undecided (see the module docstring)."""
-    best = math.inf
+    none; None where an interval starting before it is undecided (see the module
+    docstring; the answer does not depend on the order of the rows)."""
+    best = amb = math.inf
     for c, b in zip(rows, B):
-        stack = [(0.0, H, b, 0)]
-        while stack:
-            a, w, bb, depth = stack.pop()
-            if a >= best:
-                break                          # left to right: the rest lie beyond
-            kind = _classify(bb)
-            if kind == 0:
-                continue
-            if kind == 1:
-                r = _polish(c, a, min(a + w, H), bb[0], bb[-1])
-                if r is None or r <= 1e3 * T_MIN:
-                    return None
-                if r < best:
-                    best = r
-                break                          # the row's first root
-            if depth >= MAX_DEPTH:
-                return None
-            L, R = _split(bb)
-            h = 0.5 * w
-            stack.append((a + h, h, R, depth + 1))
-            stack.append((a, h, L, depth + 1))
-    return best
+        floor = 0.0
+        p = 1.0
+        for v in c:
+            floor += abs(v) * p
+            p *= H
+        r, u = _row_first(c, [(0, 0, b)], H, floor * FLOOR_REL, best)
+        best, amb = min(best, r), min(amb, u)
+    return None if amb < best else best
+
+
+#: Levels of the first subdivision of a large batch, all rows at once (one product).
+LEVELS = 3
+_SPLIT_W: dict = {}
+
+
+def _split_matrix(n: int) -> np.ndarray:
+    """(n, 2^LEVELS n): Bernstein coefficients on [0, H] to those on the 2^LEVELS equal
+    subintervals, side by side (the de Casteljau halvings as one linear map, cached)."""
+    W = _SPLIT_W.get(n)
+    if W is None:
+        W = np.zeros((n, (2 ** LEVELS) * n))
+        for k in range(n):
+            parts = [[1.0 if q == k else 0.0 for q in range(n)]]
+            for _ in range(LEVELS):
+                parts = [h for P in parts for h in _split(P)]
+            W[k] = np.concatenate(parts)
+        _SPLIT_W[n] = W
+    return W
+
+
+def first_root_batch(C: np.ndarray, B: np.ndarray, H: float):
+    """:func:`first_root` for a batch (array ``C`` of Taylor rows, ``B`` their Bernstein
+    coefficients on [0, H]): the first LEVELS halvings of every row in one product, the
+    intervals without roots excluded at once (a row without any interval left has no
+    root); the other rows in the order of their first interval that may hold a root,
+    each searched as in :func:`first_root` (the same result, bit for bit), until that
+    interval starts beyond the best root found."""
+    m, n = C.shape
+    K = 2 ** LEVELS
+    S = (B @ _split_matrix(n)).reshape(m, K, n)
+    floor = FLOOR_REL * (np.abs(C) @ (H ** _EXPF[:n]))
+    tol = np.maximum(EXCLUDE_REL * np.abs(S).max(axis=2), floor[:, None])
+    excl = (S.min(axis=2) > tol) | (S.max(axis=2) < -tol)
+    first = np.where(excl.all(axis=1), K, excl.argmin(axis=1))
+    w = H * 2.0 ** -LEVELS
+    best = amb = math.inf
+    fl = floor.tolist()
+    for r in np.argsort(first, kind="stable").tolist():
+        j = int(first[r])
+        if j == K or j * w >= best:
+            break
+        # (searched from [0, H] as by first_root: the same brackets, the same roots)
+        t, u = _row_first(C[r].tolist(), [(0, 0, B[r].tolist())], H, fl[r], best)
+        best, amb = min(best, t), min(amb, u)
+    return None if amb < best else best

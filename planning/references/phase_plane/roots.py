@@ -17,6 +17,7 @@ from numpy._core._multiarray_umath import c_einsum
 from numpy.linalg import _umath_linalg
 
 from .bracket_roots import first_root as _bracket_first
+from .bracket_roots import first_root_batch as _bracket_batch
 from .polynomials import _EXP, _EXPF, IMAG_TOL, SIGN_ZERO, T_MIN, lead_zeros, shift_rows
 
 
@@ -220,6 +221,9 @@ def _first_root_batch(C: np.ndarray, off: float, hi_t: float) -> float:
     sig = A_ > 1e-14 * A_.max(axis=1, keepdims=True)
     n = int((C.shape[1] - sig[:, ::-1].argmax(axis=1)).max())
     C = C[:, :n]                              # the width one call would use (padding D)
+    r = _bracket_batch(C, (C * hi_t ** _EXPF[:n]) @ _bernstein_matrix(n), hi_t)
+    if r is not None:                         # certain (see bracket_roots)
+        return r
     done = np.zeros(m, bool)
     cands = []
     sure = math.inf                           # roots certain by the bracket search
