@@ -258,7 +258,10 @@ def curve_value(c: Curve, x: float) -> float:
 
 def signs(pc: Piece, x0: float, d: int) -> np.ndarray:
     """Side signs of the moving joints' q' and of the pair cross terms beyond x0."""
-    return side_signs(pc.sign_batch, pc.sign_bound, x0, d)
+    bound = pc.cache.get("sign_bound")
+    if bound is None:
+        bound = pc.cache["sign_bound"] = np.asarray(pc.sign_bound, float)
+    return side_signs(pc.sign_batch, bound, x0, d)
 
 
 def free_curve(pc: Piece, A, x0: float, w, d: int, sp: float, j: int) -> Curve:

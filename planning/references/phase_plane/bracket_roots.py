@@ -146,6 +146,39 @@ def _polish(c, lo, hi):
     return None
 
 
+def _beyond(c, a, t, floor):
+    """In a bracket [a, b] where row c is monotone with one root, and a < t < b: the
+    root lies clearly beyond t (c(t) has the sign of c(a), both above 1e3 floor: no
+    rounding can reverse that, so the answer does not depend on which other rows set
+    t)."""
+    top = c[-1]
+    rc = c[-2::-1]
+    fa, ft = _hval(top, rc, a), _hval(top, rc, t)
+    lim = 1e3 * floor
+    return (fa > lim and ft > lim) or (fa < -lim and ft < -lim)
+
+
+def _canonical(c, k, lev, H):
+    """The bracket (k, lev) of a root (row c monotone on it, one sign change), narrowed
+    to level LEVELS by the signs of c at the midpoints (Horner, at the same points on
+    every route) where it is wider: the bracket the polish starts from, and so its result,
+    is the same whether the search decided the row at level 0 or at LEVELS (the large
+    batches start there).  ``(t, -1)`` where c vanishes exactly at a midpoint t."""
+    if lev >= LEVELS:
+        return k, lev
+    top = c[-1]
+    rc = c[-2::-1]
+    pos = _hval(top, rc, k * (H * 2.0 ** -lev)) > 0.0
+    while lev < LEVELS:
+        lev += 1
+        m = (2 * k + 1) * (H * 2.0 ** -lev)
+        fm = _hval(top, rc, m)
+        if fm == 0.0:
+            return m, -1
+        k = 2 * k + 1 if (fm > 0.0) == pos else 2 * k
+    return k, lev
+
+
 def _row_first(c, stack, H, floor, best):
     """Search of one row over the intervals ``stack`` ([(k, level, Bernstein
     coefficients)]: the interval [k, k + 1] H / 2^level, the leftmost last), left to
@@ -161,7 +194,14 @@ def _row_first(c, stack, H, floor, best):
         if kind == 0:
             continue
         if kind == 1:
-            r = _polish(c, a, (k + 1) * w)
+            if best < (k + 1) * w and _beyond(c, a, best, floor):
+                return math.inf, math.inf      # its root lies beyond best: not needed
+            k, lev = _canonical(c, k, lev, H)
+            if lev < 0:
+                r = k                          # a root exactly on a subdivision point
+            else:
+                w = H * 2.0 ** -lev
+                r = _polish(c, k * w, (k + 1) * w)
             if r is None or r <= 1e3 * T_MIN:
                 return math.inf, a
             return r, math.inf                 # the row's first root
@@ -215,8 +255,9 @@ def first_root_batch(C: np.ndarray, B: np.ndarray, H: float):
     coefficients on [0, H]): the first LEVELS halvings of every row in one product, the
     intervals without roots excluded at once (a row without any interval left has no
     root); the other rows in the order of their first interval that may hold a root,
-    each searched as in :func:`first_root` (the same result, bit for bit), until that
-    interval starts beyond the best root found."""
+    each searched as in :func:`first_root` from there (the same brackets, narrowed to
+    that level, so the same roots bit for bit), until that interval starts beyond the
+    best root found."""
     m, n = C.shape
     K = 2 ** LEVELS
     S = (B @ _split_matrix(n)).reshape(m, K, n)
@@ -231,7 +272,10 @@ def first_root_batch(C: np.ndarray, B: np.ndarray, H: float):
         j = int(first[r])
         if j == K or j * w >= best:
             break
-        # (searched from [0, H] as by first_root: the same brackets, the same roots)
-        t, u = _row_first(C[r].tolist(), [(0, 0, B[r].tolist())], H, fl[r], best)
+        # (from the intervals of level LEVELS: the brackets first_root polishes in)
+        Sr = S[r].tolist()
+        ex = excl[r].tolist()
+        stack = [(q, LEVELS, Sr[q]) for q in range(K - 1, j - 1, -1) if not ex[q]]
+        t, u = _row_first(C[r].tolist(), stack, H, fl[r], best)
         best, amb = min(best, t), min(amb, u)
     return None if amb < best else best

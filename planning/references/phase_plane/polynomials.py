@@ -333,15 +333,12 @@ def side_sign(P: np.ndarray, x0: float, d: int) -> float:
 
 def side_signs(C: np.ndarray, bound: np.ndarray, x0: float, d: int) -> np.ndarray:
     """:func:`side_sign` of every row of ``C``; ``bound`` = ``|C| @ 2**k`` (precomputed)."""
-    v = (C @ (x0 ** _EXPF[:C.shape[1]])).tolist()
-    bl = bound.tolist() if isinstance(bound, np.ndarray) else bound
-    out = []
-    for r, vr in enumerate(v):                # np.sign and the near test, in plain floats
-        if abs(vr) <= SIGN_ZERO * bl[r]:
-            out.append(side_sign(C[r], x0, d))
-        else:
-            out.append(1.0 if vr > 0 else (-1.0 if vr < 0 else (0.0 if vr == 0 else vr)))
-    return np.array(out)
+    v = C @ (x0 ** _EXPF[:C.shape[1]])
+    out = np.sign(v)
+    near = (np.abs(v) <= SIGN_ZERO * np.asarray(bound)).nonzero()[0]
+    for r in near.tolist():                   # next to a zero: the shifted row's lead
+        out[r] = side_sign(C[r], x0, d)
+    return out
 
 
 def stack(polys, width: int | None = None) -> np.ndarray:

@@ -557,11 +557,13 @@ def _lead_order(r: list, n: int, nonzero: bool):
     point (its leading coefficients below SIGN_ZERO of the largest, confirmed by
     :func:`lead_zeros` unless the row is known ``nonzero`` there), or None when no factor
     of degree >= 1 is left (an all-zero row included)."""
-    ac = [abs(v) for v in r]
-    mx = max(ac)
+    mx = max(map(abs, r))
     if mx == 0.0:
         return None
     t = SIGN_ZERO * mx
+    if abs(r[0]) > t:                          # (the common case: no zero at the point)
+        return None if n <= 1 else 0
+    ac = [abs(v) for v in r]
     i0 = 0
     while not ac[i0] > t:
         i0 += 1
