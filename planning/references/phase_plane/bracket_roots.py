@@ -179,17 +179,20 @@ def _canonical(c, k, lev, H):
     return k, lev
 
 
-def _row_first(c, stack, H, floor, best):
+def _row_first(c, stack, H, floor, best, lo=-math.inf):
     """Search of one row over the intervals ``stack`` ([(k, level, Bernstein
     coefficients)]: the interval [k, k + 1] H / 2^level, the leftmost last), left to
-    right: ``(first root or inf, start of an undecided interval or inf)``, the search
-    stopping at the first of the two and at intervals starting at or beyond ``best``."""
+    right: ``(first root >= lo or inf, start of an undecided interval or inf)``, the
+    search stopping at the first of the two and at intervals starting at or beyond
+    ``best``; intervals ending before ``lo`` are passed over."""
     while stack:
         k, lev, bb = stack.pop()
         w = H * 2.0 ** -lev
         a = k * w
         if a >= best:
             break                              # left to right: the rest lie beyond
+        if (k + 1) * w < lo:
+            continue
         kind = _classify(bb, floor)
         if kind == 0:
             continue
@@ -204,6 +207,8 @@ def _row_first(c, stack, H, floor, best):
                 r = _polish(c, k * w, (k + 1) * w)
             if r is None or r <= 1e3 * T_MIN:
                 return math.inf, a
+            if r < lo:
+                continue                       # the bracket's one root lies before lo
             return r, math.inf                 # the row's first root
         if lev >= MAX_DEPTH:
             return math.inf, a
@@ -228,6 +233,24 @@ def first_root(rows, B, H):
         r, u = _row_first(c, [(0, 0, b)], H, floor * FLOOR_REL, best)
         best, amb = min(best, r), min(amb, u)
     return None if amb < best else best
+
+
+def first_roots_each(rows, B, H, lo):
+    """Per row: its smallest root in [lo_r, H_r] (and in (T_MIN, H_r]), given its
+    Bernstein coefficients on [0, H_r] (lists), ``inf`` if none; None if any row is
+    undecided there."""
+    out = []
+    for c, b, h, low in zip(rows, B, H, lo):
+        floor = 0.0
+        p = 1.0
+        for v in c:
+            floor += abs(v) * p
+            p *= h
+        r, u = _row_first(c, [(0, 0, b)], h, floor * FLOOR_REL, math.inf, low)
+        if u < r:
+            return None
+        out.append(r)
+    return out
 
 
 #: Levels of the first subdivision of a large batch, all rows at once (one product).

@@ -18,6 +18,7 @@ from numpy.linalg import _umath_linalg
 
 from .bracket_roots import first_root as _bracket_first
 from .bracket_roots import first_root_batch as _bracket_batch
+from .bracket_roots import first_roots_each as _bracket_each
 from .polynomials import _EXP, _EXPF, IMAG_TOL, SIGN_ZERO, T_MIN, lead_zeros, shift_rows
 
 
@@ -217,13 +218,14 @@ def _first_root_batch(C: np.ndarray, off: float, hi_t: float) -> float:
     if off != 0.0:
         got = _real_roots(C, off, hi_t)
         return math.inf if got is None else _polish_min([got], off, hi_t)
+    # the bracket search first, on the full rows (as the plain-float route has them)
+    r = _bracket_batch(C, _bernstein_np(C, hi_t), hi_t)
+    if r is not None:                         # certain (see bracket_roots)
+        return r
     A_ = np.abs(C)
     sig = A_ > 1e-14 * A_.max(axis=1, keepdims=True)
     n = int((C.shape[1] - sig[:, ::-1].argmax(axis=1)).max())
     C = C[:, :n]                              # the width one call would use (padding D)
-    r = _bracket_batch(C, (C * hi_t ** _EXPF[:n]) @ _bernstein_matrix(n), hi_t)
-    if r is not None:                         # certain (see bracket_roots)
-        return r
     done = np.zeros(m, bool)
     cands = []
     sure = math.inf                           # roots certain by the bracket search
@@ -269,9 +271,14 @@ def _bernstein_matrix(n: int) -> np.ndarray:
 _BERN: dict = {}
 
 
+def _bernstein_np(C: np.ndarray, span: float) -> np.ndarray:
+    """Bernstein coefficients of the rows of ``C`` on [0, span]."""
+    return (C * span ** _EXPF[:C.shape[1]]) @ _bernstein_matrix(C.shape[1])
+
+
 def _bernstein(C: np.ndarray, span: float) -> list:
     """Bernstein coefficients of the rows of ``C`` on [0, span], as lists."""
-    return ((C * span ** _EXPF[:C.shape[1]]) @ _bernstein_matrix(C.shape[1])).tolist()
+    return _bernstein_np(C, span).tolist()
 
 
 def _no_root_screen(C: np.ndarray, span: float) -> np.ndarray:
@@ -573,9 +580,10 @@ def _lead_order(r: list, n: int, nonzero: bool):
 
 
 def _roots_each_small(rows: list, n: int, lo: list, hi: list, nonzero=None) -> np.ndarray:
-    """:func:`earliest_roots_each` after the shift for a few rows given as lists: the same
-    arithmetic in plain floats (the Bernstein product, the eigenvalues and Newton's sums
-    stay the same numpy calls on the same arrays), so the same result."""
+    """:func:`earliest_roots_each` after the shift for a few rows given as lists: the
+    Bernstein screen in plain floats, then the bracket search of :mod:`.bracket_roots`
+    (each row's first root at or beyond its lower bound, where certain) or else the same
+    eigenvalues and Newton steps as the batched route."""
     out = [math.inf] * len(rows)
     kr, kc, khi, klo = [], [], [], []
     for k, r in enumerate(rows):              # divide out the zeros at the current point
@@ -595,6 +603,13 @@ def _roots_each_small(rows: list, n: int, lo: list, hi: list, nonzero=None) -> n
         if not (all(v > tol for v in b) or all(v < -tol for v in b)):
             live.append(q)
     if not live:
+        return np.array(out)
+    got = _bracket_each([kc[q] for q in live], [B[q] for q in live], [khi[q] for q in live],
+                        [klo[q] for q in live])
+    if got is not None:                       # certain (see bracket_roots)
+        for q, v in zip(live, got):
+            if v < math.inf:
+                out[kr[q]] = min(v, hi[kr[q]])
         return np.array(out)
     cands = _cands_small([kc[q] for q in live], max(khi[q] for q in live), index=True)
     if not cands:
