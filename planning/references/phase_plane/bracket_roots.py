@@ -253,6 +253,37 @@ def first_roots_each(rows, B, H, lo):
     return out
 
 
+def all_roots(c, b, H):
+    """Every root of row c in (0, H] (ascending), given its Bernstein coefficients ``b``
+    on [0, H]; None where an interval stays undecided (or a root lies at the point)."""
+    floor = 0.0
+    p = 1.0
+    for v in c:
+        floor += abs(v) * p
+        p *= H
+    floor *= FLOOR_REL
+    out = []
+    stack = [(0, 0, b)]
+    while stack:
+        k, lev, bb = stack.pop()
+        kind = _classify(bb, floor)
+        if kind == 0:
+            continue
+        if kind == 2:
+            if lev >= MAX_DEPTH:
+                return None
+            L, R = _split(bb)
+            stack.append((2 * k + 1, lev + 1, R))
+            stack.append((2 * k, lev + 1, L))
+            continue
+        w = H * 2.0 ** -lev
+        r = _polish(c, k * w, (k + 1) * w)
+        if r is None or r <= 1e3 * T_MIN:
+            return None
+        out.append(r)
+    return out
+
+
 #: Levels of the first subdivision of a large batch, all rows at once (one product).
 LEVELS = 3
 _SPLIT_W: dict = {}

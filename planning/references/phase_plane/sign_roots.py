@@ -31,8 +31,9 @@ import math
 
 import numpy as np
 
+from .bracket_roots import all_roots
 from .polynomials import _EXPF
-from .roots import STAGE_ROWS, _cands_small, _newton, _real_roots, earliest_root
+from .roots import STAGE_ROWS, _bernstein_matrix, _cands_small, _newton, _real_roots, earliest_root
 
 #: A root within this (in x, pieces have unit length) of the current point is the point
 #: itself (the batched search divides such a zero out as a leading Taylor zero).
@@ -59,7 +60,10 @@ def prepare(pcs) -> None:
     with the row of each, into ``pc.cache["sign_roots"]``: one batched eigenvalue call
     for all pieces (:func:`.roots._real_roots`, or its plain-float form for a few rows),
     each row reflected for the side x < 0 of its piece's origin, after the exact zeros
-    at the origin are divided out; Newton-polished on the rows themselves."""
+    at the origin are divided out; Newton-polished on the rows themselves.  First the
+    bracket search of :mod:`.bracket_roots` on each row and side (every root simple and
+    isolated: polished to convergence); the eigenvalues where it leaves a row
+    undecided."""
     todo = [pc for pc in pcs if "sign_roots" not in pc.cache]
     rows, tags, found = [], [], {id(pc): ([], []) for pc in todo}
     for pc in todo:
@@ -85,6 +89,17 @@ def prepare(pcs) -> None:
         n = max(len(c) for c in rows)
         rows = [c + [0.0] * (n - len(c)) for c in rows]
         hi = max(max(pc.x_hi, -pc.x_lo) for pc in todo)
+        got = _bracketed(rows, tags, n)
+        if got is not None:                   # every row decided by the bracket search
+            for q, xs in enumerate(got):
+                pc, r, side = tags[q]
+                for v in xs:
+                    x = side * v
+                    if pc.x_lo <= x <= pc.x_hi:
+                        found[id(pc)][0].append(x)
+                        found[id(pc)][1].append(r)
+            rows = ()
+    if rows:
         if len(rows) <= STAGE_ROWS:           # a few rows: the plain-float route
             got = _cands_small(rows, hi, index=True)
             if got:
@@ -106,6 +121,22 @@ def prepare(pcs) -> None:
         xs, rs = found[id(pc)]
         order = sorted(range(len(xs)), key=xs.__getitem__)
         pc.cache["sign_roots"] = ([xs[q] for q in order], [rs[q] for q in order])
+
+
+def _bracketed(rows, tags, n):
+    """All roots of each row on its side of its piece, (0, extent], by the bracket search
+    of :mod:`.bracket_roots` (simple roots, polished to convergence), or None if some row
+    is undecided there (a multiple root, a root at an end): then the eigenvalue route."""
+    lims = [pc.x_hi if side > 0 else -pc.x_lo for pc, _, side in tags]
+    B = ((np.array(rows) * np.array(lims)[:, None] ** _EXPF[:n])
+         @ _bernstein_matrix(n)).tolist()
+    out = []
+    for c, b, lim in zip(rows, B, lims):
+        got = all_roots(c, b, lim)
+        if got is None:
+            return None
+        out.append(got)
+    return out
 
 
 def sign_roots(pc):
