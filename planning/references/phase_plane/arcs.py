@@ -506,11 +506,14 @@ def free_event_nonzero(pc: Piece, V, c: Curve, A=None, C=None) -> np.ndarray:
     out = np.zeros(2 * na + len(pc.vfin), bool)
     w = float(c.nloc[0])
     Di = pval(pc.P[i], c.x0) ** 2
-    if not (math.isfinite(w) and Di > D_ZERO * amax(pc.D[i])):
+    dz = pc.cache.get("d_zero")              # D_ZERO max|D_j| per joint (path only)
+    if dz is None:
+        dz = pc.cache["d_zero"] = [D_ZERO * amax(Dj) for Dj in pc.D]
+    if not (math.isfinite(w) and Di > dz[i]):
         return out                            # next to a zero of q_i' (a stop): Taylor test
     for r, m in enumerate(pc.vfin):
         Dm = 1.0 if m == i else pval(pc.P[m], c.x0) ** 2
-        if m != i and not Dm > D_ZERO * amax(pc.D[m]):
+        if m != i and not Dm > dz[m]:
             continue
         t1 = V[m] ** 2 * (1.0 if m == i else Di)
         t2 = w * Dm
