@@ -26,6 +26,14 @@ current point) the answer is None and the caller takes the general route, so the
 result is the general route's root wherever the two could differ: the same simple
 root, polished to convergence instead of by two Newton steps (a few ulp apart).
 
+Used by :func:`.roots.earliest_root` (:func:`first_root` for a few rows,
+:func:`first_root_batch` for many: its first LEVELS halvings in one product), by
+:func:`.roots.earliest_roots_each` (:func:`first_roots_each`, a lower bound per row) and
+by :func:`.sign_roots.prepare` (:func:`all_roots`).  A root is polished in the bracket
+of level >= LEVELS that holds it (:func:`_canonical`), from that bracket only: the small,
+staged and one-call routes of the event search give the same root bit for bit
+(tests/planning/test_phase_plane.py::test_event_search_paths_identical).
+
 ``EXCLUDE_REL`` is far above rounding (1e-14 is the screen of the whole interval): a
 pair :math:`r \pm i\varepsilon` sitting at a subdivision point leaves the end
 coefficient there at about :math:`\varepsilon^2` of the interval's scale, so an
