@@ -51,7 +51,7 @@ from .polynomials import (
     pval,
     shift,
     shift_rows,
-    side_signs,
+    side_signs_both,
     square_series,
     stack,
 )
@@ -257,11 +257,19 @@ def curve_value(c: Curve, x: float) -> float:
 
 
 def signs(pc: Piece, x0: float, d: int) -> np.ndarray:
-    """Side signs of the moving joints' q' and of the pair cross terms beyond x0."""
+    """Side signs of the moving joints' q' and of the pair cross terms beyond x0 (kept
+    per point where they hold on both sides: the forward pass meets the backward pass's
+    event points again)."""
+    got = pc.cache.get(("sg", x0))
+    if got is not None:
+        return got
     bound = pc.cache.get("sign_bound")
     if bound is None:
         bound = pc.cache["sign_bound"] = np.asarray(pc.sign_bound, float)
-    return side_signs(pc.sign_batch, bound, x0, d)
+    sg, both = side_signs_both(pc.sign_batch, bound, x0, d)
+    if both:
+        pc.cache[("sg", x0)] = sg
+    return sg
 
 
 def free_curve(pc: Piece, A, x0: float, w, d: int, sp: float, j: int) -> Curve:

@@ -333,12 +333,18 @@ def side_sign(P: np.ndarray, x0: float, d: int) -> float:
 
 def side_signs(C: np.ndarray, bound: np.ndarray, x0: float, d: int) -> np.ndarray:
     """:func:`side_sign` of every row of ``C``; ``bound`` = ``|C| @ 2**k`` (precomputed)."""
+    return side_signs_both(C, bound, x0, d)[0]
+
+
+def side_signs_both(C: np.ndarray, bound: np.ndarray, x0: float, d: int):
+    """:func:`side_signs` and whether they hold on both sides of x0 (no row near a zero
+    there: each sign is that of the row's value at x0, whatever the direction)."""
     v = C @ (x0 ** _EXPF[:C.shape[1]])
     out = np.sign(v)
     near = (np.abs(v) <= SIGN_ZERO * np.asarray(bound)).nonzero()[0]
     for r in near.tolist():                   # next to a zero: the shifted row's lead
         out[r] = side_sign(C[r], x0, d)
-    return out
+    return out, not near.size
 
 
 def stack(polys, width: int | None = None) -> np.ndarray:
