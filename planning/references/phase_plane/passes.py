@@ -50,10 +50,12 @@ from .arcs import (
 from .meets import deflated_zi, meet_series_nz
 from .polynomials import (
     _EXPF,
+    SQUARE_ZERO,
     amax,
     compare,
     laurent_value,
     pval,
+    shift,
     shift_rows,
     stack,
 )
@@ -423,8 +425,20 @@ class Solver:
         pc = self.pcs[k]
         w = np.zeros(pc.dof)
         sg = signs(pc, x0, d)
-        vals = [laurent_value(L) for c in free_curves(pc, self.A, x0, w, d, sg)
-                if (L := curve_series(c, x0)) is not None]
+        vals = []
+        for n, j in enumerate(pc.act):
+            if sg[n] == 0.0:
+                continue
+            # q_j'(x0) clear of zero (square_series' test): D(x0) > 0 and N(x0) = w_j = 0,
+            # so the arc's series starts at a positive power: its value is 0.0 exactly
+            p = shift(pc.P[j], x0)
+            sc = amax(p)
+            if sc > 0.0 and abs(float(p[0])) > SQUARE_ZERO * sc:
+                vals.append(0.0)
+                continue
+            L = curve_series(free_curve(pc, self.A, x0, w, d, sg[n], j), x0)
+            if L is not None:
+                vals.append(laurent_value(L))
         return (min(vals) if vals else 0.0), w
 
     def _step_free(self, pc, k, x, d, span, c, useg):
