@@ -51,7 +51,7 @@ from .polynomials import (
     pval,
     shift,
     shift_rows,
-    side_signs,
+    side_signs_both,
     square_series,
     stack,
 )
@@ -257,8 +257,19 @@ def curve_value(c: Curve, x: float) -> float:
 
 
 def signs(pc: Piece, x0: float, d: int) -> np.ndarray:
-    """Side signs of the moving joints' q' and of the pair cross terms beyond x0."""
-    return side_signs(pc.sign_batch, pc.sign_bound, x0, d)
+    """Side signs of the moving joints' q' and of the pair cross terms beyond x0 (kept
+    per point where they hold on both sides: the forward pass meets the backward pass's
+    event points again)."""
+    got = pc.cache.get(("sg", x0))
+    if got is not None:
+        return got
+    bound = pc.cache.get("sign_bound")
+    if bound is None:
+        bound = pc.cache["sign_bound"] = np.asarray(pc.sign_bound, float)
+    sg, both = side_signs_both(pc.sign_batch, bound, x0, d)
+    if both:
+        pc.cache[("sg", x0)] = sg
+    return sg
 
 
 def free_curve(pc: Piece, A, x0: float, w, d: int, sp: float, j: int) -> Curve:
@@ -503,11 +514,14 @@ def free_event_nonzero(pc: Piece, V, c: Curve, A=None, C=None) -> np.ndarray:
     out = np.zeros(2 * na + len(pc.vfin), bool)
     w = float(c.nloc[0])
     Di = pval(pc.P[i], c.x0) ** 2
-    if not (math.isfinite(w) and Di > D_ZERO * amax(pc.D[i])):
+    dz = pc.cache.get("d_zero")              # D_ZERO max|D_j| per joint (path only)
+    if dz is None:
+        dz = pc.cache["d_zero"] = [D_ZERO * amax(Dj) for Dj in pc.D]
+    if not (math.isfinite(w) and Di > dz[i]):
         return out                            # next to a zero of q_i' (a stop): Taylor test
     for r, m in enumerate(pc.vfin):
         Dm = 1.0 if m == i else pval(pc.P[m], c.x0) ** 2
-        if m != i and not Dm > D_ZERO * amax(pc.D[m]):
+        if m != i and not Dm > dz[m]:
             continue
         t1 = V[m] ** 2 * (1.0 if m == i else Di)
         t2 = w * Dm

@@ -16,6 +16,9 @@ import numpy as np
 from numpy._core._multiarray_umath import c_einsum
 from numpy.linalg import _umath_linalg
 
+from .bracket_roots import first_root as _bracket_first
+from .bracket_roots import first_root_batch as _bracket_batch
+from .bracket_roots import first_roots_each as _bracket_each
 from .polynomials import _EXP, _EXPF, IMAG_TOL, SIGN_ZERO, T_MIN, lead_zeros, shift_rows
 
 
@@ -211,16 +214,21 @@ def _first_root_batch(C: np.ndarray, off: float, hi_t: float) -> float:
     lie far apart on the interval and the next event is near)."""
     m = C.shape[0]
     if m <= STAGE_ROWS and off == 0.0:         # a few rows: the plain-float route
-        return _first_root_small(C.tolist(), C.shape[1], hi_t)
+        return _first_root_small(C.tolist(), C.shape[1], hi_t, _bernstein(C, hi_t))
     if off != 0.0:
         got = _real_roots(C, off, hi_t)
         return math.inf if got is None else _polish_min([got], off, hi_t)
+    # the bracket search first, on the full rows (as the plain-float route has them)
+    r = _bracket_batch(C, _bernstein_np(C, hi_t), hi_t)
+    if r is not None:                         # certain (see bracket_roots)
+        return r
     A_ = np.abs(C)
     sig = A_ > 1e-14 * A_.max(axis=1, keepdims=True)
     n = int((C.shape[1] - sig[:, ::-1].argmax(axis=1)).max())
     C = C[:, :n]                              # the width one call would use (padding D)
     done = np.zeros(m, bool)
     cands = []
+    sure = math.inf                           # roots certain by the bracket search
     for frac in STAGES:
         h = hi_t * frac
         live = ~done
@@ -229,14 +237,19 @@ def _first_root_batch(C: np.ndarray, off: float, hi_t: float) -> float:
         idx = live.nonzero()[0]
         if idx.size:
             if idx.size <= STAGE_ROWS:
-                cands += _cands_small(C[idx].tolist(), hi_t, width=n)
+                Ci = C[idx]
+                r = _bracket_first(Ci.tolist(), _bernstein(Ci, hi_t), hi_t)
+                if r is None:
+                    cands += _cands_small(Ci.tolist(), hi_t, width=n)
+                else:
+                    sure = min(sure, r)
             else:
                 got = _real_roots(C[idx], 0.0, hi_t, width=n)
                 if got is not None:
                     cands += list(zip(got[0].tolist(), got[1].tolist()))
             done[idx] = True
-        if cands:
-            best = _polish_lists(list(cands), hi_t)
+        if cands or sure < math.inf:
+            best = min(_polish_lists(list(cands), hi_t), sure)
             if best <= h or frac == 1.0:
                 return best
     return math.inf
@@ -256,6 +269,16 @@ def _bernstein_matrix(n: int) -> np.ndarray:
 
 
 _BERN: dict = {}
+
+
+def _bernstein_np(C: np.ndarray, span: float) -> np.ndarray:
+    """Bernstein coefficients of the rows of ``C`` on [0, span]."""
+    return (C * span ** _EXPF[:C.shape[1]]) @ _bernstein_matrix(C.shape[1])
+
+
+def _bernstein(C: np.ndarray, span: float) -> list:
+    """Bernstein coefficients of the rows of ``C`` on [0, span], as lists."""
+    return _bernstein_np(C, span).tolist()
 
 
 def _no_root_screen(C: np.ndarray, span: float) -> np.ndarray:
@@ -384,23 +407,30 @@ def _earliest_small(rows: list, n: int, d: int, span: float, nonzero=None) -> fl
         return math.inf
     hi_t = span * (1 + 1e-12) + 1e-14
     B = ((np.array(out) * hi_t ** _EXPF[:n]) @ _bernstein_matrix(n)).tolist()
-    live = []
+    live, liveB = [], []
     for r, b in zip(out, B):                  # the Bernstein screen (_no_root_screen)
         mn, mx = min(b), max(b)
         tol = 1e-14 * max(mx, -mn)
         if not (mn > tol or mx < -tol):
             live.append(r)
+            liveB.append(b)
     if not live:
         return math.inf
     if len(live) > STAGE_ROWS:
         best = _first_root_batch(np.array(live), 0.0, hi_t)
     else:
-        best = _first_root_small(live, n, hi_t)
+        best = _first_root_small(live, n, hi_t, liveB)
     return min(best, span) if best < math.inf else math.inf
 
 
-def _first_root_small(rows: list, n: int, hi_t: float) -> float:
-    """:func:`_real_roots` and :func:`_polish_min` (offset 0) on a few rows, as lists."""
+def _first_root_small(rows: list, n: int, hi_t: float, B=None) -> float:
+    """:func:`_real_roots` and :func:`_polish_min` (offset 0) on a few rows, as lists;
+    first the bracket search of :mod:`.bracket_roots` where their Bernstein coefficients
+    on [0, hi_t] ``B`` are given (its root where it is certain)."""
+    if B is not None:
+        r = _bracket_first(rows, B, hi_t)
+        if r is not None:
+            return r
     return _polish_lists(_cands_small(rows, hi_t), hi_t)
 
 
@@ -534,11 +564,13 @@ def _lead_order(r: list, n: int, nonzero: bool):
     point (its leading coefficients below SIGN_ZERO of the largest, confirmed by
     :func:`lead_zeros` unless the row is known ``nonzero`` there), or None when no factor
     of degree >= 1 is left (an all-zero row included)."""
-    ac = [abs(v) for v in r]
-    mx = max(ac)
+    mx = max(map(abs, r))
     if mx == 0.0:
         return None
     t = SIGN_ZERO * mx
+    if abs(r[0]) > t:                          # (the common case: no zero at the point)
+        return None if n <= 1 else 0
+    ac = [abs(v) for v in r]
     i0 = 0
     while not ac[i0] > t:
         i0 += 1
@@ -548,9 +580,10 @@ def _lead_order(r: list, n: int, nonzero: bool):
 
 
 def _roots_each_small(rows: list, n: int, lo: list, hi: list, nonzero=None) -> np.ndarray:
-    """:func:`earliest_roots_each` after the shift for a few rows given as lists: the same
-    arithmetic in plain floats (the Bernstein product, the eigenvalues and Newton's sums
-    stay the same numpy calls on the same arrays), so the same result."""
+    """:func:`earliest_roots_each` after the shift for a few rows given as lists: the
+    Bernstein screen in plain floats, then the bracket search of :mod:`.bracket_roots`
+    (each row's first root at or beyond its lower bound, where certain) or else the same
+    eigenvalues and Newton steps as the batched route."""
     out = [math.inf] * len(rows)
     kr, kc, khi, klo = [], [], [], []
     for k, r in enumerate(rows):              # divide out the zeros at the current point
@@ -570,6 +603,13 @@ def _roots_each_small(rows: list, n: int, lo: list, hi: list, nonzero=None) -> n
         if not (all(v > tol for v in b) or all(v < -tol for v in b)):
             live.append(q)
     if not live:
+        return np.array(out)
+    got = _bracket_each([kc[q] for q in live], [B[q] for q in live], [khi[q] for q in live],
+                        [klo[q] for q in live])
+    if got is not None:                       # certain (see bracket_roots)
+        for q, v in zip(live, got):
+            if v < math.inf:
+                out[kr[q]] = min(v, hi[kr[q]])
         return np.array(out)
     cands = _cands_small([kc[q] for q in live], max(khi[q] for q in live), index=True)
     if not cands:
