@@ -75,6 +75,21 @@ def _with_cpu(benchmark, f, *args, **kwargs):
 # 26.14, 7-DoF spline 68.27 -> 60.06, UR5 phase_plane 52.23 -> 50.00 (paired ratios 0.955,
 # 0.876, 0.874, 0.960); this file's CPU medians: exam 12.70 -> 11.63, 7-DoF cubic 31.33 ->
 # 25.80, 7-DoF spline 74.39 -> 58.01 ms.  The targets (5 / 20 ms) are still not met.
+# Round 6 (session 9, s9-speed): event roots without eigenvalues where certain
+# (bracket_roots.py): Bernstein subdivision, left to right, proves an interval root-free
+# (one sign, 1e-7 of the largest, 1e-12 of the terms) or holding one simple root
+# (monotone, sign change), polished by bracketed Newton to rounding from a level->=3
+# bracket (all routes of the event search bit-identical); eigenvalues where undecided
+# (tangencies, near-real pairs).  Also the sign-row roots per pass, earliest_roots_each,
+# rest states without series, signs reused by the forward pass.  T within 4.2e-16,
+# switching points 1.4e-15 of main on the 186-problem baseline, structures identical.
+# Paired alternating CPU medians of 50 (load 2-3), main d061e26 -> s9-speed: exam 11.52
+# -> 10.73 ms, 7-DoF cubic 25.11 -> 22.59, 7-DoF spline 58.53 -> 55.31, UR5 retime
+# 52.95 -> 47.37 (paired ratios 0.941, 0.903, 0.947, 0.886).  With it (s9-lead): the
+# pre-processing builds a light piece for the stop search and the pair cross terms in one
+# batch (bit-identical; 7-DoF cubic preprocess 1.90 -> 1.01 ms CPU).  Merged, this file on
+# a quiet machine (wall min / median): exam 10.07 / 10.29 ms, 7-DoF cubic 20.19 / 20.43,
+# 7-DoF spline 50.15 / 50.62, UR5 reference 40.95 / 41.40.  Targets (5 / 20 ms) not met.
 def test_bench_phase_plane_exam_cubic(benchmark):
     # the exam's 2-DoF cubic: target < 5 ms
     path = cubic_hermite_path([np.pi / 2, np.pi], [0, 0], [-2.5, 2.5], [-0.3, -0.1])
