@@ -23,7 +23,7 @@ class _PPolyTiming:
 class _TimedPath(FunctionTrajectory):
     """Path composed with a ruckig s(t), exact derivatives up to jerk."""
 
-    def __init__(self, path, timing: _PPolyTiming, T: float, crossings=None):
+    def __init__(self, path, timing: _PPolyTiming, T: float):
         def f(t, order):
             s = np.clip(timing.d[0](t).reshape(-1), *path.s_range)
             sd, sdd, sddd = (timing.d[k](t).reshape(-1)[:, None] for k in (1, 2, 3))
@@ -41,10 +41,11 @@ class _TimedPath(FunctionTrajectory):
         # consistency check work piece by piece
         times = {float(x) for x in timing.pp.x[1:-1]}
         s_t = PPoly(timing.pp.c.reshape(timing.pp.c.shape[:2]), timing.pp.x)
+        at = dict(zip(s_t.c[-1, :].tolist(), s_t.x[:-1].tolist()))   # s at each knot
         for bp in path.breakpoints[1:-1]:
-            if crossings and bp in crossings:   # known: where s(t) stops at a knot
-                times.add(crossings[bp])        # (a triple root there: solve() errs ~1e-6)
-                continue
+            if bp in at:             # s(t) starts a cubic piece at the breakpoint: there
+                times.add(at[bp])    # (where it stops at a knot, a triple root that
+                continue             # solve() placed 4.7e-6 s off)
             r = np.asarray(s_t.solve(bp, extrapolate=False), float)
             r = r[np.isfinite(r) & (r > 0) & (r < T)]
             if r.size:

@@ -481,10 +481,12 @@ def _piecewise(path, bounds, ref, segments):
                                    "attempts": len(tried)}
 
 
-def _stopping_at_knots(path, bounds, knots, t0):
+def _stopping_at_knots(path, bounds, knots, t0, reference, segments):
     r"""The one-profile timing of each part of ``path`` between its stop knots
-    (:func:`planning.knots.stop_knots`), at rest at every knot, composed into one s(t)."""
-    cs, xs, T, parts, at = [], [0.0], 0.0, [], {}
+    (:func:`planning.knots.stop_knots`), at rest at every knot, composed into one s(t);
+    with a ``reference`` (at rest there too) also the piecewise candidate on the whole
+    path (its segment edges include the knots); the faster verified one."""
+    cs, xs, T, parts = [], [0.0], 0.0, []
     for sub in split_at(path, knots, "ruckig along the path")[0]:
         r = ruckig_path_timing(sub, bounds)
         parts.append({"s_range": sub.s_range, "T": r.T, "status": str(r.status),
@@ -500,18 +502,27 @@ def _stopping_at_knots(path, bounds, knots, t0):
         cs.append(pp.c)
         xs.extend(float(x) + T for x in pp.x[1:])
         T += r.T
-        at[sub.s_range[1]] = xs[-1]
     xs[-1] = T
     s_t = PPoly(np.concatenate(cs, axis=1), np.array(xs))
     details = {"candidate": "one profile per part, at rest at the stop knots",
-               "stop_knots": knots, "parts": parts, "T_one_profile": T,
-               "piecewise": {"note": "not used on a path with stop knots"}}
-    out = _TimedPath(path, _PPolyTiming(s_t), T, crossings=at)
-    res = MinTimeResult("ruckig-path", Status.SUCCESS, T, out, time.perf_counter() - t0,
-                        None, f"ruckig jerk-limited s(t), at rest at {len(knots)} stop "
-                        f"knot(s) where q' or q'' jumps (one profile per part, path limits "
-                        f"implied by the joint bounds)", details)
-    return verified_or_failed(res, bounds)
+               "stop_knots": knots, "parts": parts, "T_one_profile": T}
+    note = (f"ruckig jerk-limited s(t), at rest at {len(knots)} stop knot(s) where q' or q'' "
+            f"jumps (one profile per part, path limits implied by the joint bounds)")
+    res = verified_or_failed(MinTimeResult(
+        "ruckig-path", Status.SUCCESS, T, _TimedPath(path, _PPolyTiming(s_t), T),
+        time.perf_counter() - t0, None, note, details), bounds)
+    if reference is None:
+        return res
+    details["piecewise"], pw = _try_piecewise(path, bounds, reference, segments)
+    if pw is None or (res.ok and pw[0] >= res.T):
+        return res
+    pres = verified_or_failed(MinTimeResult(
+        "ruckig-path", Status.SUCCESS, pw[0], _TimedPath(path, _PPolyTiming(pw[1]), pw[0]),
+        time.perf_counter() - t0, None,
+        "piecewise ruckig s(t) between slowed states of the reference (at rest at the stop "
+        "knots), certified by interval enclosures of the joint derivatives",
+        {**details, "candidate": "piecewise"}), bounds)
+    return pres if pres.ok else res
 
 
 def ruckig_path_timing(path, bounds: JointBounds, *, reference=None,
@@ -545,7 +556,7 @@ def ruckig_path_timing(path, bounds: JointBounds, *, reference=None,
     t0 = time.perf_counter()
     knots = stop_knots(path, bounds, "ruckig along the path")
     if knots:
-        return _stopping_at_knots(path, bounds, knots, t0)
+        return _stopping_at_knots(path, bounds, knots, t0, reference, segments)
     maxima = _cell_maxima(path)
     cache = {}
 

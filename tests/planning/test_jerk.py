@@ -299,8 +299,11 @@ def test_jerk_methods_stop_where_q2_jumps(seed, name):
     at = np.isin(s, knots)
     assert at.sum() == len(knots) and np.all(sd[at] == 0) and np.all(sdd[at] == 0)
     assert r.T > phase_plane(pb.path, JointBounds(tuple(pb.V), tuple(pb.A))).T
+    # ruckig with that reference: piecewise between its states (at rest at the knots),
+    # 1.43x (s140_22) and 1.30x (s140_9) its time; one profile per part was 12x and 1.5x
     rk = ruckig_path_timing(pb.path, b, reference=r)
     assert rk.ok and verify(rk.trajectory, b).feasible and rk.T >= r.T * (1 - 1e-6)
+    assert rk.details["candidate"] == "piecewise" and rk.T <= 1.5 * r.T
 
 
 def test_jerk_methods_without_velocity_bounds():
