@@ -63,7 +63,7 @@ from ...errors import InvalidInputError
 from ...knots import split_at, stop_knots
 from ...paths import as_path, derivative_coefficients, exact_pieces
 from ...results import MinTimeResult, Status
-from ...verify import verify
+from ...solvers._common import verified_or_failed
 from . import nlp
 from .trajectory import JerkTrajectory
 from .warm import Profile, quintic_profile, upper_time, va_reference
@@ -250,7 +250,7 @@ def fixed_path_jerk(path, bounds: JointBounds, *, n: int | None = None, warm=Non
     if knots:
         return _stopping_at_knots(as_path(path), bounds, knots, n, dict(
             ipopt=ipopt, nsub=nsub, jerk_order=jerk_order, refine=refine, retry=retry))
-    res = _verified(_solve(path, bounds, n, warm, ipopt, nsub, jerk_order, refine), bounds)
+    res = _solve(path, bounds, n, warm, ipopt, nsub, jerk_order, refine)
     if res.status != Status.FAILED or not retry:
         return res
     failed = [res]
@@ -258,14 +258,13 @@ def fixed_path_jerk(path, bounds: JointBounds, *, n: int | None = None, warm=Non
     # erratic on this degenerate NLP, and one update may fail where the other converges
     first = {**IPOPT_DEFAULTS, **(ipopt or {})}.get("ipopt.mu_strategy")
     other = RETRY_OPTIONS.get(first, RETRY_OPTIONS["adaptive"])
-    res = _verified(_solve(path, bounds, n, warm, {**(ipopt or {}), **other}, nsub, jerk_order,
-                           refine), bounds)
+    res = _solve(path, bounds, n, warm, {**(ipopt or {}), **other}, nsub, jerk_order, refine)
     if res.status == Status.FAILED:
         failed.append(res)
     if res.status == Status.FAILED and "quintic" not in failed[0].details.get("warm", ""):
-        res = _verified(_solve(path, bounds, n, WarmStart(failed[0].details.get("T_va"), None,
-                                                          f"retry after {failed[0].message}"),
-                               ipopt, nsub, jerk_order, refine), bounds)
+        res = _solve(path, bounds, n, WarmStart(failed[0].details.get("T_va"), None,
+                                                f"retry after {failed[0].message}"),
+                     ipopt, nsub, jerk_order, refine)
         if res.status == Status.FAILED:
             failed.append(res)
     details = dict(res.details)
@@ -278,20 +277,6 @@ def fixed_path_jerk(path, bounds: JointBounds, *, n: int | None = None, warm=Non
     return replace(res, details=details,
                    solve_time_s=sum(f.solve_time_s for f in tried),
                    iterations=sum(f.iterations or 0 for f in tried))
-
-
-def _verified(res: MinTimeResult, bounds: JointBounds) -> MinTimeResult:
-    r"""An OPTIMAL result checked by :func:`planning.verify.verify` (exact peaks and the
-    derivatives' consistency with the positions) too: FAILED, with verify's reasons, if
-    it is rejected (the trajectory kept in ``details["unverified"]``)."""
-    if res.status != Status.OPTIMAL:
-        return res
-    rep = verify(res.trajectory, bounds)
-    if rep.feasible:
-        return res
-    return replace(res, status=Status.FAILED, T=None, trajectory=None,
-                   message=f"{res.message}, but verify() rejects it: {'; '.join(rep.reasons)}",
-                   details={**res.details, "unverified": res.trajectory})
 
 
 def _stopping_at_knots(path, bounds, knots, n, kw) -> MinTimeResult:
@@ -321,12 +306,12 @@ def _stopping_at_knots(path, bounds, knots, n, kw) -> MinTimeResult:
                              f"{subs[k].s_range[1]:.6g}], between stop knots): {bad.message}",
                              details)
     trs, t0 = [r.trajectory for r in parts], 0.0
-    t, cols = [np.zeros(1)], {f: [trs[0].__dict__[f][:1]] for f in ("s", "sd", "sdd")}
+    t, cols = [np.zeros(1)], {f: [getattr(trs[0], f)[:1]] for f in ("s", "sd", "sdd")}
     u, u1, piece = [], [], []
     for tr, k0 in zip(trs, first):
         t.append(tr.t[1:] + t0)
         for f in cols:
-            cols[f].append(tr.__dict__[f][1:])
+            cols[f].append(getattr(tr, f)[1:])
         u.append(tr.u)
         u1.append(tr.u1)
         piece.append(tr.piece + k0)
@@ -337,7 +322,7 @@ def _stopping_at_knots(path, bounds, knots, n, kw) -> MinTimeResult:
     res = MinTimeResult(METHOD, Status.OPTIMAL, traj.duration, traj, dt, its,
                         f"{parts[0].message}; at rest at {len(knots)} stop knot(s) where "
                         f"q' or q'' jumps, {len(parts)} parts", details)
-    return _verified(res, bounds)
+    return verified_or_failed(res, bounds)
 
 
 def _solve(path, bounds, n, warm, ipopt, nsub, jerk_order, refine) -> MinTimeResult:
@@ -451,7 +436,8 @@ def _solve(path, bounds, n, warm, ipopt, nsub, jerk_order, refine) -> MinTimeRes
     details["check"] = check = dense_check(traj, bounds)
     if max(check.values()) > CHECK_TOL:
         return out(Status.FAILED, message=f"{msg}, but the dense check fails: {check}")
-    return out(Status.OPTIMAL, traj.duration, traj)
+    # verify(): exact peaks and the derivatives' consistency with the positions
+    return verified_or_failed(out(Status.OPTIMAL, traj.duration, traj), bounds)
 
 
 def dense_check(traj: JerkTrajectory, bounds: JointBounds, samples: int = 24) -> dict:

@@ -70,27 +70,34 @@ def _polish_accel_event(pc, A, c, x, xn, d, acc=None):
     1.3e-7 over: the first step reached -3.2e-13, five more ended at 1.4e-12, beyond the
     1e-12 acceptance, and the late event stayed: rejected by the self-check).  ``acc``:
     the joint accelerations along c at xn, if computed already."""
+    def setup(g):                            # (first step, reach, iterations) or None
+        if not 1e-12 < abs(g) <= (ACC_LATE if g > 0 else ACC_NEAR):
+            return None
+        return ((-1e-9 * d, ACC_XLATE, 6) if g > 0 else (1e-9 * d, ACC_XMAX, 4))
+
+    return _nearest_crossing(pc, A, c, xn, acc, setup, lambda xm, gm, g: (
+        abs(gm) <= max(1e-12, 1e-6 * g) and d * (xm - x) > 0.0))
+
+
+def _nearest_crossing(pc, A, c, xn, acc, setup, accept):
+    """The point nearest xn where a joint's acceleration along c reaches its bound, by
+    :func:`_secant` from xn, or xn: ``setup(g)`` gives the secant's first step, reach and
+    iterations for a joint whose acceleration ratio minus 1 at xn is g (None: not that
+    joint), ``accept(x, ratio - 1, g)`` judges its result.  A free arc's own joint is at
+    its bound and left out.  ``acc``: the joint accelerations along c at xn, or None."""
     acc = _joint_accels(pc, c, xn) if acc is None else acc
     if acc is None:
         return xn
     best = None
     for n, m in enumerate(pc.act):
         g = abs(acc[n]) / A[m] - 1.0
-        if m == c.joint and c.kind != "velocity":
-            continue                         # (a free arc's own joint is at its bound)
-        if not 1e-12 < abs(g) <= (ACC_LATE if g > 0 else ACC_NEAR):
+        if m == c.joint and c.kind != "velocity" or (st := setup(g)) is None:
             continue
-        got = _secant(pc, A, c, n, m, math.copysign(1.0, acc[n]), xn, g,
-                      -1e-9 * d if g > 0 else 1e-9 * d,
-                      ACC_XLATE if g > 0 else ACC_XMAX, 6 if g > 0 else 4)
-        if got is None:
+        got = _secant(pc, A, c, n, m, math.copysign(1.0, acc[n]), xn, g, *st)
+        if got is None or not accept(*got, g) or not pc.x_lo <= got[0] <= pc.x_hi:
             continue
-        xm, gm = got
-        if abs(gm) > max(1e-12, 1e-6 * g) or d * (xm - x) <= 0.0 or \
-                not pc.x_lo <= xm <= pc.x_hi:
-            continue
-        if best is None or abs(xm - xn) < abs(best - xn):
-            best = xm
+        if best is None or abs(got[0] - xn) < abs(best - xn):
+            best = got[0]
     return xn if best is None else best
 
 
@@ -134,22 +141,10 @@ def _reach_early_crossing(pc, A, c, xn, d, acc=None):
     out: the crossing is lost and c followed on to 7.9 times the bound.  The caller keeps
     the move only if following c there is admissible: no event row of c vanishes in
     between (``Solver._no_event``) and :func:`admissible_at` the new point."""
-    acc = _joint_accels(pc, c, xn) if acc is None else acc
-    if acc is None:
-        return xn
-    best = None
-    for n, m in enumerate(pc.act):
-        g = abs(acc[n]) / A[m] - 1.0
-        if m == c.joint and c.kind != "velocity" or not -ACC_LATE <= g < -1e-12:
-            continue
-        got = _secant(pc, A, c, n, m, math.copysign(1.0, acc[n]), xn, g, 1e-9 * d,
-                      ACC_XLATE, 8)
-        if got is None or abs(got[1]) > 1e-12 or d * (got[0] - xn) <= 0.0 or \
-                not pc.x_lo <= got[0] <= pc.x_hi:
-            continue
-        if best is None or abs(got[0] - xn) < abs(best - xn):
-            best = got[0]
-    return xn if best is None else best
+    return _nearest_crossing(
+        pc, A, c, xn, acc,
+        lambda g: (1e-9 * d, ACC_XLATE, 8) if -ACC_LATE <= g < -1e-12 else None,
+        lambda xm, gm, g: abs(gm) <= 1e-12 and d * (xm - xn) > 0.0)
 
 
 def accel_event_points(pc, A, c, x, xn, d):
